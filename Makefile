@@ -1,0 +1,71 @@
+# rank1-lattice: every target sets up what it needs from scratch.
+# Two Blender targets: bpy 5.3.0 on Python 3.13 (Blender 5.1+) and
+# bpy 5.0.1 on Python 3.11 (Blender 4.2 to 5.0).
+SHELL := /bin/bash
+.SHELLFLAGS := -eo pipefail -c
+
+PYTHON313 ?= env PYENV_VERSION=3.13.0 python3
+PYTHON311 ?= env PYENV_VERSION=3.11.7 python3
+VENV53 := .venv/bpy53
+VENV50 := .venv/bpy50
+PY53 := $(VENV53)/bin/python
+PY50 := $(VENV50)/bin/python
+DEV_REQUIREMENTS := numpy openimageio pytest matplotlib setuptools wheel
+CORE_SOURCES := $(wildcard core_c/src/*.c core_c/src/*.h) core_c/pyproject.toml core_c/setup.py
+WHEEL_DIR := build/wheels
+CORE_STAMP := build/core.stamp
+SETUP := $(VENV53)/.core $(VENV50)/.core
+DEMO_OUT ?= demo_output
+BENCH_OUT ?= bench/results
+
+# Feature fragments append to these lists.
+DEMO_STEPS :=
+BENCH_STEPS :=
+TEST_STEPS :=
+
+.PHONY: all setup core test test-53 test-50 demo bench clean
+all: setup
+
+$(VENV53)/.ready:
+	rm -rf $(VENV53) && mkdir -p .venv
+	$(PYTHON313) -m venv $(VENV53)
+	$(PY53) -m pip install -q --upgrade pip
+	$(PY53) -m pip install -q bpy==5.3.0 $(DEV_REQUIREMENTS)
+	touch $@
+
+$(VENV50)/.ready:
+	rm -rf $(VENV50) && mkdir -p .venv
+	$(PYTHON311) -m venv $(VENV50)
+	$(PY50) -m pip install -q --upgrade pip
+	$(PY50) -m pip install -q bpy==5.0.1 $(DEV_REQUIREMENTS)
+	touch $@
+
+# One abi3 wheel (cp311-abi3) serves Python 3.11 and 3.13 alike.
+$(CORE_STAMP): $(CORE_SOURCES) $(VENV50)/.ready
+	rm -rf $(WHEEL_DIR) core_c/build core_c/*.egg-info && mkdir -p $(WHEEL_DIR)
+	$(PY50) -m pip wheel -q --no-deps --no-build-isolation ./core_c -w $(WHEEL_DIR)
+	touch $@
+
+$(VENV53)/.core $(VENV50)/.core: %/.core: %/.ready $(CORE_STAMP)
+	$*/bin/python -m pip install -q --no-deps --force-reinstall $(WHEEL_DIR)/rank1_lattice_core-*.whl
+	touch $@
+
+setup: $(SETUP)
+core: $(CORE_STAMP)
+
+-include $(sort $(wildcard mk/*.mk))
+
+test: test-53 test-50 $(TEST_STEPS)
+test-53: $(SETUP)
+	$(PY53) -m pytest -q
+test-50: $(SETUP)
+	$(PY50) -m pytest -q
+
+demo: $(SETUP) $(DEMO_STEPS)
+	$(PY53) tools/demo_index.py $(DEMO_OUT)
+	@echo "demo output: $(DEMO_OUT)/index.md"
+
+bench: $(SETUP) $(BENCH_STEPS)
+
+clean:
+	rm -rf build core_c/build core_c/*.egg-info $(DEMO_OUT) dist

@@ -1,0 +1,106 @@
+"""The rank1 command line: the same function behind `python -m rank1_lattice`
+and `blender --command rank1`.
+
+Each command module offers add_commands(subparsers, common) and sets
+`handler` on its parsers: handler(args) yields JSON-ready dicts, one per
+output line.  User errors are ParameterError: exit status 2, one line on
+stderr, and {"error": ...} on stdout with --json.  No tracebacks.
+"""
+import argparse
+import importlib
+import json
+import sys
+
+from .errors import BudgetError, Cancelled, ParameterError
+
+# Relative module names that contribute commands, in help order.
+COMMAND_MODULES = (".cli_lattice", ".reproduce", ".texture.cli", ".checkerboard.cli")
+PROGRAM = "rank1"
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):
+        raise ParameterError(f"{self.prog}: {message}")
+
+
+def build_parser():
+    parser = _Parser(prog=PROGRAM, description="Exact 2D rank-1 lattices: search, points, textures, anti-aliasing.")
+    common = _Parser(add_help=False)
+    common.add_argument("--json", action="store_true", help="print one JSON object per line")
+    subparsers = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    for name in COMMAND_MODULES:
+        importlib.import_module(name, __package__).add_commands(subparsers, common)
+    return parser
+
+
+def _print_human(record, stream):
+    for key, value in record.items():
+        print(f"{key}: {value}", file=stream)
+    print(file=stream)
+
+
+def main(argv=None):
+    argv = list(sys.argv[1:] if argv is None else argv)
+    want_json = "--json" in argv
+    try:
+        args = build_parser().parse_args(argv)
+        for record in args.handler(args):
+            if args.json:
+                print(json.dumps(record), flush=True)
+            else:
+                _print_human(record, sys.stdout)
+        return 0
+    except (ParameterError, BudgetError, OverflowError) as error:
+        message = str(error)
+    except Cancelled:
+        message = "cancelled"
+    except KeyboardInterrupt:
+        message = "interrupted"
+    except SystemExit as exit_:  # --help
+        return exit_.code or 0
+    print(f"{PROGRAM}: error: {message}", file=sys.stderr)
+    if want_json:
+        print(json.dumps({"error": message}), flush=True)
+    return 2
+
+
+# argparse types: ArgumentTypeError keeps our message (a ValueError would not).
+def positive_int(name, low=1, high=(1 << 63) - 1):
+    """An argparse type that names the parameter and its range."""
+    def parse(text):
+        try:
+            value = int(text, 10)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} must be an integer in {low}..{high}, got {text!r}") from None
+        if not low <= value <= high:
+            raise argparse.ArgumentTypeError(f"{name} must be an integer in {low}..{high}, got {value}")
+        return value
+    return parse
+
+
+def int_pair(name, separator=",", low=-(1 << 63) + 1, high=(1 << 63) - 1):
+    """Parse 'A<sep>B' into two integers, naming the parameter on error."""
+    def parse(text):
+        parts = text.split(separator)
+        try:
+            a, b = (int(part, 10) for part in parts)
+        except ValueError:
+            raise argparse.ArgumentTypeError(
+                f"{name} must be two integers written A{separator}B, got {text!r}") from None
+        for value in (a, b):
+            if not low <= value <= high:
+                raise argparse.ArgumentTypeError(f"{name} components must be in {low}..{high}, got {text!r}")
+        return a, b
+    return parse
+
+
+def real(name, low=float("-inf"), high=float("inf")):
+    def parse(text):
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} must be a number in [{low}, {high}], got {text!r}") from None
+        if not (low <= value <= high):  # also refuses NaN
+            raise argparse.ArgumentTypeError(f"{name} must be a finite number in [{low}, {high}], got {text!r}")
+        return value
+    return parse

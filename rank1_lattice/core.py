@@ -1,0 +1,281 @@
+"""The Python API over the exact C core (rank1_lattice_core).
+
+Every lattice quantity is an exact integer computed in C; Python only
+validates parameters (naming each one and its range), times the call and
+wraps the answer in a small dataclass.  Floats appear only in derived
+outputs: min_dist, bound_ratio, w_L, similarity and point coordinates.
+
+Conventions (see README "Tie-breaking"):
+- Everything is in the n-scaled integer lattice Λ = Z·g + n·Z².  With an
+  aspect X:Y the norm is the weighted one, ‖(p, q)‖² = X²p² + Y²q².
+- exact / exhaustive report, among all optimal lattices, the generator that
+  is shortest in the search's norm, folded into the paper's octant
+  0 <= g2 <= g1 (Euclidean) or the quadrant g1, g2 >= 0 (X != Y), then the
+  lexicographically smallest (g1, g2).
+- ring reports the best scanned ring point, ties by the same key.
+- korobov reports g = (1, a) with the smallest a.
+"""
+import dataclasses
+import fractions
+import math
+import time
+
+import numpy as np
+
+import rank1_lattice_core as _core
+
+from .errors import Cancelled, ParameterError
+from .limits import check_allocation
+
+INT64_MAX = (1 << 63) - 1
+METHODS = ("exact", "ring", "korobov", "exhaustive")
+SEQUENCE_METHODS = ("initial", "restricted", "exhaustive")
+ANISOTROPIC_METHODS = ("fast", "exhaustive")
+MAX_ASPECT = 1 << 20
+FLOAT32_MAX_POINTS = 1 << 24
+
+
+@dataclasses.dataclass(frozen=True)
+class Rank1Lattice:
+    n: int
+    g: tuple
+    min_dist_sq: int            # exact λ1² of the n-scaled lattice (weighted by aspect)
+    basis: tuple                # reduced basis ((p1, q1), (p2, q2)) of the n-scaled lattice
+    aspect: tuple = (1, 1)
+
+    @property
+    def min_dist(self):
+        """Minimum distance on the torus of the X × Y domain (1 × 1 by default)."""
+        return math.sqrt(self.min_dist_sq) / self.n
+
+    @property
+    def bound_ratio(self):
+        """d_min over the hexagonal bound sqrt(2·n·X·Y/√3) (both n-scaled)."""
+        x, y = self.aspect
+        return math.sqrt(self.min_dist_sq * math.sqrt(3.0) / (2.0 * self.n * x * y))
+
+
+@dataclasses.dataclass(frozen=True)
+class SearchResult(Rank1Lattice):
+    method: str = "exact"
+    k: int = None
+    seconds: float = 0.0
+
+
+@dataclasses.dataclass(frozen=True)
+class AnisotropicResult(Rank1Lattice):
+    w_L: float = 0.0            # λ1 / sqrt(2nXY/√3), the spectrum width (Eq. 8)
+    omega: tuple = (0, 0)       # integer orientation of the dual Voronoi cell (Eq. 7), domain coordinates
+    similarity: float = 0.0     # |cos| between omega and the requested direction
+    direction: tuple = (1.0, 0.0)
+    width: float = 1.0
+    method: str = "fast"
+    seconds: float = 0.0
+
+
+@dataclasses.dataclass(frozen=True)
+class SequenceResult:
+    g: tuple
+    d: list                     # exact λ1²(L(b^m, g)) for m = m_min..m_max (Table 1's integers)
+    objective_fraction: fractions.Fraction   # Σ λ1²_m / b^m, exact
+    base: int
+    m_min: int
+    m_max: int
+    method: str
+    seconds: float
+
+    @property
+    def objective(self):
+        return float(self.objective_fraction)
+
+
+# ----------------------------------------------------------------- checks
+def _integer(value, name, low, high):
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        raise ParameterError(f"{name} must be an integer in {low}..{high}, got {value!r}")
+    value = int(value)
+    if not low <= value <= high:
+        raise ParameterError(f"{name} must be an integer in {low}..{high}, got {value}")
+    return value
+
+
+def _real(value, name, low=-math.inf, high=math.inf):
+    try:
+        value = float(value)
+    except (TypeError, ValueError):
+        raise ParameterError(f"{name} must be a number in [{low}, {high}], got {value!r}") from None
+    if not (math.isfinite(value) and low <= value <= high):
+        raise ParameterError(f"{name} must be a finite number in [{low}, {high}], got {value!r}")
+    return value
+
+
+def _pair(value, name, low=-INT64_MAX, high=INT64_MAX):
+    try:
+        a, b = value
+    except (TypeError, ValueError):
+        raise ParameterError(f"{name} must be a pair of integers, got {value!r}") from None
+    return (_integer(a, f"{name}[0]", low, high), _integer(b, f"{name}[1]", low, high))
+
+
+def check_n(n, name="n"):
+    return _integer(n, name, 1, INT64_MAX)
+
+
+def check_aspect(aspect):
+    return _pair(aspect, "aspect", 1, MAX_ASPECT)
+
+
+def check_generator(n, g, name="g"):
+    g1, g2 = _pair(g, name)
+    if math.gcd(math.gcd(g1, g2), n) != 1:
+        raise ParameterError(
+            f"{name}={g1},{g2} does not define an {n}-point rank-1 lattice: "
+            f"gcd(g1, g2, n) must be 1, got {math.gcd(math.gcd(g1, g2), n)}")
+    return g1, g2
+
+
+def _method(method, allowed, name="method"):
+    if method not in allowed:
+        raise ParameterError(f"{name} must be one of {', '.join(allowed)}, got {method!r}")
+    return method
+
+
+def _call(function, *args):
+    """Call the C core, turning its cancel signal into Cancelled."""
+    try:
+        return function(*args)
+    except _core.Cancelled:
+        raise Cancelled("cancelled") from None
+
+
+def _basis(flat):
+    return ((flat[0], flat[1]), (flat[2], flat[3]))
+
+
+# ----------------------------------------------------------------- API
+def hexagonal_bound_sq(n, aspect=(1, 1)):
+    """Exact floor of 2·n·X·Y/√3: the largest N with 3·N² <= 4·n²X²Y²."""
+    n = check_n(n)
+    x, y = check_aspect(aspect)
+    return _core.hexagonal_bound_sq(n, x, y)
+
+
+def min_dist(n, g, aspect=(1, 1)):
+    """Exact reduced basis and λ1² of L(n, g) (weighted by aspect)."""
+    n = check_n(n)
+    g = check_generator(n, g)
+    x, y = check_aspect(aspect)
+    sq, basis = _core.min_dist(n, g[0], g[1], x, y)
+    return Rank1Lattice(n, g, sq, _basis(basis), (x, y))
+
+
+def search(n, method="exact", k=6, aspect=(1, 1), control=None):
+    """Search the MMD rank-1 lattice with n points."""
+    n = check_n(n)
+    method = _method(method, METHODS)
+    k = _integer(k, "k", 1, 1 << 20) if method == "ring" else None
+    x, y = check_aspect(aspect)
+    start = time.perf_counter()
+    g1, g2, sq, basis = _call(_core.search, n, method, k or 0, x, y, _control(control))
+    seconds = time.perf_counter() - start
+    return SearchResult(n, (g1, g2), sq, _basis(basis), (x, y), method, k, seconds)
+
+
+def direction_from_angle(angle_degrees):
+    angle = math.radians(_real(angle_degrees, "angle"))
+    return (math.cos(angle), math.sin(angle))
+
+
+def anisotropic_search(n, width, direction=None, angle=None, aspect=(1, 1),
+                       method="fast", control=None):
+    """The lattice whose spectrum best matches direction d and width w (Section 3).
+
+    Give the direction either as a vector (dx, dy) in domain coordinates or
+    as an angle in degrees from the x axis.
+    """
+    n = check_n(n)
+    width = _real(width, "width", 0.0, 1.0)
+    if (direction is None) == (angle is None):
+        raise ParameterError("give exactly one of direction=(dx, dy) or angle (degrees)")
+    if angle is not None:
+        direction = direction_from_angle(angle)
+    try:
+        dx, dy = direction
+    except (TypeError, ValueError):
+        raise ParameterError(f"direction must be a pair of numbers, got {direction!r}") from None
+    dx, dy = _real(dx, "direction[0]"), _real(dy, "direction[1]")
+    if dx == 0.0 and dy == 0.0:
+        raise ParameterError("direction must be a nonzero vector, got (0, 0)")
+    method = _method(method, ANISOTROPIC_METHODS)
+    x, y = check_aspect(aspect)
+    start = time.perf_counter()
+    g1, g2, sq, basis, omega, w_l, sim = _call(
+        _core.anisotropic_search, n, dx, dy, width, x, y, method, _control(control))
+    seconds = time.perf_counter() - start
+    return AnisotropicResult(n, (g1, g2), sq, _basis(basis), (x, y), w_l, tuple(omega), sim,
+                             (dx, dy), width, method, seconds)
+
+
+def sequence_search(base, m_max, m_min=1, method="restricted", initial=None, k=6, control=None):
+    """MMD rank-1 lattice sequence in base b (Section 2.2)."""
+    base = _integer(base, "base", 2, 1 << 31)
+    m_max = _integer(m_max, "m_max", 1, 62)
+    m_min = _integer(m_min, "m_min", 0, m_max)
+    if base ** m_max > INT64_MAX:
+        raise ParameterError(
+            f"base**m_max must be at most 2^63-1, got {base}**{m_max} = {base ** m_max}")
+    method = _method(method, SEQUENCE_METHODS)
+    k = _integer(k, "k", 1, 1 << 20)
+    if initial is not None:
+        if method != "initial":
+            raise ParameterError("initial is only used with method='initial'")
+        initial = check_generator(base, initial, "initial")
+    g1, g2 = initial if initial is not None else (0, 0)
+    start = time.perf_counter()
+    r1, r2, d = _call(_core.sequence_search, base, m_min, m_max, method, k,
+                      initial is not None, g1, g2, _control(control))
+    seconds = time.perf_counter() - start
+    objective = sum(fractions.Fraction(dm, base ** m) for m, dm in zip(range(m_min, m_max + 1), d))
+    return SequenceResult((r1, r2), list(d), objective, base, m_min, m_max, method, seconds)
+
+
+def _dtype(dtype, count, name="count"):
+    dtype = np.dtype(dtype)
+    if dtype not in (np.dtype(np.float64), np.dtype(np.float32)):
+        raise ParameterError(f"dtype must be float64 or float32, got {dtype}")
+    if dtype == np.float32 and count > FLOAT32_MAX_POINTS:
+        raise ParameterError(
+            f"float32 cannot keep {count} lattice coordinates distinct ({name} > 2^24); use float64")
+    return dtype
+
+
+def points(n, g, dtype=np.float64):
+    """The n points x_i = ((i·g1 mod n)/n, (i·g2 mod n)/n) as an (n, 2) array."""
+    n = check_n(n)
+    g = check_generator(n, g)
+    dtype = _dtype(dtype, n, "n")
+    check_allocation(2 * n * dtype.itemsize, f"{n} points")
+    out = np.empty((n, 2), dtype=dtype)
+    _core.fill_points(n, g[0], g[1], out)
+    return out
+
+
+def sequence_points(count, base, g, dtype=np.float64):
+    """The first `count` points x_i = Φ_b(i)·g mod 1 of a rank-1 lattice sequence."""
+    count = _integer(count, "count", 0, INT64_MAX)
+    base = _integer(base, "base", 2, 1 << 31)
+    g = check_generator(base, g)
+    scale = base
+    while scale < count:
+        scale *= base
+    if scale > INT64_MAX:
+        raise ParameterError(f"count must keep base^M <= 2^63-1, got count={count} for base {base}")
+    dtype = _dtype(dtype, scale, "base^M")
+    check_allocation(2 * count * dtype.itemsize, f"{count} sequence points")
+    out = np.empty((count, 2), dtype=dtype)
+    _core.fill_sequence_points(base, g[0], g[1], out)
+    return out
+
+
+def _control(control):
+    return None if control is None else control.array

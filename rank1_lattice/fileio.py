@@ -1,0 +1,43 @@
+"""Safe output files: written to a temporary file and renamed into place."""
+import contextlib
+import os
+import tempfile
+
+from .errors import ParameterError
+
+
+def check_output_path(path, overwrite=False, parameter="--out"):
+    """Raise ParameterError unless `path` may be written."""
+    path = os.fspath(path)
+    folder = os.path.dirname(os.path.abspath(path))
+    if os.path.isdir(path):
+        raise ParameterError(f"{parameter} must be a file path, got the folder {path}")
+    if os.path.exists(path) and not overwrite:
+        raise ParameterError(f"{parameter}: {path} exists; pass --overwrite to replace it")
+    if not os.path.isdir(folder):
+        raise ParameterError(f"{parameter}: folder {folder} does not exist")
+    if not os.access(folder, os.W_OK):
+        raise ParameterError(f"{parameter}: folder {folder} is not writable")
+    return path
+
+
+@contextlib.contextmanager
+def atomic_output(path, overwrite=False, parameter="--out", suffix=None):
+    """Yield a temporary path beside `path`; rename it into place on success.
+
+    On any exception (a cancel included) the temporary file is removed and
+    `path` is left as it was.
+    """
+    path = check_output_path(path, overwrite, parameter)
+    folder = os.path.dirname(os.path.abspath(path))
+    suffix = suffix if suffix is not None else os.path.splitext(path)[1]
+    fd, tmp = tempfile.mkstemp(prefix=".rank1-", suffix=suffix, dir=folder)
+    os.close(fd)
+    try:
+        yield tmp
+        if os.path.exists(path) and not overwrite:
+            raise ParameterError(f"{parameter}: {path} appeared while writing; not replaced")
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
