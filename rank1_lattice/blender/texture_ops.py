@@ -1,0 +1,2 @@
+"""Image Editor operator and panel for lattice textures (filled in below)."""
+classes = ()
