@@ -1,0 +1,144 @@
+"""Sample positions inside each pixel, for N samples per pixel.
+
+A pattern hands out offsets in [0, 1)² for a run of pixels (flattened
+row-major, bottom row first): an array (P, N, 2), or (1, N, 2) when every
+pixel uses the same points.  The box filter is the plain mean over them.
+
+- jittered: one uniform point in each cell of an a x b grid, a·b = N.
+- random: N uniform points.
+- mmd: the same maximized-minimum-distance rank-1 lattice in every pixel.
+- mmd-shift: that lattice with a random toroidal shift per pixel.
+- anisotropic: per pixel, the width-0 anisotropic lattice for the direction
+  of the surface normal projected onto the image plane (paper Section 5.1),
+  where the centre ray's hit is farther than `threshold`; the MMD lattice
+  elsewhere.  Directions are quantized to `direction_bins` angles over 180
+  degrees; each lattice is searched once per process and cached.
+"""
+import functools
+import math
+
+import numpy as np
+
+from .. import core
+from ..errors import ParameterError
+
+SAMPLERS = ("jittered", "mmd", "anisotropic", "random", "mmd-shift")
+DEFAULT_DIRECTION_BINS = 90
+MAX_SPP = 1 << 20
+
+
+def check_spp(spp, parameter="spp"):
+    if isinstance(spp, bool) or not isinstance(spp, (int, np.integer)) or not 1 <= spp <= MAX_SPP:
+        raise ParameterError(f"{parameter} must be an integer in 1..{MAX_SPP} samples per pixel, got {spp!r}")
+    return int(spp)
+
+
+def check_threshold(threshold, parameter="threshold"):
+    try:
+        value = float(threshold)
+    except (TypeError, ValueError):
+        raise ParameterError(f"{parameter} must be a distance >= 0, got {threshold!r}") from None
+    if not value >= 0:                      # also refuses NaN; inf means "never anisotropic"
+        raise ParameterError(f"{parameter} must be a distance >= 0 (scene units), got {threshold!r}")
+    return value
+
+
+def grid_shape(n):
+    """a x b with a·b = n and a <= b as close as possible (a = b for squares)."""
+    a = math.isqrt(n)
+    while n % a:
+        a -= 1
+    return a, n // a
+
+
+class Jittered:
+    def __init__(self, n, seed=0):
+        self.n, self.seed = n, seed
+        a, b = grid_shape(n)
+        j, i = np.divmod(np.arange(n), a)
+        self.cells = np.stack([i, j], axis=-1).astype(np.float32)
+        self.size = np.array([a, b], dtype=np.float32)
+
+    def offsets(self, first, last):
+        rng = np.random.default_rng((self.seed, first, 1))
+        jitter = rng.random((last - first, self.n, 2), dtype=np.float32)
+        return np.minimum((self.cells + jitter) / self.size, np.float32(1.0 - 2.0 ** -24))
+
+
+class Uniform:
+    def __init__(self, n, seed=0):
+        self.n, self.seed = n, seed
+
+    def offsets(self, first, last):
+        return np.random.default_rng((self.seed, first, 2)).random((last - first, self.n, 2), dtype=np.float32)
+
+
+class SameLattice:
+    def __init__(self, points):
+        self.points = points[None].astype(np.float32)
+
+    def offsets(self, first, last):
+        return self.points
+
+
+class ShiftedLattice:
+    def __init__(self, points, seed=0):
+        self.points, self.seed = points.astype(np.float32), seed
+
+    def offsets(self, first, last):
+        shift = np.random.default_rng((self.seed, first, 3)).random((last - first, 1, 2), dtype=np.float32)
+        shifted = self.points[None] + shift
+        return shifted - np.floor(shifted)
+
+
+class LatticeTable:
+    """Per-pixel choice among a few lattices: table (K, N, 2), index per pixel."""
+    def __init__(self, table, index):
+        self.table, self.index = table.astype(np.float32), index
+
+    def offsets(self, first, last):
+        return self.table[self.index[first:last]]
+
+
+@functools.lru_cache(maxsize=None)
+def mmd_lattice(n):
+    return core.search(n, method="exact")
+
+
+@functools.lru_cache(maxsize=None)
+def anisotropic_lattice(n, angle_degrees):
+    return core.anisotropic_search(n, 0.0, angle=angle_degrees)
+
+
+def anisotropic_choice(distance, direction, threshold, bins=DEFAULT_DIRECTION_BINS):
+    """Direction bin per pixel (0..bins-1), or -1 where the MMD lattice is used."""
+    angle = np.degrees(np.arctan2(direction[..., 1], direction[..., 0])) % 180.0
+    bin_index = np.rint(angle / (180.0 / bins)).astype(np.int64) % bins
+    usable = np.isfinite(distance) & (distance > threshold) & np.any(direction != 0, axis=-1)
+    return np.where(usable, bin_index, -1)
+
+
+def make(name, n, seed=0, centre=None, threshold=None, bins=DEFAULT_DIRECTION_BINS):
+    """The pattern of sampler `name` for n samples per pixel.
+
+    centre: (distance, direction) at the pixel centres, needed by anisotropic.
+    """
+    n = check_spp(n)
+    if name == "jittered":
+        return Jittered(n, seed)
+    if name == "random":
+        return Uniform(n, seed)
+    if name in ("mmd", "mmd-shift", "anisotropic"):
+        mmd = core.points(n, mmd_lattice(n).g)
+        if name == "mmd":
+            return SameLattice(mmd)
+        if name == "mmd-shift":
+            return ShiftedLattice(mmd, seed)
+        distance, direction = centre
+        choice = anisotropic_choice(distance, direction, check_threshold(threshold), bins).ravel()
+        used = np.unique(choice[choice >= 0])
+        table = [mmd] + [core.points(n, anisotropic_lattice(n, float(b) * 180.0 / bins).g) for b in used]
+        slot = np.zeros(bins + 1, dtype=np.int64)       # bin -> row of the table; -1 -> row 0
+        slot[used] = np.arange(1, len(used) + 1)
+        return LatticeTable(np.stack(table), np.where(choice >= 0, slot[choice], 0))
+    raise ParameterError(f"sampler must be one of {', '.join(SAMPLERS)}, got {name!r}")
