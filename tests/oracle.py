@@ -9,6 +9,7 @@ Conventions (the same as the core's contract):
 - Λ(n, g) = Z·g + n·Z², the n-scaled lattice; norm ‖(p, q)‖² = X²p² + Y²q².
 - A lattice is named by its Hermite normal form (a, b): basis (a, b), (0, n/a).
 """
+import decimal
 import functools
 import math
 from fractions import Fraction
@@ -40,12 +41,6 @@ def hexagonal_bound_sq(n, aspect=(1, 1)):
     """Largest integer N with 3·N² <= 4·n²X²Y² (floor of 2nXY/√3)."""
     x, y = aspect
     return math.isqrt(4 * n * n * x * x * y * y // 3)
-
-
-def nl(n, aspect=(1, 1)):
-    """The paper's n·l = sqrt(2nXY/√3) (Eq. 5 and Section 4), as a float."""
-    x, y = aspect
-    return math.sqrt(2.0 * n * x * y / SQRT3)
 
 
 def fold(v, aspect=(1, 1)):
@@ -187,22 +182,26 @@ def lattice_min_dist_sq(n, v, aspect=(1, 1)):
 
 
 def vectors_by_key(aspect, region, low, high):
-    """Integer vectors of the region with low <= ‖v‖² <= high, sorted by key."""
-    x, y = aspect
+    """Integer vectors of the region with low <= ‖v‖² <= high, sorted by key.
+
+    Regions: "octant" 0 <= v2 <= v1, "quadrant" v1, v2 >= 0, "halfplane"
+    v1 > 0 or v1 = 0 < v2.
+    """
+    x2, y2 = aspect[0] ** 2, aspect[1] ** 2
     found = []
-    for v1 in range(0, math.isqrt(high // (x * x)) + 1):
-        rest = high - x * x * v1 * v1
-        top = math.isqrt(rest // (y * y))
+    for v1 in range(0, math.isqrt(high // x2) + 1):
+        rest_high, rest_low = high - x2 * v1 * v1, low - x2 * v1 * v1
+        top = math.isqrt(rest_high // y2)
+        bottom = 0 if rest_low <= 0 else math.isqrt(-(-rest_low // y2) - 1) + 1
         if region == "octant":
-            top = min(top, v1)
-            v2s = range(0, top + 1)
+            v2s = range(bottom, min(top, v1) + 1)
         elif region == "quadrant":
-            v2s = range(0, top + 1)
-        else:  # halfplane: v1 > 0, or v1 == 0 < v2
-            v2s = range(-top, top + 1) if v1 > 0 else range(1, top + 1)
-        for v2 in v2s:
-            if norm2((v1, v2), aspect) >= low:
-                found.append((v1, v2))
+            v2s = range(bottom, top + 1)
+        elif v1 > 0:
+            v2s = list(range(-top, -bottom + 1)) + list(range(max(bottom, 1), top + 1))
+        else:
+            v2s = range(max(bottom, 1), top + 1)
+        found.extend((v1, v2) for v2 in v2s if low <= x2 * v1 * v1 + y2 * v2 * v2 <= high)
     found.sort(key=lambda v: key(v, aspect))
     return found
 
@@ -210,16 +209,17 @@ def vectors_by_key(aspect, region, low, high):
 def shortest_generator(n, accept, aspect=(1, 1), region=None, low=0):
     """The smallest-key v in the region with gcd(v1, v2, n) = 1 and accept(v).
 
-    Scans vectors by key between growing norm bounds (simple and independent
-    of any clever enumeration).  `low` is a known lower bound on ‖v‖².
+    Scans vectors by key in windows of norm [lo, hi] that grow (simple and
+    independent of any clever enumeration).  `low` is a known lower bound
+    on ‖v‖².
     """
     region = region or ("octant" if aspect[0] == aspect[1] else "quadrant")
-    lo, hi = low, max(low, 1) * 2
+    lo, width = low, 4 * math.isqrt(low) + 64
     while True:
-        for v in vectors_by_key(aspect, region, lo, hi):
+        for v in vectors_by_key(aspect, region, lo, lo + width):
             if is_generator(n, v) and accept(v):
                 return v
-        lo, hi = hi + 1, hi * 2
+        lo, width = lo + width + 1, width * 2
 
 
 # ----------------------------------------------------------------- searches
@@ -246,22 +246,28 @@ def korobov(n, aspect=(1, 1)):
     return (1, best_a), table[(1, best_a % n)]
 
 
+def ring_bounds(n, k, aspect=(1, 1)):
+    """Integer norm bounds (lo, hi) of the ring (nl - k/2)² <= ‖v‖² <= (nl + k/2)².
+
+    nl = sqrt(2nXY/√3) is irrational, so no integer norm lies on a radius;
+    60 decimal digits settle every comparison for n < 2^63.
+    """
+    with decimal.localcontext() as context:
+        context.prec = 60
+        x, y = aspect
+        radius = (decimal.Decimal(2 * n * x * y) / decimal.Decimal(3).sqrt()).sqrt()
+        inner = max(decimal.Decimal(0), radius - decimal.Decimal(k) / 2)
+        outer = radius + decimal.Decimal(k) / 2
+        return int((inner * inner).to_integral_value(decimal.ROUND_CEILING)), \
+            int((outer * outer).to_integral_value(decimal.ROUND_FLOOR))
+
+
 def ring_candidates(n, k, aspect=(1, 1), region=None):
-    """The paper's ring (Section 2.1) in the folded region, radii in floating point."""
+    """The paper's ring (Section 2.1) in the folded region."""
     region = region or ("octant" if aspect[0] == aspect[1] else "quadrant")
-    radius = nl(n, aspect)
-    inner = max(0.0, radius - k / 2.0)
-    outer = radius + k / 2.0
-    inner_sq, outer_sq = inner * inner, outer * outer
-    x, y = aspect
-    found = []
-    for v1 in range(0, int(outer / x) + 2):
-        for v2 in range(0, (v1 if region == "octant" else int(outer / y) + 1) + 1):
-            v = (v1, v2)
-            length = norm2(v, aspect)
-            if inner_sq <= length <= outer_sq and (v != (0, 0) or n == 1) and is_generator(n, v):
-                found.append(v)
-    return found
+    lo, hi = ring_bounds(n, k, aspect)
+    return [v for v in vectors_by_key(aspect, region, lo, hi)
+            if (v != (0, 0) or n == 1) and is_generator(n, v)]
 
 
 def ring(n, k=6, aspect=(1, 1)):

@@ -88,3 +88,15 @@ def test_all_reduced_bases_are_reduced_and_span_the_lattice():
         assert (b1, b2) in bases and ((-b1[0], -b1[1]), b2) in bases
         for u, v in bases:
             assert oracle.is_reduced(u, v) and oracle.same_lattice(n, (u, v), g)
+
+
+@pytest.mark.parametrize("region", ["octant", "quadrant", "halfplane"])
+def test_vectors_by_key_lists_the_region_in_key_order(region):
+    inside = {"octant": lambda p, q: 0 <= q <= p, "quadrant": lambda p, q: p >= 0 and q >= 0,
+              "halfplane": lambda p, q: p > 0 or (p == 0 and q > 0)}[region]
+    for aspect in [(1, 1), (2, 1), (1, 3)]:
+        for low, high in [(0, 50), (7, 90), (30, 31), (0, 0)]:
+            want = sorted(((p, q) for p in range(-20, 21) for q in range(-20, 21)
+                           if inside(p, q) and low <= oracle.norm2((p, q), aspect) <= high),
+                          key=lambda v: oracle.key(v, aspect))
+            assert oracle.vectors_by_key(aspect, region, low, high) == want
