@@ -1,0 +1,80 @@
+"""Point sets: exact coordinates, dtypes, and refusals that come before any allocation."""
+import tracemalloc
+
+import numpy as np
+import pytest
+
+import rank1_lattice as r1
+import oracle
+
+
+@pytest.mark.parametrize("n,g", [(1, (0, 0)), (2, (1, 1)), (56, (4, 7)), (1000, (1, 999)),
+                                 (4099, (-3, 10**9)), (65536, (1, 27965))])
+def test_lattice_points_are_the_exactly_rounded_fractions(n, g):
+    got = r1.points(n, g)
+    assert got.dtype == np.float64 and got.shape == (n, 2)
+    want = np.array([[float(x), float(y)] for x, y in oracle.lattice_points(n, g)])
+    assert np.array_equal(got, want)
+    got32 = r1.points(n, g, np.float32)
+    assert got32.dtype == np.float32 and np.array_equal(got32, want.astype(np.float32))
+
+
+def test_points_are_distinct_and_in_the_unit_square():
+    for n, g in [(2**20, (1, 386411)), (999983, (1, 2))]:
+        got = r1.points(n, g)
+        assert got.min() >= 0 and got.max() < 1
+        assert len(np.unique(got[:, 0] * n + got[:, 1])) == n  # exact: both coordinates are k/n
+
+
+def test_float32_up_to_2_24_keeps_points_distinct():
+    n = 1 << 24
+    got = r1.points(n, (1, 5), np.float32)
+    assert np.array_equal(np.sort(got[:, 0]), np.arange(n, dtype=np.float64).astype(np.float32) / np.float32(n))
+
+
+@pytest.mark.parametrize("n", [(1 << 24) + 1, 1 << 40, (1 << 63) - 1])
+def test_float32_above_2_24_is_refused_before_allocating(n):
+    tracemalloc.start()
+    try:
+        with pytest.raises(r1.ParameterError, match="float32") as error:
+            r1.points(n, (1, 3), np.float32)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert not isinstance(error.value, r1.BudgetError)
+    assert peak < 1 << 20
+
+
+def test_huge_point_sets_hit_the_memory_budget_not_the_allocator():
+    with pytest.raises(r1.BudgetError):
+        r1.points((1 << 62) + 1, (1, 3))
+
+
+@pytest.mark.parametrize("dtype", [np.int64, np.float16, "complex128"])
+def test_other_dtypes_are_refused(dtype):
+    with pytest.raises(r1.ParameterError, match="dtype"):
+        r1.points(16, (1, 3), dtype)
+
+
+@pytest.mark.parametrize("count,base,g", [(0, 2, (1, 3)), (1, 2, (1, 3)), (100, 2, (1, 3)), (243, 3, (47, 19)),
+                                          (500, 3, (82, 129)), (126, 5, (7, 11)), (1000, 7, (3, 100))])
+def test_sequence_points_are_the_exact_radical_inverse_points(count, base, g):
+    got = r1.sequence_points(count, base, g)
+    assert got.shape == (count, 2) and got.dtype == np.float64
+    want = np.array([[float(x), float(y)] for x, y in oracle.sequence_points(count, base, g)]).reshape(count, 2)
+    assert np.array_equal(got, want)
+
+
+def test_sequence_points_float32_and_refusal():
+    assert np.array_equal(r1.sequence_points(81, 3, (47, 19), np.float32),
+                          r1.sequence_points(81, 3, (47, 19)).astype(np.float32))
+    with pytest.raises(r1.ParameterError, match="float32"):
+        r1.sequence_points(3**16, 3, (47, 19), np.float32)  # 3^16 > 2^24
+
+
+@pytest.mark.parametrize("kwargs,name", [({"count": -1, "base": 2, "g": (1, 3)}, "count"),
+                                         ({"count": 10, "base": 1, "g": (1, 3)}, "base"),
+                                         ({"count": 10, "base": 3, "g": (3, 6)}, "gcd")])
+def test_bad_sequence_point_parameters(kwargs, name):
+    with pytest.raises(r1.ParameterError, match=name):
+        r1.sequence_points(**kwargs)
