@@ -1,0 +1,43 @@
+# The Blender extension: stage the add-on, the manifest and the core wheel,
+# build the zip with Blender's own tool and validate it.
+BLENDER_EXT := $(VENV53)/lib/python3.13/site-packages/bpy/5.3/scripts/addons_core/bl_pkg/cli/blender_ext.py
+EXT_VERSION := $(shell sed -n 's/^version = "\(.*\)"/\1/p' blender_manifest.toml)
+# The wheel the manifest lists (its file name must match what make core builds).
+EXT_WHEEL := $(notdir $(shell sed -n 's/^wheels = \["\(.*\)"\]/\1/p' blender_manifest.toml))
+EXT_STAGE := build/extension/rank1_lattice
+EXT_ZIP := dist/rank1_lattice-$(EXT_VERSION)-linux_x64.zip
+EXT_SOURCES := $(shell find rank1_lattice -name '*.py' -not -path '*/__pycache__/*')
+EXT_DEMO := $(DEMO_OUT)/extension
+
+.PHONY: extension test-extension demo-extension bench-pointset
+extension: $(EXT_ZIP)
+
+$(EXT_ZIP): blender_manifest.toml $(EXT_SOURCES) $(CORE_STAMP)
+	@test -f $(WHEEL_DIR)/$(EXT_WHEEL) || { echo "blender_manifest.toml lists $(EXT_WHEEL) but $(WHEEL_DIR) holds: $$(ls $(WHEEL_DIR))" >&2; exit 1; }
+	rm -rf $(EXT_STAGE) && mkdir -p $(EXT_STAGE)/wheels dist
+	tar -C rank1_lattice --exclude=__pycache__ -cf - . | tar -C $(EXT_STAGE) -xf -
+	cp blender_manifest.toml $(EXT_STAGE)/
+	cp $(WHEEL_DIR)/$(EXT_WHEEL) $(EXT_STAGE)/wheels/
+	rm -f $@
+	$(PY53) $(BLENDER_EXT) build --split-platforms --source-dir $(EXT_STAGE) --output-dir dist
+	$(PY53) $(BLENDER_EXT) validate $@
+
+# Install the zip into a throw-away user repository, in both Blenders.
+test-extension: $(SETUP) $(EXT_ZIP)
+	RANK1_EXTENSION_ZIP=$(EXT_ZIP) $(PY53) -m pytest -q tests/test_extension_install.py
+	RANK1_EXTENSION_ZIP=$(EXT_ZIP) $(PY50) -m pytest -q tests/test_extension_install.py
+
+demo-extension: $(SETUP) $(EXT_ZIP)
+	rm -rf $(EXT_DEMO) && mkdir -p $(EXT_DEMO)
+	cp $(EXT_ZIP) $(EXT_DEMO)/
+	$(PY53) sample_scenes/build_point_sets.py -- --out $(EXT_DEMO)/point_sets.blend --render $(EXT_DEMO)/point_sets.png
+	$(PY53) sample_scenes/search_table.py -- --n 16-64 --out $(EXT_DEMO)/mmd_table.csv
+	$(PY53) sample_scenes/extension_demo_index.py $(EXT_DEMO) $(notdir $(EXT_ZIP))
+
+bench-pointset: $(SETUP)
+	mkdir -p $(BENCH_OUT)
+	$(PY53) bench/pointset_bench.py --out $(BENCH_OUT)
+
+TEST_STEPS += test-extension
+DEMO_STEPS += demo-extension
+BENCH_STEPS += bench-pointset

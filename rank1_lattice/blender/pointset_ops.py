@@ -1,0 +1,162 @@
+"""rank1.add_point_set: a mesh of lattice or sequence points (and cells).
+
+The arrays come from rank1_lattice.pointset (numpy) and go into the mesh
+with foreach_set on its attribute layers, which takes well under a second
+for a million points.  Nothing is created before the input is checked, so
+an error leaves the scene as it was.
+"""
+import traceback
+
+import bpy
+from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty, IntVectorProperty
+from bpy_extras.object_utils import AddObjectHelper, object_data_add
+
+from .. import core, pointset
+from ..core import MAX_ASPECT
+from ..errors import ParameterError
+from .properties import INT32_MAX
+
+
+def _fill(mesh, layer_name, key, values, fallback, fallback_key):
+    """Write values into an attribute layer, or the older per-element API."""
+    layer = mesh.attributes.get(layer_name)
+    if layer is not None:
+        layer.data.foreach_set(key, values)
+    else:
+        fallback.foreach_set(fallback_key, values)
+
+
+def mesh_from_point_set(name, points):
+    mesh = bpy.data.meshes.new(name)
+    try:
+        loops = len(points.loop_vertices)
+        mesh.vertices.add(len(points.positions))
+        mesh.edges.add(loops)
+        mesh.loops.add(loops)
+        mesh.polygons.add(len(points.loop_starts))
+        _fill(mesh, "position", "vector", points.positions.ravel(), mesh.vertices, "co")
+        if loops:
+            _fill(mesh, ".edge_verts", "value", points.edge_vertices.ravel(), mesh.edges, "vertices")
+            _fill(mesh, ".corner_vert", "value", points.loop_vertices, mesh.loops, "vertex_index")
+            _fill(mesh, ".corner_edge", "value", points.loop_vertices - points.count, mesh.loops, "edge_index")
+            mesh.polygons.foreach_set("loop_start", points.loop_starts)
+        mesh.attributes.new("index", 'INT', 'POINT').data.foreach_set("value", points.index)
+        mesh.update()
+    except BaseException:
+        bpy.data.meshes.remove(mesh)
+        raise
+    return mesh
+
+
+def _fits(text):
+    """Integers from '47, 19' style text, or None if any exceeds 32 bits."""
+    try:
+        values = tuple(int(part) for part in text.split(","))
+    except ValueError:
+        return None
+    return values if all(0 <= v <= INT32_MAX for v in values) else None
+
+
+class RANK1_OT_add_point_set(bpy.types.Operator, AddObjectHelper):
+    bl_idname = "rank1.add_point_set"
+    bl_label = "Rank-1 Point Set"
+    bl_description = ("Add a mesh holding the points of a rank-1 lattice or lattice sequence, "
+                      "optionally with the Voronoi cell of each point as a face")
+    bl_options = {'REGISTER', 'UNDO'}
+
+    # Taken from the scene's last result on invoke, so not remembered between calls.
+    kind: EnumProperty(name="Type", default='LATTICE', options={'SKIP_SAVE'}, items=(
+        ('LATTICE', "Lattice", "The n points of the rank-1 lattice L(n, g)"),
+        ('SEQUENCE', "Sequence", "The first points of the rank-1 lattice sequence with generator g")))
+    generator: EnumProperty(name="Generator", default='MMD', options={'SKIP_SAVE'}, items=(
+        ('MMD', "Max-Min-Distance", "The exact max-min-distance generator for n and the aspect"),
+        ('CUSTOM', "Custom", "The generator typed below")))
+    n: IntProperty(name="Points", min=1, max=INT32_MAX, default=1024, options={'SKIP_SAVE'},
+                   description="Number of lattice points n")
+    g: IntVectorProperty(name="Generator", size=2, min=0, default=(47, 19), options={'SKIP_SAVE'},
+                         description="Generator vector g = (g1, g2); gcd(g1, g2, n) must be 1")
+    count: IntProperty(name="Count", min=1, max=INT32_MAX, default=729, options={'SKIP_SAVE'},
+                       description="Number of sequence points (the first count points)")
+    base: IntProperty(name="Base", min=2, max=INT32_MAX, default=3, options={'SKIP_SAVE'},
+                      description="Base b of the radical inverse")
+    aspect: IntVectorProperty(name="Aspect", size=2, min=1, max=MAX_ASPECT, default=(1, 1), options={'SKIP_SAVE'},
+                              description="Aspect ratio X:Y of the domain, used for the norm and the rectangle")
+    width: FloatProperty(name="Width", subtype='DISTANCE', unit='LENGTH', min=1e-6, default=2.0,
+                         description="Width of the rectangle along X; its depth along Y follows the aspect")
+    cells: BoolProperty(name="Voronoi Cells", default=False,
+                        description="Add the Voronoi cell of each point as a face")
+
+    def draw(self, context):
+        layout = self.layout
+        layout.use_property_split = True
+        layout.prop(self, "kind")
+        if self.kind == 'LATTICE':
+            layout.prop(self, "n")
+            layout.prop(self, "generator")
+            if self.generator == 'CUSTOM':
+                layout.prop(self, "g")
+        else:
+            layout.prop(self, "count")
+            layout.prop(self, "base")
+            layout.prop(self, "g")
+        layout.prop(self, "aspect")
+        layout.prop(self, "width")
+        layout.prop(self, "cells")
+        layout.separator()
+        layout.prop(self, "align")
+        layout.prop(self, "location")
+        layout.prop(self, "rotation")
+
+    def invoke(self, context, event):
+        self._defaults_from_scene(context)
+        return self.execute(context)
+
+    def _defaults_from_scene(self, context):
+        """Start from the scene's last result (or its settings) unless set."""
+        settings = getattr(context.scene, "rank1", None)
+        if settings is None or any(self.properties.is_property_set(p) for p in ("kind", "n", "g", "count")):
+            return
+        g, n = _fits(settings.result_g), _fits(settings.result_n)
+        if settings.result_kind == 'SEQUENCE' and g and n:
+            self.kind, self.g, self.base, self.count = 'SEQUENCE', g, settings.result_base, n[0]
+        elif settings.result_kind in {'LATTICE', 'ANISOTROPIC'} and g and n:
+            mmd = settings.result_kind == 'LATTICE' and settings.result_method in {"exact", "exhaustive"}
+            self.kind, self.n, self.aspect = 'LATTICE', n[0], tuple(settings.result_aspect)
+            self.generator, self.g = ('MMD' if mmd else 'CUSTOM'), g
+        else:
+            self.kind, self.n, self.generator = 'LATTICE', settings.n, 'MMD'
+
+    def execute(self, context):
+        try:
+            points, name = self._point_set()
+        except (ParameterError, OverflowError) as error:
+            self.report({'ERROR'}, str(error))
+            return {'CANCELLED'}
+        try:
+            mesh = mesh_from_point_set(name, points)
+            object_data_add(context, mesh, operator=self)
+        except Exception as error:   # never a traceback into the UI
+            traceback.print_exc()
+            self.report({'ERROR'}, f"Could not add the point set: {type(error).__name__}: {error}")
+            return {'CANCELLED'}
+        self.report({'INFO'}, f"Added {name}: {points.count} points"
+                              + (f" with {points.count} cells" if points.corners_per_cell else ""))
+        return {'FINISHED'}
+
+    def _point_set(self):
+        x, y = core.check_aspect(tuple(self.aspect))
+        size = (self.width, self.width * y / x)
+        if self.kind == 'SEQUENCE':
+            g = tuple(self.g)
+            points = pointset.sequence_point_set(self.count, self.base, g, size, self.cells, (x, y))
+            return points, f"Rank-1 Sequence b{self.base} g({g[0]},{g[1]})"
+        if self.generator == 'MMD':
+            g = core.search(self.n, "exact", aspect=(x, y)).g
+            self.g = g          # shown when the user switches to Custom
+        else:
+            g = tuple(self.g)
+        points = pointset.lattice_point_set(self.n, g, size, self.cells, (x, y))
+        return points, f"Rank-1 Lattice {self.n} g({g[0]},{g[1]})"
+
+
+classes = (RANK1_OT_add_point_set,)
