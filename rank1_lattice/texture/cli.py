@@ -1,0 +1,63 @@
+"""`rank1 bake IMAGE --n N --mode paper|tensor|fit --out FILE.exr`."""
+import os
+
+from ..cli import positive_int, real
+from ..control import run_interruptible
+from ..errors import ParameterError
+from ..fileio import check_output_path
+from . import choose, image_io, lattice_texture, pipeline, structure_tensor
+from .reconstruct import METHODS
+
+
+def add_commands(subparsers, common):
+    parser = subparsers.add_parser(
+        "bake", parents=[common],
+        help="represent an image on an anisotropic rank-1 lattice (paper Section 5.2)",
+        description="Bake IMAGE into a lattice texture of n Voronoi-cell averages (OpenEXR with the "
+                    "lattice in its metadata) and report the MSE against the source for the regular "
+                    "grid, the MMD lattice and the anisotropic lattice at the same pixel count.")
+    parser.add_argument("image", metavar="IMAGE", help="source image (any format OpenImageIO reads)")
+    parser.add_argument("--n", type=positive_int("--n", pipeline.MIN_N), required=True,
+                        help="number of lattice points (4 .. the source's pixel count)")
+    parser.add_argument("--mode", choices=choose.MODES, default="tensor",
+                        help="how the lattice is chosen (default tensor)")
+    parser.add_argument("--method", choices=METHODS, default="nearest",
+                        help="reconstruction for the MSE and --reconstruct (default nearest)")
+    parser.add_argument("--out", required=True, help="the lattice texture, an .exr file")
+    parser.add_argument("--reconstruct", metavar="FILE.exr",
+                        help="also write the reconstruction at the source's resolution")
+    parser.add_argument("--overwrite", action="store_true", help="replace existing output files")
+    parser.add_argument("--sigma", type=real("--sigma", 0.1, 64.0), default=structure_tensor.DEFAULT_SIGMA,
+                        help="gradient scale in pixels (default %(default)s)")
+    parser.add_argument("--rho", type=real("--rho", 0.1, 64.0), default=structure_tensor.DEFAULT_RHO,
+                        help="integration scale in pixels, paper mode (default %(default)s)")
+    parser.add_argument("--a-max", type=real("--a-max", 1.0, 1e9), default=choose.DEFAULT_A_MAX,
+                        help="paper mode's normalisation A_max (default %(default)s)")
+    parser.set_defaults(handler=bake_command)
+
+
+def _check_exr(path, parameter, overwrite):
+    if not path.lower().endswith(".exr"):
+        raise ParameterError(f"{parameter} must name an .exr file, got {path!r}")
+    return check_output_path(path, overwrite, parameter)
+
+
+def bake_command(args):
+    # refuse outputs before any work; the files are written only when complete
+    _check_exr(args.out, "--out", args.overwrite)
+    if args.reconstruct:
+        _check_exr(args.reconstruct, "--reconstruct", args.overwrite)
+        if os.path.abspath(args.reconstruct) == os.path.abspath(args.out):
+            raise ParameterError("--reconstruct must differ from --out")
+    image = image_io.read_image(args.image)
+    result = run_interruptible(pipeline.bake_image, image, args.n, args.mode, args.method,
+                               args.sigma, args.rho, args.a_max)
+    lattice_texture.save(result.texture, args.out, args.overwrite, "--out")
+    record = result.record()
+    record["out"] = args.out
+    if args.reconstruct:
+        image_io.write_exr(args.reconstruct, result.reconstruction, image.channels,
+                           {"rank1:reconstruction": args.method, "rank1:source": image.source},
+                           args.overwrite, "--reconstruct")
+        record["reconstruct"] = args.reconstruct
+    yield record

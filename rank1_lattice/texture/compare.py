@@ -1,0 +1,257 @@
+"""The paper's Figures 13 and 14: lattice textures against the regular grid and MMD.
+
+For each image and n: MSE against the full-resolution source for the regular
+grid, the isotropic MMD lattice and the anisotropic lattice of each mode,
+with nearest and linear reconstruction, and the bake time of each mode;
+a log-log plot of MSE against n per image and a Figure-13-like sheet of
+magnified crops.  reproduce(out_dir) runs it on the bundled samples.
+"""
+import json
+import math
+import os
+import time
+
+import numpy as np
+import OpenImageIO as oiio
+
+from .. import plot
+from . import baselines, choose as choose_mod, image_io
+from .geometry import aspect_of
+from .lattice_texture import bake
+from .reconstruct import METHODS, reconstruct
+
+SAMPLES_DIR = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))),
+                           "sample_scenes")
+SAMPLES = (("wood", "wood/wood.png"), ("courtyard", "images/courtyard.exr"),
+           ("grace_hopper", "images/grace_hopper.jpg"))
+NS = (1024, 4096, 16384, 65536)
+MODES = choose_mod.MODES
+SHEET_N = 16384
+CROP = 64
+ZOOM = 4
+
+
+def sample_paths():
+    return [(name, os.path.join(SAMPLES_DIR, rel)) for name, rel in SAMPLES]
+
+
+def _mse(a, b):
+    return float(np.mean((a.astype(np.float64) - b) ** 2))
+
+
+def _lattice_row(image, geometry):
+    """MSE for each method and the reconstructions of one lattice."""
+    height, width = image.height, image.width
+    samples = bake(image, geometry)
+    recon = {m: reconstruct(geometry, samples, width, height, m) for m in METHODS}
+    return {m: _mse(recon[m], image.pixels) for m in METHODS}, recon
+
+
+def compare_image(image, n, modes=MODES, keep=False):
+    """One row of the comparison: {'n', 'grid', 'mse': {method: {kind: value}}, 'modes': {...}}."""
+    pixels = image.pixels
+    aspect = aspect_of(image.width, image.height)
+    mse = {m: {} for m in METHODS}
+    pictures = {}
+    for method in METHODS:
+        regular, grid = baselines.regular_grid(pixels, n, method)
+        mse[method]["regular"] = _mse(regular, pixels)
+        pictures[("regular", method)] = regular
+    mmd = baselines.mmd_geometry(n, aspect)
+    errors, recon = _lattice_row(image, mmd)
+    for method in METHODS:
+        mse[method]["mmd"] = errors[method]
+        pictures[("mmd", method)] = recon[method]
+    chosen = {}
+    for mode in modes:
+        start = time.perf_counter()
+        choice = choose_mod.choose(pixels, n, aspect, mode)
+        bake(image, choice.geometry)
+        seconds = time.perf_counter() - start
+        errors, recon = _lattice_row(image, choice.geometry)
+        for method in METHODS:
+            mse[method][mode] = errors[method]
+            pictures[(mode, method)] = recon[method]
+        chosen[mode] = {"g": list(choice.geometry.g), "d": list(choice.direction), "w": choice.width,
+                        "bake_seconds": seconds}
+        if mode == "paper" and "mean_ratio" in choice.details:
+            chosen[mode]["mean_ratio"] = choice.details["mean_ratio"]
+    row = {"n": n, "grid": list(grid), "mmd_g": list(mmd.g), "mse": mse, "modes": chosen}
+    return (row, pictures) if keep else row
+
+
+def estimate_a_max(rows):
+    """A_max making paper's w = 1 - R/A_max closest (least squares) to fit's measured w."""
+    pairs = [(r["modes"]["paper"]["mean_ratio"], r["modes"]["fit"]["w"]) for r in rows
+             if "mean_ratio" in r["modes"].get("paper", {}) and "fit" in r["modes"]]
+    top = sum(ratio * (1.0 - w) for ratio, w in pairs)
+    bottom = sum(ratio * ratio for ratio, _ in pairs)
+    return bottom / top if top > 0 else None
+
+
+# ----------------------------------------------------------------- pictures
+def _text(pixels, x, y, text, size=16, colour=(0, 0, 0)):
+    buf = oiio.ImageBuf(np.ascontiguousarray(pixels))
+    oiio.ImageBufAlgo.render_text(buf, int(x), int(y), text, size, "", list(colour))
+    pixels[:] = np.asarray(buf.get_pixels(oiio.FLOAT)).reshape(pixels.shape)
+
+
+def _display(pixels):
+    """Linear (H, W, C) to display RGB in 0..1 (grey repeated, alpha dropped, HDR clipped)."""
+    rgb = pixels[..., :3] if pixels.shape[2] >= 3 else np.repeat(pixels[..., :1], 3, axis=2)
+    return image_io.linear_to_srgb(rgb)
+
+
+def crop_box(pixels, size=CROP):
+    """(row, col) of the size x size window with the largest variance, on a coarse search grid."""
+    height, width, _ = pixels.shape
+    size = min(size, height, width)
+    best, where = -1.0, (0, 0)
+    for r in range(0, height - size + 1, max(1, size // 2)):
+        for c in range(0, width - size + 1, max(1, size // 2)):
+            v = float(pixels[r:r + size, c:c + size].var())
+            if v > best:
+                best, where = v, (r, c)
+    return where, size
+
+
+def crop_sheet(image, row, pictures, path, method="nearest"):
+    """Figure 13: the source with the crop marked, then magnified crops of each representation."""
+    (r, c), size = crop_box(image.pixels)
+    panel = size * ZOOM
+    columns = [("regular grid", pictures[("regular", method)], row["mse"][method]["regular"]),
+               ("MMD lattice", pictures[("mmd", method)], row["mse"][method]["mmd"])]
+    columns += [(f"anisotropic ({m})", pictures[(m, method)], row["mse"][method][m])
+                for m in MODES if (m, method) in pictures]
+    columns.append(("reference", image.pixels, None))
+    scale = panel / max(image.height, image.width)
+    thumb_h, thumb_w = max(1, round(image.height * scale)), max(1, round(image.width * scale))
+    thumb = _display(baselines.box_down(image.pixels, thumb_w, thumb_h))
+    box = [round(r * scale), round(c * scale), round((r + size) * scale), round((c + size) * scale)]
+    thumb[box[0]:box[2], box[1]] = thumb[box[0]:box[2], box[3] - 1] = (1, 0, 0)
+    thumb[box[0], box[1]:box[3]] = thumb[box[2] - 1, box[1]:box[3]] = (1, 0, 0)
+    title, gap = 44, 8
+    sheet = np.ones((title + panel + gap, (panel + gap) * (len(columns) + 1), 3), dtype=np.float32)
+    sheet[title:title + thumb_h, :thumb_w] = thumb
+    _text(sheet, 4, 18, f"{image.source}, n = {row['n']}")
+    _text(sheet, 4, 36, f"{method} reconstruction", 14)
+    for k, (label, picture, mse) in enumerate(columns, start=1):
+        x0 = k * (panel + gap)
+        crop = _display(picture[r:r + size, c:c + size])
+        sheet[title:title + panel, x0:x0 + panel] = np.kron(crop, np.ones((ZOOM, ZOOM, 1), np.float32))
+        _text(sheet, x0, 18, label, 15)
+        if mse is not None:
+            _text(sheet, x0, 36, f"MSE {mse:.3e}", 14)
+    plot.write_png(sheet, path)
+    return path
+
+
+def error_plot(name, rows, path, method="nearest"):
+    """Figure 14: MSE against n, log-log."""
+    ns = [row["n"] for row in rows]
+    kinds = ["regular", "mmd"] + [m for m in MODES if m in rows[0]["mse"][method]]
+    labels = {"regular": "regular grid", "mmd": "MMD lattice"}
+    series = [(labels.get(k, f"anisotropic ({k})"), ns, [row["mse"][method][k] for row in rows]) for k in kinds]
+    plot.line_plot(series, path, title=f"{name}: MSE vs pixel count ({method})",
+                   xlabel="n (pixels / lattice points)", ylabel="MSE (linear)")
+    return path
+
+
+# ----------------------------------------------------------------- tables
+def markdown(results, a_max=None):
+    lines = []
+    for name, entry in results.items():
+        lines.append(f"### {name} ({entry['size'][0]}x{entry['size'][1]}, aspect {entry['aspect'][0]}:{entry['aspect'][1]})")
+        lines.append("")
+        for method in METHODS:
+            lines.append(f"MSE, {method} reconstruction; in brackets: ratio to the regular grid.")
+            lines.append("")
+            kinds = ["regular", "mmd"] + list(MODES)
+            lines.append("| n | " + " | ".join(kinds) + " |")
+            lines.append("|---|" + "---|" * len(kinds))
+            for row in entry["rows"]:
+                ref = row["mse"][method]["regular"]
+                cells = [f"{row['mse'][method][k]:.4e} ({row['mse'][method][k] / ref:.2f})" for k in kinds]
+                lines.append(f"| {row['n']} | " + " | ".join(cells) + " |")
+            lines.append("")
+        lines.append("Lattices chosen (g, d, w) and bake seconds (choose + Voronoi averages):")
+        lines.append("")
+        lines.append("| n | regular grid | MMD g | " + " | ".join(MODES) + " |")
+        lines.append("|---|---|---|" + "---|" * len(MODES))
+        for row in entry["rows"]:
+            cells = []
+            for mode in MODES:
+                m = row["modes"][mode]
+                angle = math.degrees(math.atan2(m["d"][1], m["d"][0]))
+                cells.append(f"g=({m['g'][0]},{m['g'][1]}) d={angle:.1f}deg w={m['w']:.2f} {m['bake_seconds']:.2f}s")
+            lines.append(f"| {row['n']} | {row['grid'][0]}x{row['grid'][1]} | ({row['mmd_g'][0]},{row['mmd_g'][1]}) | "
+                         + " | ".join(cells) + " |")
+        lines.append("")
+    if a_max is not None:
+        lines.append(f"A_max fitted so that paper's w = 1 - mean(lambda1/lambda2)/A_max is closest to fit's w "
+                     f"(least squares over all rows): {a_max:.2f}.")
+        lines.append("")
+    return "\n".join(lines)
+
+
+def paper_claim(results, n=SHEET_N, method="nearest"):
+    """The paper's Figure 13 statement, measured on the wood grain: aniso MSE / regular and / MMD."""
+    rows = [r for r in results.get("wood", {}).get("rows", []) if r["n"] == n]
+    if not rows:
+        return None
+    mse = rows[0]["mse"][method]
+    best = min(MODES, key=lambda m: mse[m])
+    return {"n": n, "method": method, "best_mode": best,
+            "ratio_to_regular": {m: mse[m] / mse["regular"] for m in MODES},
+            "ratio_to_mmd": {m: mse[m] / mse["mmd"] for m in MODES}}
+
+
+def run(out_dir, samples=None, ns=NS, sheet_n=SHEET_N):
+    """Run the comparison, write texture.json, texture.md, plots and crop sheets into out_dir."""
+    os.makedirs(out_dir, exist_ok=True)
+    results, files = {}, []
+    for name, path in samples or sample_paths():
+        image = image_io.read_image(path)
+        rows = []
+        for n in ns:
+            if n > image.width * image.height:
+                continue
+            row, pictures = compare_image(image, n, keep=True)
+            rows.append(row)
+            if n == sheet_n:
+                files.append(crop_sheet(image, row, pictures, os.path.join(out_dir, f"texture_{name}_crops.png")))
+        results[name] = {"size": [image.width, image.height], "aspect": list(aspect_of(image.width, image.height)),
+                         "rows": rows}
+        if rows:
+            files.append(error_plot(name, rows, os.path.join(out_dir, f"texture_{name}_mse.png")))
+    a_max = estimate_a_max([row for entry in results.values() for row in entry["rows"]])
+    claim = paper_claim(results, sheet_n)
+    summary = {"results": results, "a_max_fit": a_max, "paper_claim": claim}
+    with open(os.path.join(out_dir, "texture.json"), "w") as handle:
+        json.dump(summary, handle, indent=1)
+    table = os.path.join(out_dir, "texture.md")
+    with open(table, "w") as handle:
+        handle.write("# Lattice textures against the regular grid and the MMD lattice (Figures 13, 14)\n\n")
+        handle.write(claim_text(claim) + "\n\n")
+        handle.write(markdown(results, a_max))
+        handle.write("\nPictures: " + ", ".join(f"[{os.path.basename(f)}]({os.path.basename(f)})" for f in files) + "\n")
+    files += [os.path.join(out_dir, "texture.json"), table]
+    return {"files": files, "paper_claim": claim, "a_max_fit": a_max}
+
+
+def claim_text(claim):
+    if claim is None:
+        return "The wood-grain sample was not measured at n = 16384."
+    r, m = claim["ratio_to_regular"], claim["ratio_to_mmd"]
+    parts = ", ".join(f"{mode} {r[mode]:.2f} / {m[mode]:.2f}" for mode in MODES)
+    half = min(r.values()) <= 0.6 and min(m.values()) <= 0.6
+    verdict = ("about half or less, as the paper reports" if half else
+               "not the paper's 'about half'")
+    return (f"Paper (Figure 13): on wood grain at 16384 pixels the anisotropic lattice has about half the MSE "
+            f"of the regular grid and the MMD lattice. Measured here ({claim['method']} reconstruction), "
+            f"anisotropic MSE relative to regular / MMD: {parts}; best mode {claim['best_mode']}: {verdict}.")
+
+
+def reproduce(out_dir):
+    """Hook for `rank1 reproduce`: the Figure 13/14 comparison into out_dir."""
+    return run(out_dir)
