@@ -78,7 +78,7 @@ class _Canvas:
         self.pixels[int(y0):int(y1), int(x0):int(x1)] = colour
 
 
-def _text(pixels, x, y, text, size=FONT, colour=(0, 0, 0), alignx="left", aligny="baseline"):
+def draw_text(pixels, x, y, text, size=FONT, colour=(0, 0, 0), alignx="left", aligny="baseline"):
     buf = oiio.ImageBuf(np.ascontiguousarray(pixels))
     oiio.ImageBufAlgo.render_text(buf, int(x), int(y), text, size, "", list(colour), alignx, aligny)
     pixels[:] = np.asarray(buf.get_pixels(oiio.FLOAT)).reshape(pixels.shape)
@@ -88,7 +88,7 @@ def _vertical_text(pixels, x, y, text, size=FONT):
     """Text read bottom-to-top, centred at (x, y)."""
     width = len(text) * size + 20
     strip = np.ones((size * 2, width, 3), dtype=np.float32)
-    _text(strip, width // 2, size * 1.4, text, size, alignx="center")
+    draw_text(strip, width // 2, size * 1.4, text, size, alignx="center")
     strip = np.rot90(strip)
     h, w = strip.shape[:2]
     y0, x0 = int(y - h / 2), int(x - w / 2)
@@ -138,13 +138,13 @@ def line_plot(series, path=None, title="", xlabel="", ylabel="", log_x=True, log
     for t, label in zip(xticks, xlabels):
         x = point(t, yr[0])[0]
         pixels[top + plot_h: top + plot_h + 6, int(x)] = 0
-        _text(pixels, x, top + plot_h + 22, label, alignx="center")
+        draw_text(pixels, x, top + plot_h + 22, label, alignx="center")
     for t, label in zip(yticks, ylabels):
         y = point(xr[0], t)[1]
         pixels[int(y), left - 6:left] = 0
-        _text(pixels, left - 10, y + 5, label, alignx="right")
-    _text(pixels, left + plot_w / 2, height - 18, xlabel, alignx="center")
-    _text(pixels, left + plot_w / 2, top - 14, title, FONT + 2, alignx="center")
+        draw_text(pixels, left - 10, y + 5, label, alignx="right")
+    draw_text(pixels, left + plot_w / 2, height - 18, xlabel, alignx="center")
+    draw_text(pixels, left + plot_w / 2, top - 14, title, FONT + 2, alignx="center")
     _vertical_text(pixels, 18, top + plot_h / 2, ylabel)
     # Legend, top right inside the axes.
     entry = FONT + 6
@@ -155,7 +155,7 @@ def line_plot(series, path=None, title="", xlabel="", ylabel="", log_x=True, log
         colour = PALETTE[index % len(PALETTE)]
         y = y0 + 4 + entry * index + entry / 2
         canvas.line(x0 + 8, y, x0 + 30, y, colour, 2.0)
-        _text(pixels, x0 + 36, y + 5, label)
+        draw_text(pixels, x0 + 36, y + 5, label)
     if path is not None:
         write_png(pixels, path)
     return pixels

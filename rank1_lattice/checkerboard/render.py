@@ -18,7 +18,7 @@ from .checker import _NUDGE, _SHRINK
 from .projection import PlaneMap, View, centre_hits
 from .scene import check_resolution, validate
 
-BLOCK_SAMPLES = 1 << 18
+BLOCK_SAMPLES = 1 << 16     # small blocks stay in cache: faster than large ones
 
 
 class Prepared:
@@ -33,8 +33,7 @@ class Prepared:
         for plane in scene.planes:
             colours += [np.multiply(plane.color1, plane.strength), np.multiply(plane.color2, plane.strength)]
         self.colours = np.array(colours, dtype=np.float64)
-        # Texture scale folded into the homography (the node's co * scale).
-        self.rows = [np.vstack([m.rows[:3] * plane.scale, m.rows[3:]]) for m, plane in zip(self.maps, scene.planes)]
+        self.rows = [_texture_rows(m.rows, plane.scale) for m, plane in zip(self.maps, scene.planes)]
         self.z_parity = [_constant_z_parity(plane) for plane in scene.planes]
         self._centre = None
 
@@ -47,6 +46,16 @@ class Prepared:
         return self._centre
 
 
+def _texture_rows(rows, scale):
+    """Fold the node's co * scale and the checker's (p + 1e-6) * 0.999999 into the
+    homography, so that floor(row · s / w) is the checker's floor directly.  This
+    agrees with checker.py to within a float32 rounding (tests check it)."""
+    rows = rows.copy()
+    nudge, shrink = float(_NUDGE), float(_SHRINK)
+    rows[:3] = (rows[:3] * scale + nudge * rows[4]) * shrink
+    return rows
+
+
 def _constant_z_parity(plane):
     """Parity of the texture's z on the plane when it is constant there (Object and
     Generated coordinates of an unrotated texture space), else None."""
@@ -54,62 +63,81 @@ def _constant_z_parity(plane):
     if np.abs(texture[2, :2]).max() > 1e-12 * max(1.0, np.abs(texture[:3, :3]).max()):
         return None
     z = np.float32(texture[2, 3]) * np.float32(plane.scale)
-    return int(_parity(z)) % 2
+    return int(np.floor((z + _NUDGE) * _SHRINK)) % 2
 
 
-def _affine(row, px, py, ox, oy):
-    base = (row[0] * px + row[1] * py + row[2]).astype(np.float32)[:, None]
-    return base + (np.float32(row[0]) * ox + np.float32(row[1]) * oy)
+def _affine(row, px, py, ox, oy, out):
+    """row · (px + ox, py + oy, 1) into out: per-pixel part in float64, offsets in float32."""
+    np.multiply(np.float32(row[0]), ox, out=out)
+    out += np.float32(row[1]) * oy
+    out += (row[0] * px + row[1] * py + row[2]).astype(np.float32)[:, None]
+    return out
 
 
-def _parity(value):
-    return np.floor((value + _NUDGE) * _SHRINK)
+def _floor_sum(rows, px, py, ox, oy, inverse, scratch, out):
+    """floor(tex_x) + floor(tex_y), nudged as the checker does."""
+    _affine(rows[0], px, py, ox, oy, out)
+    out *= inverse
+    np.floor(out, out=out)
+    _affine(rows[1], px, py, ox, oy, scratch)
+    scratch *= inverse
+    np.floor(scratch, out=scratch)
+    out += scratch
+    return out
 
 
-def _classify(prepared, px, py, offsets):
-    """Sample classes: 0 world, 1 + 2p plane p colour 1, 2 + 2p colour 2."""
-    ox, oy = offsets[..., 0], offsets[..., 1]
+def _counts(prepared, px, py, offsets):
+    """Per pixel, the number of samples in each class: 0 world, 1 + 2p plane p
+    colour 1, 2 + 2p plane p colour 2."""
+    ox, oy = offsets[0], offsets[1]
+    shape = np.broadcast_shapes((len(px), 1), ox.shape)
     near, far = prepared.view.clip
-    best = None
-    classes = None
+    inverse, scratch, parity = (np.empty(shape, np.float32) for _ in range(3))
+    counts = np.zeros((len(px), len(prepared.colours)), dtype=np.int64)
+    single = len(prepared.rows) == 1
+    best = None if single else np.full(shape, np.inf, np.float32)
+    classes = None if single else np.zeros(shape, np.int8)
     for index, rows in enumerate(prepared.rows):
-        w = _affine(rows[4], px, py, ox, oy)
-        inverse = np.float32(1.0) / w
-        depth = _affine(rows[3], px, py, ox, oy) * inverse
+        _affine(rows[4], px, py, ox, oy, inverse)
+        np.divide(np.float32(1.0), inverse, out=inverse)
+        depth = _affine(rows[3], px, py, ox, oy, np.empty(shape, np.float32))
+        depth *= inverse
         visible = (depth >= near) & (depth <= far)
-        fx = _parity(_affine(rows[0], px, py, ox, oy) * inverse)
-        fy = _parity(_affine(rows[1], px, py, ox, oy) * inverse)
-        half = (fx + fy) * np.float32(0.5)
-        same = half == np.floor(half)                   # x and y parities equal
+        _floor_sum(rows, px, py, ox, oy, inverse, scratch, parity)
+        parity *= np.float32(0.5)
+        odd = parity != np.floor(parity)              # x and y parities differ
         z_parity = prepared.z_parity[index]
         if z_parity is None:
-            colour1 = same == ((_parity(_affine(rows[2], px, py, ox, oy) * inverse) % 2) == 1)
+            _affine(rows[2], px, py, ox, oy, scratch)
+            scratch *= inverse
+            colour1 = odd != ((np.floor(scratch) % 2) == 1)
         else:
-            colour1 = same if z_parity else ~same
-        plane_classes = np.where(colour1, np.int8(1 + 2 * index), np.int8(2 + 2 * index))
-        if best is None:
-            classes = np.where(visible, plane_classes, np.int8(0))
-            best = np.where(visible, depth, np.float32(np.inf)) if len(prepared.rows) > 1 else None
-        else:
-            nearer = visible & (depth < best)
-            classes = np.where(nearer, plane_classes, classes)
-            best = np.where(nearer, depth, best)
-    return classes
+            colour1 = ~odd if z_parity else odd       # factor 1 when (x == y parity) == z parity
+        if single:
+            visible_count = np.count_nonzero(visible, axis=1)
+            counts[:, 1] = np.count_nonzero(colour1 & visible, axis=1)
+            counts[:, 2] = visible_count - counts[:, 1]
+            counts[:, 0] = shape[1] - visible_count
+            return counts
+        nearer = visible & (depth < best)
+        np.copyto(best, depth, where=nearer)
+        np.copyto(classes, np.where(colour1, np.int8(1 + 2 * index), np.int8(2 + 2 * index)), where=nearer)
+    for k in range(len(prepared.colours)):
+        counts[:, k] = np.count_nonzero(classes == k, axis=1)
+    return counts
 
 
-def _shade_block(prepared, pattern, n, first, last):
+def _shade_block(prepared, pattern, first, last):
     pixels = np.arange(first, last)
     py, px = np.divmod(pixels, prepared.width)
-    offsets = pattern.offsets(first, last)
-    classes = _classify(prepared, px.astype(np.float64), py.astype(np.float64), offsets)
-    counts = np.stack([np.count_nonzero(classes == k, axis=1) for k in range(len(prepared.colours))], axis=1)
-    return (counts @ prepared.colours / n).astype(np.float32)
+    counts = _counts(prepared, px.astype(np.float64), py.astype(np.float64), pattern.offsets(first, last))
+    return (counts @ prepared.colours / pattern.count).astype(np.float32)
 
 
-def render(prepared, pattern, n, control=None, threads=None, block_samples=BLOCK_SAMPLES):
+def render(prepared, pattern, control=None, threads=None, block_samples=BLOCK_SAMPLES):
     """The image (height, width, 3) float32 linear RGB, top row first."""
     total = prepared.width * prepared.height
-    step = max(1, block_samples // n)
+    step = max(1, block_samples // pattern.count)
     starts = range(0, total, step)
     out = np.empty((total, 3), dtype=np.float32)
     threads = threads or os.cpu_count() or 1
@@ -118,7 +146,7 @@ def render(prepared, pattern, n, control=None, threads=None, block_samples=BLOCK
     with concurrent.futures.ThreadPoolExecutor(threads) as pool:
         pending = {}
         for start in starts:
-            pending[start] = pool.submit(_shade_block, prepared, pattern, n, start, min(total, start + step))
+            pending[start] = pool.submit(_shade_block, prepared, pattern, start, min(total, start + step))
         try:
             for done, start in enumerate(starts, 1):
                 if control is not None and control.cancelled:

@@ -1,8 +1,9 @@
 """Sample positions inside each pixel, for N samples per pixel.
 
 A pattern hands out offsets in [0, 1)² for a run of pixels (flattened
-row-major, bottom row first): an array (P, N, 2), or (1, N, 2) when every
-pixel uses the same points.  The box filter is the plain mean over them.
+row-major, bottom row first): an array (2, P, N) of x and y, or (2, 1, N)
+when every pixel uses the same points (x and y apart keep numpy's passes
+contiguous).  The box filter is the plain mean over them.
 
 - jittered: one uniform point in each cell of an a x b grid, a·b = N.
 - random: N uniform points.
@@ -52,30 +53,38 @@ def grid_shape(n):
 
 
 class Jittered:
-    def __init__(self, n, seed=0):
-        self.n, self.seed = n, seed
+    """Jittered a x b grid; part 0 or 1 keeps every other cell (the two halves of
+    one grid, for estimating a reference's own error)."""
+    def __init__(self, n, seed=0, part=None):
+        self.seed, self.part = seed, part
         a, b = grid_shape(n)
         j, i = np.divmod(np.arange(n), a)
-        self.cells = np.stack([i, j], axis=-1).astype(np.float32)
-        self.size = np.array([a, b], dtype=np.float32)
+        cells = np.stack([i, j], axis=-1).astype(np.float32)
+        self.cells = cells if part is None else cells[part::2]
+        self.count = len(self.cells)
+        self.corner = (self.cells / np.array([a, b], dtype=np.float32)).T[:, None, :].copy()
+        self.cell_size = (1.0 / np.array([a, b], dtype=np.float32))[:, None, None]
 
     def offsets(self, first, last):
-        rng = np.random.default_rng((self.seed, first, 1))
-        jitter = rng.random((last - first, self.n, 2), dtype=np.float32)
-        return np.minimum((self.cells + jitter) / self.size, np.float32(1.0 - 2.0 ** -24))
+        rng = np.random.default_rng((self.seed, first, 1 if self.part is None else 4 + self.part))
+        offsets = rng.random((2, last - first, self.count), dtype=np.float32)
+        offsets *= self.cell_size
+        offsets += self.corner
+        return offsets
 
 
 class Uniform:
     def __init__(self, n, seed=0):
-        self.n, self.seed = n, seed
+        self.count, self.seed = n, seed
 
     def offsets(self, first, last):
-        return np.random.default_rng((self.seed, first, 2)).random((last - first, self.n, 2), dtype=np.float32)
+        return np.random.default_rng((self.seed, first, 2)).random((2, last - first, self.count), dtype=np.float32)
 
 
 class SameLattice:
     def __init__(self, points):
-        self.points = points[None].astype(np.float32)
+        self.points = points.T[:, None, :].astype(np.float32)
+        self.count = len(points)
 
     def offsets(self, first, last):
         return self.points
@@ -83,21 +92,25 @@ class SameLattice:
 
 class ShiftedLattice:
     def __init__(self, points, seed=0):
-        self.points, self.seed = points.astype(np.float32), seed
+        self.points, self.seed = points.T[:, None, :].astype(np.float32), seed
+        self.count = len(points)
 
     def offsets(self, first, last):
-        shift = np.random.default_rng((self.seed, first, 3)).random((last - first, 1, 2), dtype=np.float32)
-        shifted = self.points[None] + shift
+        shift = np.random.default_rng((self.seed, first, 3)).random((2, last - first, 1), dtype=np.float32)
+        shifted = self.points + shift
         return shifted - np.floor(shifted)
 
 
 class LatticeTable:
     """Per-pixel choice among a few lattices: table (K, N, 2), index per pixel."""
     def __init__(self, table, index):
-        self.table, self.index = table.astype(np.float32), index
+        self.table, self.index = np.moveaxis(table, 2, 0).astype(np.float32), index
+        self.count = table.shape[1]
+        self.used = table.shape[0] - 1       # anisotropic lattices in use
+        self.anisotropic_fraction = float(np.count_nonzero(index)) / max(1, index.size)
 
     def offsets(self, first, last):
-        return self.table[self.index[first:last]]
+        return self.table[:, self.index[first:last]]
 
 
 @functools.lru_cache(maxsize=None)

@@ -1,0 +1,214 @@
+"""The comparison of paper Section 5.1 (Figures 11 and 12).
+
+Every sampler renders the scene at every N; each image's error is the RMS
+difference to the reference over all pixels and RGB channels (the L2 norm
+of the paper divided by the square root of the number of values).  Cycles,
+run in its own process on the same .blend, is the peer.  Written into the
+output folder: all images (OpenEXR, linear float), the reference, a sheet
+with magnified crops under the horizon, the error-against-N and
+error-against-time plots, and comparison.json with every number.  No
+existing file is replaced unless overwrite is set; this is checked before
+anything is rendered.
+"""
+import json
+import math
+import os
+import shutil
+import tempfile
+import time
+
+import numpy as np
+
+from ..errors import Cancelled, ParameterError
+from ..fileio import atomic_output
+from ..plot import draw_text, line_plot
+from . import bpy_process, samplers
+from .images import read_exr, to_display, write_display_png, write_exr
+from .reference import reference, rmse
+from .render import Prepared, render
+
+DEFAULT_SPP = (4, 9, 16, 25, 36, 64, 100, 144, 256)
+DEFAULT_THRESHOLD = 4.0     # scene units; see README "Checkerboard" for how it was chosen
+MIN_REFERENCE_SPP = 4096
+CROP = (64, 32)
+MAGNIFY = 4
+
+
+def default_reference_spp(spp_list):
+    """A square count at least 100 times the largest N (its jittered error, falling at
+    least as N^-1/2, is then ten times below) and never below 4096."""
+    side = math.isqrt(max(MIN_REFERENCE_SPP, 100 * max(spp_list)) - 1) + 1
+    return side * side
+
+
+def check_spp_list(spp_list, parameter="--spp"):
+    values = [samplers.check_spp(n, parameter) for n in spp_list]
+    if not values:
+        raise ParameterError(f"{parameter} must list at least one sample count")
+    return sorted(set(values))
+
+
+def _paths(out_dir, names, spp_list, reference_spp, sheet_spp, with_cycles):
+    images = {name: {n: os.path.join(out_dir, f"{name}_{n}.exr") for n in spp_list} for name in names}
+    if with_cycles:
+        images["cycles"] = {n: os.path.join(out_dir, f"cycles_{n}.exr") for n in spp_list}
+    return {"images": images,
+            "reference": os.path.join(out_dir, f"reference_{reference_spp}.exr"),
+            "sheet": os.path.join(out_dir, f"sheet_{sheet_spp}spp.png"),
+            "error_vs_spp": os.path.join(out_dir, "error_vs_spp.png"),
+            "error_vs_time": os.path.join(out_dir, "error_vs_time.png"),
+            "json": os.path.join(out_dir, "comparison.json")}
+
+
+def _all_paths(paths):
+    yield from (p for per_n in paths["images"].values() for p in per_n.values())
+    yield from (paths[key] for key in ("reference", "sheet", "error_vs_spp", "error_vs_time", "json"))
+
+
+def _prepare_out(out_dir, paths, overwrite):
+    if os.path.exists(out_dir) and not os.path.isdir(out_dir):
+        raise ParameterError(f"--out must be a folder, got the file {out_dir}")
+    existing = [p for p in _all_paths(paths) if os.path.exists(p)]
+    if existing and not overwrite:
+        raise ParameterError(f"--out: {existing[0]} exists (and {len(existing) - 1} more); "
+                             f"pass --overwrite to replace them or choose another folder")
+    os.makedirs(out_dir, exist_ok=True)
+
+
+def horizon_row(prepared):
+    """The first image row (top first) whose centre ray meets a plane."""
+    distance, _ = prepared.centre
+    hit_rows = np.flatnonzero(np.isfinite(distance[::-1]).any(axis=1))
+    return int(hit_rows[0]) if hit_rows.size else 0
+
+
+def sheet(entries, prepared):
+    """Rows of [label, image, magnified crop just under the horizon] (display pixels)."""
+    height, width = entries[0][1].shape[:2]
+    crop_w, crop_h = min(CROP[0], width), min(CROP[1], height)
+    y0 = min(max(0, horizon_row(prepared) + 2), height - crop_h)
+    x0 = (width - crop_w) // 2
+    label_h = 24
+    row_h = max(height, crop_h * MAGNIFY) + label_h + 8
+    canvas = np.ones((row_h * len(entries), width + crop_w * MAGNIFY + 24, 3), dtype=np.float32)
+    for index, (label, image) in enumerate(entries):
+        top = index * row_h + label_h
+        shown = to_display(image)
+        canvas[top:top + height, 8:8 + width] = shown
+        crop = shown[y0:y0 + crop_h, x0:x0 + crop_w].repeat(MAGNIFY, 0).repeat(MAGNIFY, 1)
+        canvas[top:top + crop.shape[0], 16 + width:16 + width + crop.shape[1]] = crop
+        frame = canvas[top + y0 - 1:top + y0 + crop_h + 1, 8 + x0 - 1:8 + x0 + crop_w + 1]
+        frame[[0, -1]] = (1, 0, 0)
+        frame[:, [0, -1]] = (1, 0, 0)
+        draw_text(canvas, 8, top - 6, label)
+    return canvas
+
+
+def comparison(scene, out_dir, spp_list=DEFAULT_SPP, names=samplers.SAMPLERS, threshold=DEFAULT_THRESHOLD,
+               reference_spp=None, cache_dir=None, blend_path=None, seed=0, overwrite=False,
+               sheet_spp=16, control=None, report=None):
+    """Run the comparison; returns the dict written to comparison.json.
+
+    blend_path: the .blend Cycles renders (None: no Cycles peer).
+    report(record): called after each image with a small dict (progress).
+    """
+    spp_list = check_spp_list(spp_list)
+    threshold = samplers.check_threshold(threshold, "--threshold")
+    for name in names:
+        if name not in samplers.SAMPLERS:
+            raise ParameterError(f"--samplers must be among {', '.join(samplers.SAMPLERS)}, got {name!r}")
+    reference_spp = samplers.check_spp(reference_spp or default_reference_spp(spp_list), "--reference-spp")
+    sheet_spp = sheet_spp if sheet_spp in spp_list else spp_list[0]
+    prepared = Prepared(scene)
+    out_dir = os.path.abspath(out_dir)
+    paths = _paths(out_dir, names, spp_list, reference_spp, sheet_spp, blend_path is not None)
+    _prepare_out(out_dir, paths, overwrite)
+    report = report or (lambda record: None)
+
+    def check_cancel():
+        if control is not None and control.cancelled:
+            raise Cancelled("comparison cancelled")
+
+    ref_image, ref_info = reference(prepared, reference_spp, seed, cache_dir, control)
+    write_exr(ref_image, paths["reference"], overwrite)
+    report({"reference_spp": reference_spp, "seconds": ref_info["seconds"], "cached": ref_info["cached"]})
+    results = {}
+    sheet_images = []
+    for name in names:
+        results[name] = []
+        for n in spp_list:
+            check_cancel()
+            start = time.perf_counter()
+            pattern = samplers.make(name, n, seed, prepared.centre, threshold)
+            setup = time.perf_counter() - start
+            start = time.perf_counter()
+            image = render(prepared, pattern, control)
+            seconds = time.perf_counter() - start
+            path = write_exr(image, paths["images"][name][n], overwrite)
+            record = {"sampler": name, "spp": n, "error": rmse(image, ref_image), "seconds": seconds,
+                      "setup_seconds": setup, "image": path}
+            if name == "anisotropic":
+                record["anisotropic_pixels"] = pattern.anisotropic_fraction
+                record["lattices"] = pattern.used
+            results[name].append(record)
+            report(record)
+            if n == sheet_spp:
+                sheet_images.append((f"{name}, {n} spp", image))
+    cycles_info = None
+    if blend_path is not None:
+        check_cancel()
+        cycles_info = _cycles(blend_path, prepared, spp_list, paths, ref_image, overwrite)
+        results["cycles"] = cycles_info.pop("results")
+        for record in results["cycles"]:
+            report(record)
+            if record["spp"] == sheet_spp:
+                sheet_images.append((f"cycles, {record['spp']} spp", read_exr(record["image"])))
+    sheet_images.append((f"reference, jittered {reference_spp} spp", ref_image))
+    write_display_png(sheet(sheet_images, prepared), paths["sheet"], overwrite)
+    series = [(name, [r["spp"] for r in rs], [r["error"] for r in rs]) for name, rs in results.items()]
+    _plot(series, paths["error_vs_spp"], overwrite, "L2 error against samples per pixel", "samples per pixel N")
+    timed = [(name, [r["seconds"] for r in rs], [r["error"] for r in rs]) for name, rs in results.items()]
+    _plot(timed, paths["error_vs_time"], overwrite, "L2 error against render time", "seconds")
+    smallest = min(r["error"] for rs in results.values() for r in rs)
+    summary = {
+        "scene_hash": scene.content_hash(), "resolution": list(prepared.scene.resolution),
+        "threshold": threshold, "seed": seed, "spp": spp_list,
+        "error": "RMS over all pixels and RGB channels against the reference (linear)",
+        "reference": {**ref_info, "path": paths["reference"], "cache_path": ref_info["path"],
+                      "smallest_error_over_reference_error": smallest / max(ref_info["estimated_error"], 1e-30)},
+        "results": results, "cycles": cycles_info, "unsupported": list(scene.unsupported),
+        "sheet": paths["sheet"], "error_vs_spp": paths["error_vs_spp"], "error_vs_time": paths["error_vs_time"],
+        "json": paths["json"],
+    }
+    _write_json(summary, paths["json"], overwrite)
+    return summary
+
+
+def _plot(series, path, overwrite, title, xlabel):
+    pixels = line_plot(series, title=title, xlabel=xlabel, ylabel="L2 error (RMSE)")
+    write_display_png(pixels, path, overwrite)
+
+
+def _write_json(data, path, overwrite):
+    with atomic_output(path, overwrite, suffix=".json") as tmp:
+        with open(tmp, "w") as stream:
+            json.dump(data, stream, indent=1)
+
+
+def _cycles(blend_path, prepared, spp_list, paths, ref_image, overwrite):
+    with tempfile.TemporaryDirectory(prefix=".rank1-cycles-", dir=os.path.dirname(paths["json"])) as folder:
+        answer = bpy_process.render_cycles(blend_path, folder, prepared.scene.resolution, spp_list)
+        results = []
+        for item in answer["results"]:
+            target = paths["images"]["cycles"][item["spp"]]
+            if os.path.exists(target) and not overwrite:
+                raise ParameterError(f"--out: {target} appeared while rendering; not replaced")
+            shutil.move(item["image"], target)
+            image = read_exr(target)
+            if image.shape != ref_image.shape:
+                raise ParameterError(f"Cycles rendered {image.shape[1]}x{image.shape[0]}, expected "
+                                     f"{ref_image.shape[1]}x{ref_image.shape[0]}")
+            results.append({"sampler": "cycles", "spp": item["spp"], "error": rmse(image, ref_image),
+                            "seconds": item["seconds"], "image": target})
+    return {"blender": answer["blender"], "results": results,
+            "settings": "CPU, box pixel filter width 1, no denoising, no adaptive sampling, seed 0, Standard view"}
