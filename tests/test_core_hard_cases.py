@@ -81,12 +81,32 @@ def test_n_1_is_the_integer_lattice():
 
 
 # ----------------------------------------------------------------- huge n
+def may_overflow(n, aspect):
+    """An unreduced basis vector's weighted norm, about max(X, Y)²·n², may exceed 127 bits.
+
+    Only then may the core refuse with OverflowError: the Euclidean norm of
+    every vector it needs is below 2n² < 2^127 for every n < 2^63.
+    """
+    return 2 * max(aspect) ** 2 * n * n >= 1 << 127
+
+
+def exact_or_refused(n, g, aspect):
+    try:
+        result = r1.min_dist(n, g, aspect)
+    except OverflowError as error:
+        assert may_overflow(n, aspect), (n, g, aspect, error)
+        assert "127 bits" in str(error) or "overflow" in str(error).lower()
+        return None
+    assert_consistent(result)
+    return result
+
+
 @pytest.mark.parametrize("center", [1 << 31, 1 << 61, INT64_MAX], ids=["2^31", "2^61", "2^63-1"])
 def test_min_dist_of_primes_near_powers_of_two(center):
     for n in primes_near(center, 4):
         for aspect in [(1, 1), (3, 1), (1, 1000)]:
             for g in _random_generators(n, 25, n ^ aspect[1]):
-                assert_consistent(r1.min_dist(n, g, aspect))
+                exact_or_refused(n, g, aspect)
         # (1, 1) is a lattice vector and (1, 0), (0, 1) are not: λ1² = 2.
         assert r1.min_dist(n, (1, 1)).min_dist_sq == 2
 
@@ -94,13 +114,8 @@ def test_min_dist_of_primes_near_powers_of_two(center):
 def test_largest_n_with_every_aspect_is_exact_or_refused_clearly():
     n = primes_near(INT64_MAX, 1)[0]
     for aspect in [(1, 1), (1 << 20, 1), (1 << 20, 1 << 20)]:
-        for g in _random_generators(n, 10, 9):
-            try:
-                result = r1.min_dist(n, g, aspect)
-            except (OverflowError, r1.ParameterError) as error:
-                assert str(error)
-                continue
-            assert_consistent(result)
+        for g in list(_random_generators(n, 10, 9)) + [(1, 12345678901234567)]:
+            exact_or_refused(n, g, aspect)
 
 
 def test_exact_search_at_2_31_minus_1():

@@ -57,7 +57,8 @@ def test_other_dtypes_are_refused(dtype):
 
 
 @pytest.mark.parametrize("count,base,g", [(0, 2, (1, 3)), (1, 2, (1, 3)), (100, 2, (1, 3)), (243, 3, (47, 19)),
-                                          (500, 3, (82, 129)), (126, 5, (7, 11)), (1000, 7, (3, 100))])
+                                          (500, 3, (82, 129)), (2187, 3, (82, 129)), (6561, 3, (47, 19)),
+                                          (126, 5, (7, 11)), (1000, 7, (3, 100)), (5000, 2, (1, 1357))])
 def test_sequence_points_are_the_exact_radical_inverse_points(count, base, g):
     got = r1.sequence_points(count, base, g)
     assert got.shape == (count, 2) and got.dtype == np.float64
