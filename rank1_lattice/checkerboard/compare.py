@@ -106,7 +106,7 @@ def sheet(entries, prepared):
 
 def comparison(scene, out_dir, spp_list=DEFAULT_SPP, names=samplers.SAMPLERS, threshold=DEFAULT_THRESHOLD,
                reference_spp=None, cache_dir=None, blend_path=None, seed=0, overwrite=False,
-               sheet_spp=16, control=None, report=None):
+               sheet_spp=16, control=None, report=None, centre=True):
     """Run the comparison; returns the dict written to comparison.json.
 
     blend_path: the .blend Cycles renders (None: no Cycles peer).
@@ -139,7 +139,7 @@ def comparison(scene, out_dir, spp_list=DEFAULT_SPP, names=samplers.SAMPLERS, th
         for n in spp_list:
             check_cancel()
             start = time.perf_counter()
-            pattern = samplers.make(name, n, seed, prepared.centre, threshold)
+            pattern = samplers.make(name, n, seed, prepared.centre, threshold, centre=centre)
             setup = time.perf_counter() - start
             start = time.perf_counter()
             image = render(prepared, pattern, control)
@@ -172,7 +172,7 @@ def comparison(scene, out_dir, spp_list=DEFAULT_SPP, names=samplers.SAMPLERS, th
     smallest = min(r["error"] for rs in results.values() for r in rs)
     summary = {
         "scene_hash": scene.content_hash(), "resolution": list(prepared.scene.resolution),
-        "threshold": threshold, "seed": seed, "spp": spp_list,
+        "threshold": threshold, "seed": seed, "spp": spp_list, "lattices_centred": centre,
         "error": "RMS over all pixels and RGB channels against the reference (linear)",
         "reference": {**ref_info, "path": paths["reference"], "cache_path": ref_info["path"],
                       "smallest_error_over_reference_error": smallest / max(ref_info["estimated_error"], 1e-30)},

@@ -71,7 +71,7 @@ class View:
             dx, dy = camera_normals[..., 0], camera_normals[..., 1]
         else:
             # d/de of (x/-z, y/-z) at X + e·n
-            z = camera_points[..., 2]
+            z = np.where(camera_points[..., 2] == 0, -1.0, camera_points[..., 2])   # misses: any value
             dx = (camera_normals[..., 0] * -z + camera_points[..., 0] * camera_normals[..., 2]) / (z * z)
             dy = (camera_normals[..., 1] * -z + camera_points[..., 1] * camera_normals[..., 2]) / (z * z)
         size_x, size_y = self.pixel_size()

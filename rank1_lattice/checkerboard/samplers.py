@@ -14,6 +14,13 @@ contiguous).  The box filter is the plain mean over them.
   where the centre ray's hit is farther than `threshold`; the MMD lattice
   elsewhere.  Directions are quantized to `direction_bins` angles over 180
   degrees; each lattice is searched once per process and cached.
+
+Lattices are centred by default: every rank-1 lattice contains the origin,
+so its points sit on average (d1, d2)/(2n) below and left of the pixel
+centre (d_i = gcd(g_i, n)), half a pixel for a line lattice.  Shifting
+all points by that amount (modulo 1) puts their centroid on the pixel
+centre without changing the lattice; centre=False keeps the paper's
+uncentred points.
 """
 import functools
 import math
@@ -113,6 +120,14 @@ class LatticeTable:
         return self.table[:, self.index[first:last]]
 
 
+def lattice_points(n, g, centre=True):
+    points = core.points(n, g)
+    if centre:
+        points += [math.gcd(g[0], n) / (2.0 * n), math.gcd(g[1], n) / (2.0 * n)]
+        points -= np.floor(points)
+    return points
+
+
 @functools.lru_cache(maxsize=None)
 def mmd_lattice(n):
     return core.search(n, method="exact")
@@ -131,10 +146,11 @@ def anisotropic_choice(distance, direction, threshold, bins=DEFAULT_DIRECTION_BI
     return np.where(usable, bin_index, -1)
 
 
-def make(name, n, seed=0, centre=None, threshold=None, bins=DEFAULT_DIRECTION_BINS):
+def make(name, n, seed=0, pixel_centres=None, threshold=None, bins=DEFAULT_DIRECTION_BINS, centre=True):
     """The pattern of sampler `name` for n samples per pixel.
 
-    centre: (distance, direction) at the pixel centres, needed by anisotropic.
+    pixel_centres: (distance, direction) at the pixel centres, for anisotropic.
+    centre: centre the lattices in the pixel (see above).
     """
     n = check_spp(n)
     if name == "jittered":
@@ -142,15 +158,16 @@ def make(name, n, seed=0, centre=None, threshold=None, bins=DEFAULT_DIRECTION_BI
     if name == "random":
         return Uniform(n, seed)
     if name in ("mmd", "mmd-shift", "anisotropic"):
-        mmd = core.points(n, mmd_lattice(n).g)
+        mmd = lattice_points(n, mmd_lattice(n).g, centre)
         if name == "mmd":
             return SameLattice(mmd)
         if name == "mmd-shift":
             return ShiftedLattice(mmd, seed)
-        distance, direction = centre
+        distance, direction = pixel_centres
         choice = anisotropic_choice(distance, direction, check_threshold(threshold), bins).ravel()
         used = np.unique(choice[choice >= 0])
-        table = [mmd] + [core.points(n, anisotropic_lattice(n, float(b) * 180.0 / bins).g) for b in used]
+        table = [mmd] + [lattice_points(n, anisotropic_lattice(n, float(b) * 180.0 / bins).g, centre)
+                         for b in used]
         slot = np.zeros(bins + 1, dtype=np.int64)       # bin -> row of the table; -1 -> row 0
         slot[used] = np.arange(1, len(used) + 1)
         return LatticeTable(np.stack(table), np.where(choice >= 0, slot[choice], 0))
