@@ -8,8 +8,9 @@ sequence search matches the exhaustive one for b^m_max <= 256.
 
 Figure 4 of the paper covers n in [4, 131072).  Korobov's search costs
 O(n log n) per n, so all of [4, n_max] is computed and above n_max a
-seeded uniform sample of --figure4-samples values of n (default 2000,
-a few seconds); --figure4-samples 0 keeps [4, n_max] only.
+seeded uniform sample of --figure4-samples values of n (default 6000:
+about 10 s here; 121071 covers every n of the paper's range in about
+6 minutes); --figure4-samples 0 keeps [4, n_max] only.
 matplotlib is imported inside the command, so importing rank1_lattice
 never needs it.
 """
@@ -49,7 +50,7 @@ def add_commands(subparsers, common):
     parser.add_argument("--n-max", type=positive_int("--n-max", 4, 10**6), default=10000,
                         help="last n of the Section 2.1 statistics (default %(default)s, as in the paper)")
     parser.add_argument("--figure4-samples", type=positive_int("--figure4-samples", 0, FIGURE4_END),
-                        default=2000,
+                        default=6000,
                         help="sampled n in (n_max, 131072) added to Figure 4 (default %(default)s)")
     parser.add_argument("--overwrite", action="store_true", help="replace files of an earlier run")
     parser.set_defaults(handler=reproduce_command)
@@ -66,7 +67,7 @@ def reproduce_command(args):
         yield record
 
 
-def reproduce(folder, n_max=10000, figure4_samples=2000, overwrite=False):
+def reproduce(folder, n_max=10000, figure4_samples=6000, overwrite=False):
     """Compute everything, write the plots and reproduce.md; yield one record per section."""
     rows = section_2_1_rows(n_max)
     stats = section_2_1_statistics(rows)
@@ -210,42 +211,47 @@ def _plots(folder, rows, figure4, overwrite):
 
 
 def _percent(x):
-    return f"{100 * x:.1f}%"
+    return f"{100 * x:.2f}%"
+
+
+def _count(count, total):
+    return f"{count} ({_percent(count / total)})"
 
 
 def _markdown(n_max, samples, s, figure4, table1, claim, plots):
     total = s["cases"]
-    paper_range = n_max == 10000
+    p = PAPER
+    kor = {name: round(s[f"korobov_{name}"] * total) for name in ("ge", "gt", "eq")}
     rows = [
-        ("ring k=6 optimal (= exhaustive λ1²)", f"{PAPER['ring_optimal']} of {PAPER['cases']} (99.1%)",
+        ("ring k=6 optimal (= exhaustive λ1²)", f"{p['ring_optimal']} of {p['cases']} (99.1%)",
          f"{s['ring_optimal']} of {total} ({_percent(s['ring_optimal'] / total)})",
-         _verdict(paper_range, s["ring_optimal"] == PAPER["ring_optimal"])),
-        ("worst MMD_r / MMD_e", "never below 90%",
-         f"{_percent(s['ring_worst_ratio'])} (n = {s['ring_worst_n']})",
-         "agrees" if s["ring_worst_ratio"] >= 0.9 else "differs"),
+         f"{s['ring_optimal'] - p['ring_optimal']:+d} cases"),
+        ("worst MMD_r / MMD_e", "never below 90%", f"{_percent(s['ring_worst_ratio'])} (n = {s['ring_worst_n']})",
+         "agrees" if s["ring_worst_ratio"] >= 0.9 else "below 90%"),
         ("primes where the ring is not optimal", "none",
          f"{len(s['primes_not_optimal'])} of {s['primes']} primes"
          + (f": {s['primes_not_optimal'][:10]}" if s["primes_not_optimal"] else ""),
          "agrees" if not s["primes_not_optimal"] else "differs"),
-        ("ring optimal and its generator is a shortest vector", "7098 (71%)",
-         f"{s['ring_generator_is_shortest']} ({_percent(s['ring_generator_is_shortest'] / total)})",
-         _verdict(paper_range, s["ring_generator_is_shortest"] == PAPER["generator_is_shortest"])),
+        ("ring optimal, its generator a shortest vector", "7098 (71%)",
+         _count(s["ring_generator_is_shortest"], total),
+         f"{s['ring_generator_is_shortest'] - p['generator_is_shortest']:+d} cases"),
         ("ring optimal, generator not a shortest vector", "2810 (28.1%)",
-         f"{s['ring_generator_not_shortest']} ({_percent(s['ring_generator_not_shortest'] / total)})",
-         _verdict(paper_range, s["ring_generator_not_shortest"] == PAPER["generator_not_shortest"])),
-        ("optimum's shortest generator is a shortest vector", "(71%, the other reading)",
-         f"{s['optimum_generator_is_shortest']} ({_percent(s['optimum_generator_is_shortest'] / total)})",
-         "see note"),
-        ("MMD_r ≥ MMD_k", "99.1%", _percent(s["korobov_ge"]),
-         _verdict(paper_range, abs(s["korobov_ge"] - PAPER["korobov_ge"]) < 0.0005)),
-        ("MMD_r > MMD_k", "6.2%", _percent(s["korobov_gt"]),
-         _verdict(paper_range, abs(s["korobov_gt"] - PAPER["korobov_gt"]) < 0.0005)),
-        ("MMD_r = MMD_k", "92.9%", _percent(s["korobov_eq"]),
-         _verdict(paper_range, abs(s["korobov_eq"] - PAPER["korobov_eq"]) < 0.0005)),
+         _count(s["ring_generator_not_shortest"], total),
+         f"{s['ring_generator_not_shortest'] - p['generator_not_shortest']:+d} cases"),
+        ("optimum's shortest generator is a shortest vector", "(the other reading of 71%)",
+         _count(s["optimum_generator_is_shortest"], total),
+         f"{s['optimum_generator_is_shortest'] - p['generator_is_shortest']:+d} cases against 7098"),
+    ] + [
+        (f"MMD_r {sign} MMD_k", f"{100 * p[f'korobov_{name}']:.1f}%", _count(kor[name], total),
+         f"{100 * (s[f'korobov_{name}'] - p[f'korobov_{name}']):+.2f} points")
+        for sign, name in (("≥", "ge"), (">", "gt"), ("=", "eq"))
+    ] + [
         ("exact search = exhaustive (g and λ1²)", "(not in the paper)",
          f"{s['exact_equals_exhaustive']} of {total}",
-         "agrees" if s["exact_equals_exhaustive"] == total else "differs"),
+         "all" if s["exact_equals_exhaustive"] == total else "DIFFERS"),
     ]
+    if n_max != 10000:
+        rows = [(a, b, c, "other range than the paper's") for a, b, c, _ in rows]
     lines = [
         "# Reproduction of the paper's numerical evidence",
         "",
@@ -257,7 +263,7 @@ def _markdown(n_max, samples, s, figure4, table1, claim, plots):
         "",
         f"## Section 2.1, n = 4..{n_max} ({total} cases)",
         "",
-        "| statistic | paper | this run | |",
+        "| statistic | paper | this run | difference |",
         "|---|---|---|---|",
     ] + [f"| {a} | {b} | {c} | {d} |" for a, b, c, d in rows] + [
         "",
@@ -311,9 +317,3 @@ def _markdown(n_max, samples, s, figure4, table1, claim, plots):
         "",
     ]
     return "\n".join(lines)
-
-
-def _verdict(paper_range, equal):
-    if not paper_range:
-        return "other range"
-    return "agrees" if equal else "differs"
