@@ -31,8 +31,13 @@ demo-extension: $(SETUP) $(EXT_ZIP)
 	rm -rf $(EXT_DEMO) && mkdir -p $(EXT_DEMO)
 	cp $(EXT_ZIP) $(EXT_DEMO)/
 	$(PY53) sample_scenes/build_point_sets.py -- --out $(EXT_DEMO)/point_sets.blend --render $(EXT_DEMO)/point_sets.png
-	$(PY53) sample_scenes/search_table.py -- --n 16-64 --out $(EXT_DEMO)/mmd_table.csv
-	$(PY53) sample_scenes/extension_demo_index.py $(EXT_DEMO) $(notdir $(EXT_ZIP))
+	$(PY53) sample_scenes/search_table.py -- --n 2-100 --out $(EXT_DEMO)/mmd_table.csv
+	@{ echo "# Blender extension"; echo; \
+	  echo "[$(notdir $(EXT_ZIP))]($(notdir $(EXT_ZIP))): the extension, built by \`make extension\` with Blender's own tool and accepted by \`blender_ext.py validate\`. Install it with Edit > Preferences > Get Extensions > Install from Disk."; echo; \
+	  echo "![point sets](point_sets.png)"; echo; \
+	  echo "[point_sets.blend](point_sets.blend), built headless by \`sample_scenes/build_point_sets.py\` with the add-on's operators (rank1.search, rank1.add_point_set). Left: the 377 points of the exact max-min-distance lattice. Right: the first 3^5 = 243 points of the lattice sequence in base 3 found by the ring search for m = 1..5, with the Voronoi cell of each point, coloured by the point's index i (attribute \`index\`): consecutive points of the sequence are far apart. Rendered with Cycles at 960 x 480."; echo; \
+	  echo "[mmd_table.csv](mmd_table.csv): \`sample_scenes/search_table.py -- --n 2-100\`, one rank1.search per n (g, exact λ1², d_min, bound ratio, seconds)."; \
+	} > $(EXT_DEMO)/index.md
 
 bench-pointset: $(SETUP)
 	mkdir -p $(BENCH_OUT)

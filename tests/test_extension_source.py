@@ -30,7 +30,7 @@ def private_user_env(tmp_path):
     env = dict(os.environ)
     env["BLENDER_USER_RESOURCES"] = str(tmp_path / "blender_user")
     env["HOME"] = str(tmp_path / "home")
-    (tmp_path / "home").mkdir()
+    (tmp_path / "home").mkdir(exist_ok=True)
     return env
 
 
