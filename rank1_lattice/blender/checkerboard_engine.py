@@ -1,2 +1,168 @@
-"""Placeholder: filled in by the checkerboard engineer."""
-classes = ()
+"""The "Rank-1 Checkerboard" render engine (paper Section 5.1).
+
+Laid out like Blender's own Hydra Storm add-on: the engine, its settings
+on the Scene (scene.rank1_checkerboard) and a panel in Render Properties;
+the stock panels that make sense (format, output, camera, ...) are opened
+to this engine as well.  F12 reads the scene into the plain description
+(checkerboard/from_blender.py), warns listing any object it cannot render,
+renders with the chosen pixel sampler in blocks (progress, Esc cancels
+through test_break) and writes the result through foreach_set.  It never
+changes the scene.
+"""
+import bpy
+import numpy as np
+
+from ..checkerboard import compare, samplers
+from ..checkerboard.from_blender import read_scene
+from ..checkerboard.render import Prepared, render
+from ..control import Control
+from ..errors import Cancelled, ParameterError
+
+ENGINE_ID = "RANK1_CHECKERBOARD"
+SAMPLER_ITEMS = (
+    ('anisotropic', "Anisotropic Lattice", "Per pixel, the width-0 anisotropic rank-1 lattice for the projected "
+                                           "surface normal beyond the distance threshold; MMD lattice elsewhere"),
+    ('mmd', "MMD Lattice", "The same maximized-minimum-distance rank-1 lattice in every pixel"),
+    ('mmd-shift', "MMD Lattice, Random Shift", "The MMD lattice with a random toroidal shift per pixel"),
+    ('jittered', "Jittered Grid", "One random point in each cell of a stratified grid"),
+    ('random', "Uniform Random", "Independent uniform random points"),
+)
+
+
+class RANK1_CheckerboardSettings(bpy.types.PropertyGroup):
+    sampler: bpy.props.EnumProperty(name="Sampler", items=SAMPLER_ITEMS, default='anisotropic')
+    samples: bpy.props.IntProperty(name="Samples", description="Samples per pixel",
+                                   default=16, min=1, max=samplers.MAX_SPP, soft_max=4096)
+    threshold: bpy.props.FloatProperty(
+        name="Distance Threshold", description="Anisotropic lattices are used where the pixel centre's hit is "
+        "farther from the camera than this (scene units); the MMD lattice nearer",
+        default=compare.DEFAULT_THRESHOLD, min=0.0, soft_max=100.0, subtype='DISTANCE')
+    centre: bpy.props.BoolProperty(name="Centre Lattices", default=True,
+                                   description="Shift each lattice so its points' centroid is the pixel centre")
+    seed: bpy.props.IntProperty(name="Seed", default=0, min=0)
+    comparison_samples: bpy.props.StringProperty(
+        name="Sample Counts", description="Comma-separated samples per pixel for the comparison",
+        default=",".join(str(n) for n in compare.DEFAULT_SPP))
+    reference_samples: bpy.props.IntProperty(
+        name="Reference Samples", description="Jittered samples per pixel of the reference (0: 100 x the largest "
+        "count, at least 4096)", default=0, min=0, max=samplers.MAX_SPP)
+    use_cycles: bpy.props.BoolProperty(name="Compare With Cycles", default=True,
+                                       description="Render the same scene with Cycles at each count as the peer")
+    output: bpy.props.StringProperty(name="Output Folder", subtype='DIR_PATH', default="//checkerboard_comparison")
+    overwrite: bpy.props.BoolProperty(name="Overwrite", default=False,
+                                      description="Replace files already in the output folder")
+
+
+class RANK1_CheckerboardEngine(bpy.types.RenderEngine):
+    bl_idname = ENGINE_ID
+    bl_label = "Rank-1 Checkerboard"
+    bl_use_preview = False
+    bl_use_postprocess = True
+
+    def render(self, depsgraph):
+        scene = depsgraph.scene
+        settings = scene.rank1_checkerboard
+        width, height = self.resolution_x, self.resolution_y
+        try:
+            description = read_scene(scene, depsgraph).with_resolution((width, height))
+            if description.unsupported:
+                self.report({'WARNING'}, "Rank-1 Checkerboard does not render: " + "; ".join(description.unsupported))
+            prepared = Prepared(description)
+            pattern = samplers.make(settings.sampler, settings.samples, settings.seed, prepared.centre
+                                    if settings.sampler == 'anisotropic' else None,
+                                    settings.threshold, centre=settings.centre)
+            control = Control()
+
+            def progress(fraction):
+                self.update_progress(fraction)
+                if self.test_break():
+                    control.cancel()
+
+            image = render(prepared, pattern, control, on_progress=progress)
+        except ParameterError as error:
+            self.report({'ERROR'}, f"Rank-1 Checkerboard: {error}")
+            return
+        except Cancelled:
+            return
+        rgba = np.ones((height, width, 4), dtype=np.float32)
+        rgba[..., :3] = image[::-1]                      # render result rows run bottom-up
+        result = self.begin_result(0, 0, width, height)
+        result.layers[0].passes["Combined"].rect.foreach_set(rgba.ravel())
+        self.end_result(result)
+
+
+class RANK1_PT_checkerboard(bpy.types.Panel):
+    bl_label = "Rank-1 Checkerboard"
+    bl_space_type = 'PROPERTIES'
+    bl_region_type = 'WINDOW'
+    bl_context = 'render'
+    COMPAT_ENGINES = {ENGINE_ID}
+
+    @classmethod
+    def poll(cls, context):
+        return context.engine in cls.COMPAT_ENGINES
+
+    def draw(self, context):
+        layout = self.layout
+        layout.use_property_split = True
+        layout.use_property_decorate = False
+        settings = context.scene.rank1_checkerboard
+        layout.prop(settings, "sampler")
+        layout.prop(settings, "samples")
+        column = layout.column()
+        column.active = settings.sampler == 'anisotropic'
+        column.prop(settings, "threshold")
+        layout.prop(settings, "centre")
+        layout.prop(settings, "seed")
+
+
+class RANK1_PT_checkerboard_comparison(bpy.types.Panel):
+    bl_label = "Comparison"
+    bl_parent_id = "RANK1_PT_checkerboard"
+    bl_space_type = 'PROPERTIES'
+    bl_region_type = 'WINDOW'
+    bl_context = 'render'
+    COMPAT_ENGINES = {ENGINE_ID}
+
+    @classmethod
+    def poll(cls, context):
+        return context.engine in cls.COMPAT_ENGINES
+
+    def draw(self, context):
+        layout = self.layout
+        layout.use_property_split = True
+        layout.use_property_decorate = False
+        settings = context.scene.rank1_checkerboard
+        for name in ("comparison_samples", "reference_samples", "use_cycles", "output", "overwrite"):
+            layout.prop(settings, name)
+        layout.operator("rank1.checkerboard_comparison", icon='RENDER_STILL')
+
+
+classes = (RANK1_CheckerboardSettings, RANK1_CheckerboardEngine, RANK1_PT_checkerboard,
+           RANK1_PT_checkerboard_comparison)
+
+# Stock panels shown for this engine too (as Hydra Storm and Cycles do).
+_SHARED_PANELS = ("RENDER_PT_format", "RENDER_PT_format_presets", "RENDER_PT_frame_range", "RENDER_PT_output",
+                  "RENDER_PT_encoding", "RENDER_PT_color_management", "DATA_PT_context_camera", "DATA_PT_lens",
+                  "DATA_PT_camera", "DATA_PT_camera_display", "OBJECT_PT_context_object", "OBJECT_PT_transform",
+                  "EEVEE_MATERIAL_PT_context_material", "EEVEE_MATERIAL_PT_surface", "EEVEE_WORLD_PT_surface",
+                  "WORLD_PT_context_world", "MATERIAL_PT_preview")
+
+
+def _shared_panels():
+    for name in _SHARED_PANELS:
+        panel = getattr(bpy.types, name, None)
+        if panel is not None and isinstance(getattr(panel, "COMPAT_ENGINES", None), set):
+            yield panel
+
+
+def register():
+    bpy.types.Scene.rank1_checkerboard = bpy.props.PointerProperty(type=RANK1_CheckerboardSettings)
+    for panel in _shared_panels():
+        panel.COMPAT_ENGINES.add(ENGINE_ID)
+
+
+def unregister():
+    for panel in _shared_panels():
+        panel.COMPAT_ENGINES.discard(ENGINE_ID)
+    del bpy.types.Scene.rank1_checkerboard

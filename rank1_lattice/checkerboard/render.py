@@ -134,8 +134,12 @@ def _shade_block(prepared, pattern, first, last):
     return (counts @ prepared.colours / pattern.count).astype(np.float32)
 
 
-def render(prepared, pattern, control=None, threads=None, block_samples=BLOCK_SAMPLES):
-    """The image (height, width, 3) float32 linear RGB, top row first."""
+def render(prepared, pattern, control=None, threads=None, block_samples=BLOCK_SAMPLES, on_progress=None):
+    """The image (height, width, 3) float32 linear RGB, top row first.
+
+    on_progress(fraction) is called after each block in the calling thread
+    (a Blender engine polls test_break there and cancels the Control).
+    """
     total = prepared.width * prepared.height
     step = max(1, block_samples // pattern.count)
     starts = range(0, total, step)
@@ -154,6 +158,8 @@ def render(prepared, pattern, control=None, threads=None, block_samples=BLOCK_SA
                 out[start:start + step] = pending.pop(start).result()
                 if control is not None:
                     control.array[1] = done
+                if on_progress is not None:
+                    on_progress(done / len(starts))
         except BaseException:
             for future in pending.values():
                 future.cancel()
