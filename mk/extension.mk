@@ -41,7 +41,7 @@ demo-extension: $(SETUP) $(EXT_ZIP)
 
 bench-pointset: $(SETUP)
 	mkdir -p $(BENCH_OUT)
-	$(PY53) bench/pointset_bench.py --out $(BENCH_OUT)
+	$(PY53) bench/pointset_bench.py --out $(BENCH_OUT) --overwrite
 
 TEST_STEPS += test-extension
 DEMO_STEPS += demo-extension
