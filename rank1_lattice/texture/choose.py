@@ -23,11 +23,14 @@ tensor  d = dominant eigenvector of the mean structure tensor J (mean of
         energies are the spectrum's second moments, so the spectrum's aspect
         is sqrt(lambda1 / lambda2), and a dual cell of that aspect has a
         shortest primal vector, relative to the hexagonal bound, of about
-        its inverse square root.
-fit     measures the error of candidate lattices (coarse-to-fine over w and
-        the angle around the tensor direction, cached by generator) and keeps
-        the best; the isotropic MMD lattice is a candidate, so fit is never
-        worse than MMD on the source it was fitted to.
+        its inverse square root.  w is kept >= W_MIN, and the lattice is the
+        best-oriented one with width within WIDTH_SLACK of w
+        (oriented_geometry); paper mode uses the paper's search as it is.
+fit     measures the error of candidate lattices (w from 0.2 to 1 in steps
+        of 0.04 at the tensor direction, tensor mode's lattice, then angles
+        around the direction for the best few) and keeps the best; the isotropic MMD lattice (w = 1) is a
+        candidate, so fit is never worse than MMD on the image it scored
+        (see fit_parameters for the scoring resolution).
 A flat image (no gradient) falls back to the isotropic MMD lattice (w = 1).
 """
 import dataclasses
@@ -38,16 +41,23 @@ import numpy as np
 from .. import core
 from ..errors import ParameterError
 from . import structure_tensor as st
-from .baselines import geometry_of, mmd_geometry
+from .baselines import box_down, geometry_of, mmd_geometry
 from .geometry import cell_map
+from .image_io import Image
+from .lattice_texture import bake
+from .reconstruct import reconstruct
 
 MODES = ("paper", "tensor", "fit")
 DEFAULT_A_MAX = 12.0      # chosen on the bundled textures: see bench/results/texture.md
 RATIO_CAP = 1000.0
 FLAT = 1e-9
-FIT_WIDTHS = (1.0, 0.9, 0.8, 0.7, 0.6, 0.5, 0.4, 0.3, 0.2)
-FIT_ANGLES = (-20.0, -10.0, -5.0, 5.0, 10.0, 20.0)
-FIT_REFINE = (-0.05, 0.05)
+FIT_WIDTHS = tuple(round(0.2 + 0.04 * k, 2) for k in range(21))     # 0.20, 0.24, ..., 1.00
+FIT_ANGLES = (-10.0, -5.0, 5.0, 10.0)
+FIT_KEEP = 3
+SCORE_PIXELS_PER_POINT = 16
+W_MIN = 0.2               # tensor mode: narrower spectra give nearly degenerate (line-like) lattices
+WIDTH_SLACK = 0.05        # tensor mode: widths w +- this are searched for the best orientation
+WIDTH_SLACK_STEPS = 5
 
 
 @dataclasses.dataclass
@@ -97,8 +107,26 @@ def tensor_parameters(pixels, sigma):
     if st.is_flat(pixels, np.array(lambda1)):
         return None, 1.0, {"flat": True}
     coherence = (lambda1 - lambda2) / (lambda1 + lambda2)
-    w = (max(lambda2, 0.0) / lambda1) ** 0.25
+    w = max(W_MIN, (max(lambda2, 0.0) / lambda1) ** 0.25)
     return (vx, vy), w, {"coherence": coherence, "mean_tensor": (jxx, jxy, jyy)}
+
+
+def oriented_geometry(n, d, w, aspect, control=None):
+    """(geometry, similarity): the best-oriented lattice with width within WIDTH_SLACK of w.
+
+    The paper's search takes the closest width first and the orientation
+    only among lattices of that exact width, which can be far off (|cos|
+    0.6 happens on a 4:3 image); a little slack in w buys the orientation.
+    Ties go to the width closest to w.
+    """
+    best = None
+    for k in range(-WIDTH_SLACK_STEPS, WIDTH_SLACK_STEPS + 1):
+        width = min(1.0, max(W_MIN, w + k * WIDTH_SLACK / WIDTH_SLACK_STEPS))
+        result = core.anisotropic_search(n, width, direction=d, aspect=aspect, method="fast", control=control)
+        key = (result.similarity, -abs(result.w_L - w))
+        if best is None or key > best[0]:
+            best = (key, result)
+    return geometry_of(best[1]), best[1].similarity
 
 
 def anisotropic_geometry(n, d, w, aspect, control=None):
@@ -109,64 +137,103 @@ def anisotropic_geometry(n, d, w, aspect, control=None):
     return geometry_of(result)
 
 
+class NearestError:
+    """MSE of the Voronoi-cell (nearest) reconstruction of fixed pixels, without
+    reconstructing: (sum of squares - sum over cells of (cell sum)^2 / count) / size."""
+
+    def __init__(self, pixels):
+        self.height, self.width, count = pixels.shape
+        self.columns = [np.ascontiguousarray(pixels[..., c], dtype=np.float64).ravel() for c in range(count)]
+        self.total = sum(float(np.dot(col, col)) for col in self.columns)
+        self.size = self.height * self.width * count
+
+    def __call__(self, geometry, control=None):
+        cells = cell_map(geometry, self.width, self.height, control).ravel()
+        population = np.bincount(cells, minlength=geometry.n)
+        filled = population > 0            # cells without a pixel add no error
+        explained = 0.0
+        for col in self.columns:
+            sums = np.bincount(cells, weights=col, minlength=geometry.n)[filled]
+            explained += float(np.dot(sums, sums / population[filled]))
+        return max(self.total - explained, 0.0) / self.size
+
+
 def nearest_error(pixels, geometry, control=None):
-    """MSE of the Voronoi-cell (nearest) reconstruction, without reconstructing:
-    sum of squares minus sum over cells of (cell sum)^2 / (cell count)."""
-    height, width, count = pixels.shape
-    cells = cell_map(geometry, width, height, control).ravel()
-    flat = pixels.reshape(-1, count).astype(np.float64)
-    population = np.bincount(cells, minlength=geometry.n)
-    filled = population > 0
-    total = float(np.sum(flat * flat))
-    for c in range(count):
-        sums = np.bincount(cells, weights=flat[:, c], minlength=geometry.n)
-        total -= float(np.sum(sums[filled] ** 2 / population[filled]))
-    # cells without a pixel are not in the nearest map, so they add no error
-    return max(total, 0.0) / flat.size
+    return NearestError(pixels)(geometry, control)
 
 
-def fit_parameters(pixels, n, aspect, sigma, method, control=None, error=None):
-    """(d, w, geometry, details): the best measured candidate."""
-    from .reconstruct import reconstruct
+def scoring_pixels(pixels, n):
+    """The source box-filtered by 2 or 4 while it keeps >= SCORE_PIXELS_PER_POINT pixels per point."""
+    height, width, _ = pixels.shape
+    factor = 1
+    while (width // (2 * factor)) * (height // (2 * factor)) >= SCORE_PIXELS_PER_POINT * n and factor < 4:
+        factor *= 2
+    if factor == 1:
+        return pixels
+    return box_down(pixels, max(1, width // factor), max(1, height // factor))
+
+
+def fit_parameters(pixels, n, aspect, sigma, method, control=None):
+    """(d, w, geometry, details): the candidate with the smallest measured error.
+
+    Candidates: w = FIT_WIDTHS at the tensor direction, each by the paper's
+    search and by oriented_geometry, and tensor mode's own lattice; then
+    FIT_ANGLES around the direction for the FIT_KEEP best distinct lattices.  Lattices are scored
+    on scoring_pixels (the same X:Y rectangle, fewer pixels) by the nearest
+    (Voronoi-average) error, or by the linear reconstruction's error when
+    method is linear.  Each generator is scored once.
+    """
+    score = scoring_pixels(pixels, n)
+    height, width, _ = score.shape
+
+    fast_error = NearestError(score)
 
     def measured(geometry):
-        if error is not None:
-            return error(geometry)
         if method == "nearest":
-            return nearest_error(pixels, geometry, control)
-        height, width, _ = pixels.shape
-        # samples for the error: the same Voronoi averages a bake stores
-        from .image_io import Image
-        from .lattice_texture import bake
-        samples = bake(Image(pixels, (), ""), geometry, control)
+            return fast_error(geometry, control)
+        samples = bake(Image(score, (), ""), geometry, control)
         recon = reconstruct(geometry, samples, width, height, method, control)
-        return float(np.mean((recon - pixels) ** 2, dtype=np.float64))
+        return float(np.mean((recon - score) ** 2, dtype=np.float64))
 
-    d0, _, tensor_details = tensor_parameters(pixels, sigma)
-    tried, by_g = [], {}
+    d0, tensor_w, tensor_details = tensor_parameters(score, sigma)
+    base = 0.0 if d0 is None else math.atan2(d0[1], d0[0])
+    errors, tried = {}, []
 
-    def evaluate(angle, w):
-        d = None if d0 is None else (math.cos(angle), math.sin(angle))
-        geometry = anisotropic_geometry(n, d, w, aspect, control) if w < 1.0 else mmd_geometry(n, aspect, control)
-        if geometry.g not in by_g:
-            by_g[geometry.g] = measured(geometry)
-        record = {"angle": math.degrees(angle), "w": w, "g": list(geometry.g), "mse": by_g[geometry.g]}
-        tried.append(record)
-        return by_g[geometry.g], angle, w, geometry
+    def evaluate(angle, w, oriented=False):
+        d = (math.cos(angle), math.sin(angle))
+        if d0 is None or w >= 1.0:
+            geometry = mmd_geometry(n, aspect, control)
+        elif oriented:
+            geometry = oriented_geometry(n, d, w, aspect, control)[0]
+        else:
+            geometry = anisotropic_geometry(n, d, w, aspect, control)
+        if geometry.g not in errors:
+            errors[geometry.g] = measured(geometry)
+            tried.append({"angle": math.degrees(angle), "w": w, "oriented": oriented,
+                          "g": list(geometry.g), "error": errors[geometry.g]})
+        return errors[geometry.g], w, angle, geometry
 
-    base_angle = 0.0 if d0 is None else math.atan2(d0[1], d0[0])
-    best = min((evaluate(base_angle, w) for w in FIT_WIDTHS if d0 is not None or w == 1.0),
-               key=lambda t: t[0])
-    if d0 is not None and best[2] < 1.0:
-        for step in FIT_ANGLES:
-            best = min(best, evaluate(base_angle + math.radians(step), best[2]), key=lambda t: t[0])
-        for step in FIT_REFINE:
-            w = round(best[2] + step, 6)
-            if 0.0 < w < 1.0:
-                best = min(best, evaluate(best[1], w), key=lambda t: t[0])
-    mse, angle, w, geometry = best
+    if d0 is None:
+        scored = [evaluate(base, 1.0)]
+    else:
+        scored = [evaluate(base, w, oriented) for w in FIT_WIDTHS for oriented in (False, True)]
+        scored.append(evaluate(base, max(W_MIN, tensor_w), True))        # tensor mode's own lattice
+    scored.sort(key=lambda t: t[0])
+    best = scored[0]
+    if d0 is not None:
+        seen = []
+        for candidate in scored:
+            if candidate[1] >= 1.0 or candidate[3].g in seen:
+                continue
+            seen.append(candidate[3].g)
+            for step in FIT_ANGLES:
+                best = min(best, evaluate(base + math.radians(step), candidate[1], True), key=lambda t: t[0])
+            if len(seen) == FIT_KEEP:
+                break
+    error, w, angle, geometry = best
     d = (1.0, 0.0) if d0 is None else (math.cos(angle), math.sin(angle))
-    return d, w, geometry, {"fit_error": mse, "candidates": tried, "tensor": tensor_details}
+    return d, w, geometry, {"fit_error": error, "scored_on": [width, height],
+                            "candidates": len(tried), "tried": tried, "tensor": tensor_details}
 
 
 def choose(pixels, n, aspect, mode="tensor", sigma=st.DEFAULT_SIGMA, rho=st.DEFAULT_RHO,
@@ -181,9 +248,13 @@ def choose(pixels, n, aspect, mode="tensor", sigma=st.DEFAULT_SIGMA, rho=st.DEFA
         return Choice(mode, d, w, geometry, details)
     if mode == "paper":
         d, w, details = paper_parameters(pixels, sigma, rho, a_max)
+        geometry = anisotropic_geometry(n, d, w, aspect, control)
     else:
         d, w, details = tensor_parameters(pixels, sigma)
-    geometry = anisotropic_geometry(n, d, w, aspect, control)
+        if d is None:
+            geometry = anisotropic_geometry(n, d, w, aspect, control)
+        else:
+            geometry, details["similarity"] = oriented_geometry(n, d, w, aspect, control)
     if d is None:
         details["fallback"] = "flat image: isotropic MMD lattice"
     return Choice(mode, d or (1.0, 0.0), w, geometry, details)

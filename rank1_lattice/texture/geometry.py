@@ -115,12 +115,11 @@ class CellCoordinates:
         cols = 2 * np.arange(width, dtype=np.int64) + 1                  # 2c + 1
         rows = 2 * (height - np.arange(r0, r1, dtype=np.int64)) - 1      # 2(H - r) - 1
         # s = sign (x b2y - y b2x) / n, t = sign (b1x y - b1y x) / n with x = n(2c+1)/2W, y = n rows/2H
-        big_s = sign * (cols[None, :] * (height * b2y) - rows[:, None] * (width * b2x))
-        big_t = sign * (rows[:, None] * (width * b1x) - cols[None, :] * (height * b1y))
-        self.floor_s, rem_s = np.divmod(big_s, denominator)
-        self.floor_t, rem_t = np.divmod(big_t, denominator)
-        self.frac_s = rem_s / denominator
-        self.frac_t = rem_t / denominator
+        # S = A[c] + B[r]: divide the two separable parts by D, then add with one carry
+        self.floor_s, self.frac_s = _split_sum(sign * cols * (height * b2y),
+                                               -sign * rows * (width * b2x), denominator)
+        self.floor_t, self.frac_t = _split_sum(-sign * cols * (height * b1y),
+                                               sign * rows * (width * b1x), denominator)
         i1 = geometry.index_of((b1x, b1y))
         i2 = geometry.index_of((b2x, b2y))
         self.i1, self.i2, self.n = i1, i2, n
@@ -131,20 +130,20 @@ class CellCoordinates:
                                              geometry.dot((b2x, b2y), (b2x, b2y))))
 
     def nearest(self):
-        """Index of the nearest lattice point (its Voronoi cell) for every pixel."""
+        """Index of the nearest lattice point (its Voronoi cell) for every pixel.
+
+        The nearest point is a corner k1 b1 + k2 b2, k in {0, 1}, of the cell:
+        minimise k1 (g11 - 2a) + k2 (g22 - 2b) + 2 k1 k2 g12 with
+        a = <P, b1>, b = <P, b2> for the pixel P relative to corner 0.
+        """
         g11, g12, g22 = self.gram
         s, t = self.frac_s, self.frac_t
-        # |c|^2 - 2 <P, c> for the corners b1, b2, b1 + b2 (corner 0 gives 0)
-        f1 = g11 * (1.0 - 2.0 * s) - 2.0 * g12 * t
-        f2 = g22 * (1.0 - 2.0 * t) - 2.0 * g12 * s
-        f3 = f1 + f2 + 2.0 * g12
-        offset = np.zeros(s.shape, dtype=np.int64)
-        best = np.zeros(s.shape)
-        for f, step in ((f1, self.i1), (f2, self.i2), (f3, self.i1 + self.i2)):
-            closer = f < best
-            best = np.where(closer, f, best)
-            offset = np.where(closer, step, offset)
-        return (self.base + offset) % self.n
+        u = g22 - 2.0 * (g12 * s + g22 * t)               # cost of k2 = 1 when k1 = 0
+        cost1 = g11 - 2.0 * (g11 * s + g12 * t)            # cost of k1 = 1, k2 = 0
+        v = u + 2.0 * g12                                  # cost of k2 = 1 when k1 = 1
+        k1 = cost1 + np.minimum(v, 0.0) < np.minimum(u, 0.0)
+        k2 = np.where(k1, v < 0.0, u < 0.0)
+        return (self.base + k1 * self.i1 + k2 * self.i2) % self.n
 
     def triangle(self):
         """(indices (3, ...), weights (3, ...)): the Delaunay triangle and barycentric weights."""
@@ -157,6 +156,16 @@ class CellCoordinates:
                             np.where(upper, 1.0 - t, s),
                             np.where(upper, 1.0 - s, t)])
         return indices, weights
+
+
+def _split_sum(col_part, row_part, denominator):
+    """floor and fraction of (col_part[None, :] + row_part[:, None]) / denominator, exactly."""
+    qc, rc = np.divmod(col_part, denominator)
+    qr, rr = np.divmod(row_part, denominator)
+    rem = rc[None, :] + rr[:, None]                    # in [0, 2 D)
+    carry = rem >= denominator
+    floor = qc[None, :] + qr[:, None] + carry
+    return floor, (rem - carry * denominator) / denominator
 
 
 def row_chunks(width, height):
