@@ -5,6 +5,7 @@ SCENE is a .blend file or a scene description .json (Scene.to_json).  A
 command never imports bpy; with a .blend, Cycles renders the peer images
 in that process too (--no-cycles skips them).
 """
+import argparse
 import json
 import os
 
@@ -24,7 +25,7 @@ def _names(text):
     names = [part.strip() for part in text.split(",") if part.strip()]
     for name in names:
         if name not in samplers.SAMPLERS:
-            raise ParameterError(f"--samplers must be among {', '.join(samplers.SAMPLERS)}, got {name!r}")
+            raise argparse.ArgumentTypeError(f"--samplers must be among {', '.join(samplers.SAMPLERS)}, got {name!r}")
     return names
 
 
