@@ -310,6 +310,75 @@ def check_cells(mesh, count, size):
     assert math.isclose(area, size[0] * size[1], rel_tol=1e-5), area
 
 
+class RecordingLayout:
+    """Stands in for UILayout in draw(): every prop and operator must exist."""
+
+    def __init__(self, drawn):
+        self.drawn = drawn
+        self.use_property_split = self.use_property_decorate = False
+
+    def prop(self, data, name, **kwargs):
+        assert name in data.bl_rna.properties, f"{type(data).__name__} has no property {name!r}"
+        self.drawn.append(name)
+
+    def operator(self, idname, **kwargs):
+        module, _, name = idname.partition(".")
+        assert hasattr(getattr(bpy.ops, module), name) and getattr(getattr(bpy.ops, module), name).poll is not None
+        getattr(getattr(bpy.ops, module), name).get_rna_type()      # raises if not registered
+        self.drawn.append(idname)
+
+    def label(self, text="", **kwargs):
+        self.drawn.append(text)
+
+    def progress(self, factor=0.0, type="", text=""):
+        assert 0.0 <= factor <= 1.0
+        self.drawn.append(text)
+
+    def column(self, **kwargs):
+        return self
+
+    row = box = column
+
+    def separator(self, **kwargs):
+        pass
+
+
+def check_drawing(modules):
+    """Draw the sidebar, the redo panel and the preferences in every state."""
+    panels = modules["panels"]
+    settings = bpy.context.scene.rank1
+    drawn = []
+    holder = types.SimpleNamespace(layout=RecordingLayout(drawn))
+    for kind in ('LATTICE', 'ANISOTROPIC', 'SEQUENCE'):
+        for method in ('PREFERENCES', 'ring'):
+            for source in ('SQUARE', 'CUSTOM'):
+                for sequence_method in ('initial', 'restricted'):
+                    for searching in (False, True):
+                        settings.search_kind, settings.method, settings.aspect_source = kind, method, source
+                        settings.sequence_method, settings.searching = sequence_method, searching
+                        panels.VIEW3D_PT_rank1.draw(holder, bpy.context)
+    settings.searching = False
+    assert "Searching… 0%" in drawn and "rank1.search" in drawn and "rank1.add_point_set" in drawn
+    for name in ("angle", "width", "m_min", "m_max", "initial", "k", "aspect", "base"):
+        assert name in drawn, name
+    for result_kind in ('NONE', 'LATTICE', 'ANISOTROPIC', 'SEQUENCE'):
+        settings.result_kind = result_kind
+        panels.VIEW3D_PT_rank1_result.draw(holder, bpy.context)
+    assert any(text.startswith("λ1² = ") for text in drawn) and "No search yet" in drawn
+    operator = modules["pointset_ops"].RANK1_OT_add_point_set
+    operator_rna = bpy.ops.rank1.add_point_set.get_rna_type()
+    before = len(drawn)
+    for kind, generator in (('LATTICE', 'MMD'), ('LATTICE', 'CUSTOM'), ('SEQUENCE', 'MMD')):
+        props = types.SimpleNamespace(kind=kind, generator=generator, layout=holder.layout, bl_rna=operator_rna)
+        operator.draw(props, bpy.context)
+    assert {"n", "g", "count", "base", "aspect", "width", "cells", "location"} <= set(drawn[before:])
+    preferences = modules["preferences"].Rank1Preferences
+    before = len(drawn)
+    preferences.draw(types.SimpleNamespace(layout=holder.layout, bl_rna=preferences.bl_rna), bpy.context)
+    assert drawn[before:] == ["method", "k"]
+    checked("sidebar, result panel, redo panel and preferences draw only existing properties and operators")
+
+
 def check_cli(pkg, cli_command):
     out = io.StringIO()
     with contextlib.redirect_stdout(out):
@@ -346,6 +415,7 @@ def run_checks(pkg, set_preferences=None):
         set_preferences()
     check_searches(pkg)
     check_modal_search(pkg, modules["search_ops"])
+    check_drawing(modules)
     check_point_sets(pkg)
     check_cli(pkg, modules["cli_command"])
     return modules
