@@ -86,7 +86,7 @@ class RANK1_OT_search(bpy.types.Operator):
     bl_label = "Search Rank-1 Lattice"
     bl_description = ("Search the generator vector for the Rank-1 settings of the scene "
                       "and show it in the sidebar; Esc cancels a long search")
-    bl_options = {'REGISTER'}
+    bl_options = {'REGISTER', 'UNDO'}
 
     @classmethod
     def poll(cls, context):
