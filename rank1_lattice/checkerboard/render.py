@@ -130,7 +130,8 @@ def _counts(prepared, px, py, offsets):
 def _shade_block(prepared, pattern, first, last):
     pixels = np.arange(first, last)
     py, px = np.divmod(pixels, prepared.width)
-    counts = _counts(prepared, px.astype(np.float64), py.astype(np.float64), pattern.offsets(first, last))
+    with np.errstate(divide="ignore", invalid="ignore"):   # w = 0 on the horizon: a miss
+        counts = _counts(prepared, px.astype(np.float64), py.astype(np.float64), pattern.offsets(first, last))
     return (counts @ prepared.colours / pattern.count).astype(np.float32)
 
 

@@ -1,0 +1,58 @@
+"""The engine, the operator and the Cycles peer, each Blender run in a subprocess."""
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from rank1_lattice.checkerboard import bpy_process, samplers
+from rank1_lattice.checkerboard.images import read_exr
+from rank1_lattice.checkerboard.reference import reference, rmse
+from rank1_lattice.checkerboard.render import Prepared, render
+from rank1_lattice.checkerboard.scene import scene_from_dict
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+SCENE = os.path.join(ROOT, "sample_scenes", "checkerboard.blend")
+CHECKS = ["reader", "generated_coordinates", "engine_matches_numpy", "operator_refuses_bad_scenes",
+          "operator_comparison"]
+
+
+@pytest.fixture(scope="module")
+def blender_checks(tmp_path_factory):
+    out = tmp_path_factory.mktemp("blender")
+    env = dict(os.environ, XDG_CACHE_HOME=str(out / "cache"))
+    result = subprocess.run([sys.executable, os.path.join(ROOT, "tests", "checkerboard_blender_checks.py"),
+                             SCENE, str(out), *CHECKS], capture_output=True, text=True, env=env, timeout=300)
+    return result
+
+
+@pytest.mark.parametrize("check", CHECKS)
+def test_in_blender(blender_checks, check):
+    assert f"PASS {check}" in blender_checks.stdout, blender_checks.stdout[-2000:] + blender_checks.stderr[-3000:]
+
+
+def test_engine_shading_matches_cycles(tmp_path):
+    """Cycles at 1024 samples (box filter 1, no denoising, no adaptive sampling) against the
+    engine's 16384-sample jittered reference, at 64 x 32.  If shading or geometry differed the
+    RMSE would be of the order of the checker contrast (0.9); with the same image it is
+    sampling noise: no larger than our own jittered grid's at 1024 samples (plus slack), it
+    falls when Cycles' sample count rises, and the sky rows agree exactly."""
+    scene = scene_from_dict(bpy_process.export_scene(SCENE)).with_resolution((64, 32))
+    prepared = Prepared(scene)
+    ref, info = reference(prepared, 16384, cache_dir=str(tmp_path / "cache"))
+    answer = bpy_process.render_cycles(SCENE, str(tmp_path), (64, 32), [256, 1024])
+    errors = {}
+    for item in answer["results"]:
+        image = read_exr(item["image"])
+        assert image.shape == ref.shape
+        errors[item["spp"]] = rmse(image, ref)
+        sky = ~np.isfinite(prepared.centre[0][::-1]).any(axis=1)
+        assert sky[:4].all()
+        np.testing.assert_allclose(image[sky], ref[sky], atol=1e-5)   # Cycles: float colour round trip
+        assert abs(float((image - ref).mean())) < 1e-3       # no bias
+    jittered = rmse(render(prepared, samplers.Jittered(1024, seed=5)), ref)
+    print(f"RMSE Cycles vs engine reference at 64x32: {errors}; engine jittered 1024: {jittered:.5f}; "
+          f"reference's own error {info['estimated_error']:.5f}")
+    assert errors[1024] < 1.5 * jittered
+    assert errors[1024] < errors[256] / 1.5
