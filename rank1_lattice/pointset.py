@@ -142,9 +142,10 @@ def build_point_set(unit_points, size, cell=None):
     if not corners:
         empty = np.empty(0, dtype=np.int32)
         return PointSet(positions, index, empty, empty, empty.reshape(0, 2), 0, count)
-    offsets = np.array([(float(cx), float(cy)) for cx, cy in cell], dtype=np.float64) * scale
-    corner_xy = positions[count:, :2].reshape(count, corners, 2)
-    corner_xy[...] = centres[:, None, :] + offsets[None, :, :]
+    offsets = (np.array([(float(cx), float(cy)) for cx, cy in cell], dtype=np.float64) * scale).astype(np.float32)
+    # Summed in float32 straight into the strided corner block (Blender keeps
+    # float32 positions anyway); float64 temporaries cost several times more.
+    np.add(positions[:count, None, :2], offsets[None, :, :], out=positions[count:].reshape(count, corners, 3)[:, :, :2])
     index[count:] = np.repeat(index[:count], corners)
     loop_vertices = np.arange(count, vertices, dtype=np.int32)
     loop_starts = np.arange(0, count * corners, corners, dtype=np.int32)
