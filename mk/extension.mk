@@ -15,7 +15,7 @@ extension: $(EXT_ZIP)
 $(EXT_ZIP): blender_manifest.toml $(EXT_SOURCES) $(CORE_STAMP)
 	@test -f $(WHEEL_DIR)/$(EXT_WHEEL) || { echo "blender_manifest.toml lists $(EXT_WHEEL) but $(WHEEL_DIR) holds: $$(ls $(WHEEL_DIR))" >&2; exit 1; }
 	rm -rf $(EXT_STAGE) && mkdir -p $(EXT_STAGE)/wheels dist
-	tar -C rank1_lattice --exclude=__pycache__ -cf - . | tar -C $(EXT_STAGE) -xf -
+	tar -C rank1_lattice --exclude=__pycache__ --exclude='*.so' --exclude='*.pyc' -cf - . | tar -C $(EXT_STAGE) -xf -
 	cp blender_manifest.toml $(EXT_STAGE)/
 	cp $(WHEEL_DIR)/$(EXT_WHEEL) $(EXT_STAGE)/wheels/
 	rm -f $@
