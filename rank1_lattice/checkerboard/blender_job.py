@@ -23,11 +23,19 @@ def _open(path):
     return bpy
 
 
+def _reader():
+    """from_blender.read_scene, imported from the folder this file is in (source tree or
+    installed extension alike), as a top-level package named after that folder."""
+    import importlib
+    package = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    extra = [p for p in os.environ.get("RANK1_SYS_PATH", "").split(os.pathsep) if p and p not in sys.path]
+    sys.path[:0] = [os.path.dirname(package)] + extra
+    return importlib.import_module(os.path.basename(package) + ".checkerboard.from_blender").read_scene
+
+
 def export(blend, out):
     bpy = _open(blend)
-    here = os.path.dirname(os.path.abspath(__file__))
-    sys.path.insert(0, os.path.dirname(os.path.dirname(here)))
-    from rank1_lattice.checkerboard.from_blender import read_scene  # numpy-only reader
+    read_scene = _reader()
     scene = read_scene(bpy.context.scene, bpy.context.evaluated_depsgraph_get())
     with open(out, "w") as stream:
         stream.write(scene.to_json())

@@ -30,7 +30,10 @@ def _command(args):
 
 
 def run_job(args, timeout=None):
-    result = subprocess.run(_command(args), capture_output=True, text=True, timeout=timeout)
+    # The job imports this package from its folder; our sys.path lets it find the core
+    # wheel wherever Blender installed it (an extension's site-packages, say).
+    env = dict(os.environ, RANK1_SYS_PATH=os.pathsep.join(p for p in sys.path if p))
+    result = subprocess.run(_command(args), capture_output=True, text=True, timeout=timeout, env=env)
     if result.returncode != 0:
         lines = (result.stderr or result.stdout).strip().splitlines()[-3:]
         if any("No module named 'bpy'" in line for line in lines):

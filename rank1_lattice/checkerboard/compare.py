@@ -57,12 +57,13 @@ def _paths(out_dir, names, spp_list, reference_spp, sheet_spp, with_cycles):
             "sheet": os.path.join(out_dir, f"sheet_{sheet_spp}spp.png"),
             "error_vs_spp": os.path.join(out_dir, "error_vs_spp.png"),
             "error_vs_time": os.path.join(out_dir, "error_vs_time.png"),
-            "json": os.path.join(out_dir, "comparison.json")}
+            "json": os.path.join(out_dir, "comparison.json"),
+            "index": os.path.join(out_dir, "index.md")}
 
 
 def _all_paths(paths):
     yield from (p for per_n in paths["images"].values() for p in per_n.values())
-    yield from (paths[key] for key in ("reference", "sheet", "error_vs_spp", "error_vs_time", "json"))
+    yield from (paths[key] for key in ("reference", "sheet", "error_vs_spp", "error_vs_time", "json", "index"))
 
 
 def _prepare_out(out_dir, paths, overwrite):
@@ -181,6 +182,7 @@ def comparison(scene, out_dir, spp_list=DEFAULT_SPP, names=samplers.SAMPLERS, th
         "json": paths["json"],
     }
     _write_json(summary, paths["json"], overwrite)
+    _write_index(summary, paths["index"], overwrite)
     return summary
 
 
@@ -193,6 +195,28 @@ def _write_json(data, path, overwrite):
     with atomic_output(path, overwrite, suffix=".json") as tmp:
         with open(tmp, "w") as stream:
             json.dump(data, stream, indent=1)
+
+
+def _write_index(summary, path, overwrite):
+    """index.md: the table of errors and times, linking the pictures."""
+    name = os.path.basename
+    ref = summary["reference"]
+    lines = ["# Checkerboard anti-aliasing comparison", "",
+             f"Resolution {summary['resolution'][0]} x {summary['resolution'][1]}; error = {summary['error']}; "
+             f"reference: jittered {ref['spp']} spp, its own estimated error {ref['estimated_error']:.2e} "
+             f"(smallest error / reference error = {ref['smallest_error_over_reference_error']:.1f}). "
+             f"Anisotropic lattices beyond distance {summary['threshold']:g}; lattices "
+             f"{'centred' if summary['lattices_centred'] else 'uncentred'}.", "",
+             f"![sheet]({name(summary['sheet'])})", "",
+             f"![error against N]({name(summary['error_vs_spp'])}) ![error against time]({name(summary['error_vs_time'])})",
+             "", "| sampler | spp | L2 error | seconds | image |", "|---|---:|---:|---:|---|"]
+    for sampler, rows in summary["results"].items():
+        for r in rows:
+            lines.append(f"| {sampler} | {r['spp']} | {r['error']:.5f} | {r['seconds']:.3f} | [{name(r['image'])}]({name(r['image'])}) |")
+    lines += ["", f"All numbers: [{name(summary['json'])}]({name(summary['json'])})"]
+    with atomic_output(path, overwrite, suffix=".md") as tmp:
+        with open(tmp, "w") as stream:
+            stream.write("\n".join(lines) + "\n")
 
 
 def _cycles(blend_path, prepared, spp_list, paths, ref_image, overwrite):

@@ -1,0 +1,14 @@
+# Checkerboard anti-aliasing (issue 5): demo comparison at 16 spp on the sample
+# scene, and the renderer benchmark (bench/results/checkerboard.md + .json).
+CHECKERBOARD_DEMO := $(DEMO_OUT)/checkerboard
+
+.PHONY: demo-checkerboard bench-checkerboard
+DEMO_STEPS += demo-checkerboard
+BENCH_STEPS += bench-checkerboard
+
+demo-checkerboard: $(SETUP)
+	rm -rf $(CHECKERBOARD_DEMO)
+	$(PY53) -m rank1_lattice checkerboard sample_scenes/checkerboard.blend --out $(CHECKERBOARD_DEMO) --spp 16 --json
+
+bench-checkerboard: $(SETUP)
+	$(PY53) bench/checkerboard_bench.py --out $(BENCH_OUT)
