@@ -32,6 +32,11 @@ fit     measures the error of candidate lattices (w from 0.2 to 1 in steps
         candidate, so fit is never worse than MMD on the image it scored
         (see fit_parameters for the scoring resolution).
 A flat image (no gradient) falls back to the isotropic MMD lattice (w = 1).
+
+All three look at the source box-filtered by 2 or 4 while that keeps at
+least SCORE_PIXELS_PER_POINT pixels per lattice point (scoring_pixels):
+detail finer than that is far beyond what n points can hold, and the
+choice gets 4 to 16 times cheaper on large sources.
 """
 import dataclasses
 import math
@@ -48,7 +53,7 @@ from .lattice_texture import bake
 from .reconstruct import reconstruct
 
 MODES = ("paper", "tensor", "fit")
-DEFAULT_A_MAX = 12.0      # chosen on the bundled textures: see bench/results/texture.md
+DEFAULT_A_MAX = 390.0     # fitted on the bundled textures (bench/results/texture.md: 387)
 RATIO_CAP = 1000.0
 FLAT = 1e-9
 FIT_WIDTHS = tuple(round(0.2 + 0.04 * k, 2) for k in range(21))     # 0.20, 0.24, ..., 1.00
@@ -173,7 +178,7 @@ def scoring_pixels(pixels, n):
     return box_down(pixels, max(1, width // factor), max(1, height // factor))
 
 
-def fit_parameters(pixels, n, aspect, sigma, method, control=None):
+def fit_parameters(score, n, aspect, sigma, method, control=None):
     """(d, w, geometry, details): the candidate with the smallest measured error.
 
     Candidates: w = FIT_WIDTHS at the tensor direction, each by the paper's
@@ -181,9 +186,9 @@ def fit_parameters(pixels, n, aspect, sigma, method, control=None):
     FIT_ANGLES around the direction for the FIT_KEEP best distinct lattices.  Lattices are scored
     on scoring_pixels (the same X:Y rectangle, fewer pixels) by the nearest
     (Voronoi-average) error, or by the linear reconstruction's error when
-    method is linear.  Each generator is scored once.
+    method is linear.  Each generator is scored once.  `score` is the
+    image the lattice is chosen on (scoring_pixels of the source).
     """
-    score = scoring_pixels(pixels, n)
     height, width, _ = score.shape
 
     fast_error = NearestError(score)
@@ -243,14 +248,15 @@ def choose(pixels, n, aspect, mode="tensor", sigma=st.DEFAULT_SIGMA, rho=st.DEFA
         raise ParameterError(f"mode must be one of {', '.join(MODES)}, got {mode!r}")
     if not (math.isfinite(a_max) and a_max >= 1.0):
         raise ParameterError(f"a_max must be a number >= 1, got {a_max!r}")
+    score = scoring_pixels(pixels, n)
     if mode == "fit":
-        d, w, geometry, details = fit_parameters(pixels, n, aspect, sigma, method, control)
+        d, w, geometry, details = fit_parameters(score, n, aspect, sigma, method, control)
         return Choice(mode, d, w, geometry, details)
     if mode == "paper":
-        d, w, details = paper_parameters(pixels, sigma, rho, a_max)
+        d, w, details = paper_parameters(score, sigma, rho, a_max)
         geometry = anisotropic_geometry(n, d, w, aspect, control)
     else:
-        d, w, details = tensor_parameters(pixels, sigma)
+        d, w, details = tensor_parameters(score, sigma)
         if d is None:
             geometry = anisotropic_geometry(n, d, w, aspect, control)
         else:

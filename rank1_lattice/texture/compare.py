@@ -255,3 +255,38 @@ def claim_text(claim):
 def reproduce(out_dir):
     """Hook for `rank1 reproduce`: the Figure 13/14 comparison into out_dir."""
     return run(out_dir)
+
+
+def demo(out_dir, n=SHEET_N):
+    """`make demo`: the wood grain at n points in every mode: crop sheet, MSE table, index.md.
+
+    The bakes themselves come from `rank1 bake` (mk/texture.mk) as
+    wood_<mode>.exr / .json beside; their reconstructions get PNG previews.
+    """
+    name, path = sample_paths()[0]
+    image = image_io.read_image(path)
+    row, pictures = compare_image(image, n, keep=True)
+    sheet = crop_sheet(image, row, pictures, os.path.join(out_dir, "wood_crops.png"))
+    lines = ["# Lattice textures: wood grain", "",
+             f"`{name}` ({image.width}x{image.height}) represented by {n} pixels on the regular grid, "
+             "the MMD rank-1 lattice and the anisotropic lattice of each mode (paper Figure 13).", "",
+             claim_text(paper_claim({name: {"rows": [row]}}, n)), "",
+             f"![crops]({os.path.basename(sheet)})", "", markdown({name: {"size": [image.width, image.height],
+                                                                          "aspect": list(aspect_of(image.width, image.height)),
+                                                                          "rows": [row]}}), ""]
+    for mode in MODES:
+        record_path = os.path.join(out_dir, f"wood_{mode}.json")
+        recon_path = os.path.join(out_dir, f"wood_{mode}_reconstruction.exr")
+        if os.path.exists(record_path):
+            with open(record_path) as handle:
+                record = json.loads(handle.read().splitlines()[-1])
+            lines.append(f"- `rank1 bake --mode {mode}`: g = {tuple(record['g'])}, w = {record['w']:.3f}, "
+                         f"MSE {record['mse']}, {record['seconds']:.2f} s "
+                         f"([texture](wood_{mode}.exr), [json](wood_{mode}.json))")
+        if os.path.exists(recon_path):
+            preview = os.path.join(out_dir, f"wood_{mode}_reconstruction.png")
+            image_io.write_preview(preview, image_io.read_exr(recon_path)[0])
+            lines.append(f"  ![{mode}]({os.path.basename(preview)})")
+    with open(os.path.join(out_dir, "index.md"), "w") as handle:
+        handle.write("\n".join(lines) + "\n")
+    return os.path.join(out_dir, "index.md")

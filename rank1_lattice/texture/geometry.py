@@ -23,7 +23,7 @@ import numpy as np
 
 from ..errors import Cancelled, ParameterError
 
-CHUNK_PIXELS = 1 << 18          # rows are processed in chunks of about this many pixels
+CHUNK_PIXELS = 1 << 14          # rows in chunks of about this many pixels: temporaries stay in cache
 
 
 @dataclasses.dataclass(frozen=True)

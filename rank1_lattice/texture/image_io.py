@@ -50,6 +50,12 @@ def linear_to_srgb(values):
                     1.055 * values ** (1.0 / 2.4) - 0.055).astype(np.float32)
 
 
+def _first_line(message):
+    """OpenImageIO's messages can span lines; errors here are one line."""
+    lines = (message or "").strip().splitlines()
+    return lines[0] if lines else ""
+
+
 def _is_linear(spec):
     if spec.format.basetype in (oiio.FLOAT, oiio.HALF, oiio.DOUBLE):
         return True
@@ -78,7 +84,7 @@ def _open(path, parameter):
     config.attribute("oiio:UnassociatedAlpha", 1)     # keep colour as stored, not premultiplied
     handle = oiio.ImageInput.open(path, config)
     if handle is None:
-        raise ParameterError(f"{parameter}: cannot read {path}: {oiio.geterror() or 'unknown format'}")
+        raise ParameterError(f"{parameter}: cannot read {path}: {_first_line(oiio.geterror()) or 'unknown format'}")
     return handle, handle.spec()
 
 
@@ -93,7 +99,7 @@ def read_image(path, parameter="IMAGE"):
         pixels = handle.read_image(0, 0, 0, spec.nchannels, "float")
         if pixels is None or handle.has_error:
             raise ParameterError(f"{parameter}: {path} is damaged or truncated: "
-                                 f"{handle.geterror().strip() or 'no pixel data'}")
+                                 f"{_first_line(handle.geterror()) or 'no pixel data'}")
     finally:
         handle.close()
     pixels = np.ascontiguousarray(np.asarray(pixels, dtype=np.float32).reshape(
@@ -139,12 +145,12 @@ def write_exr(path, pixels, channels, metadata=None, overwrite=False, parameter=
     with atomic_output(path, overwrite, parameter, suffix=".exr") as tmp:
         out = oiio.ImageOutput.create(tmp)
         if out is None or not out.open(tmp, spec):
-            raise ParameterError(f"{parameter}: cannot write {path}: {oiio.geterror()}")
+            raise ParameterError(f"{parameter}: cannot write {path}: {_first_line(oiio.geterror())}")
         ok = out.write_image(pixels)
         error = out.geterror()
         out.close()
         if not ok:
-            raise ParameterError(f"{parameter}: writing {path} failed: {error}")
+            raise ParameterError(f"{parameter}: writing {path} failed: {_first_line(error)}")
     return path
 
 
@@ -154,7 +160,7 @@ def read_exr(path, prefix="rank1:", parameter="FILE"):
     try:
         pixels = handle.read_image(0, 0, 0, spec.nchannels, "float")
         if pixels is None or handle.has_error:
-            raise ParameterError(f"{parameter}: {path} is damaged: {handle.geterror()}")
+            raise ParameterError(f"{parameter}: {path} is damaged: {_first_line(handle.geterror())}")
     finally:
         handle.close()
     pixels = np.asarray(pixels, dtype=np.float32).reshape(spec.height, spec.width, spec.nchannels)
