@@ -96,8 +96,12 @@ def _vertical_text(pixels, x, y, text, size=FONT):
     pixels[ys, xs] = np.minimum(pixels[ys, xs], strip[ys.start - y0:ys.stop - y0, xs.start - x0:xs.stop - x0])
 
 
-def line_plot(series, path=None, title="", xlabel="", ylabel="", log_x=True, log_y=True, size=(820, 560)):
-    """Plot series = [(label, xs, ys), ...]; returns the image (height, width, 3)."""
+def line_plot(series, path=None, title="", xlabel="", ylabel="", log_x=True, log_y=True, size=(820, 560),
+              legend="lower left"):
+    """Plot series = [(label, xs, ys), ...]; returns the image (height, width, 3).
+
+    legend: "lower left" (empty for falling error curves), "upper right", ...
+    """
     width, height = size
     left, right, top, bottom = MARGIN
     plot_w, plot_h = width - left - right, height - top - bottom
@@ -146,11 +150,13 @@ def line_plot(series, path=None, title="", xlabel="", ylabel="", log_x=True, log
     draw_text(pixels, left + plot_w / 2, height - 18, xlabel, alignx="center")
     draw_text(pixels, left + plot_w / 2, top - 14, title, FONT + 2, alignx="center")
     _vertical_text(pixels, 18, top + plot_h / 2, ylabel)
-    # Legend, top right inside the axes.
+    # Legend, inside the axes.
     entry = FONT + 6
     box_w = max((len(label) for label, _, _ in series), default=0) * 9 + 44
-    x0, y0 = left + plot_w - box_w - 8, top + 8
-    canvas.rect(x0, y0, x0 + box_w, y0 + entry * len(series) + 8, (1, 1, 1))
+    box_h = entry * len(series) + 8
+    x0 = left + 8 if "left" in legend else left + plot_w - box_w - 8
+    y0 = top + plot_h - box_h - 8 if "lower" in legend else top + 8
+    canvas.rect(x0, y0, x0 + box_w, y0 + box_h, (1, 1, 1))
     for index, (label, _, _) in enumerate(series):
         colour = PALETTE[index % len(PALETTE)]
         y = y0 + 4 + entry * index + entry / 2

@@ -44,7 +44,7 @@ class RANK1_CheckerboardSettings(bpy.types.PropertyGroup):
         name="Sample Counts", description="Comma-separated samples per pixel for the comparison",
         default=",".join(str(n) for n in compare.DEFAULT_SPP))
     reference_samples: bpy.props.IntProperty(
-        name="Reference Samples", description="Jittered samples per pixel of the reference (0: 100 x the largest "
+        name="Reference Samples", description="Jittered samples per pixel of the reference (0: 200 x the largest "
         "count, at least 4096)", default=0, min=0, max=samplers.MAX_SPP)
     use_cycles: bpy.props.BoolProperty(name="Compare With Cycles", default=True,
                                        description="Render the same scene with Cycles at each count as the peer")

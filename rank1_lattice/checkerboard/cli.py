@@ -46,7 +46,7 @@ def add_commands(subparsers, common):
     parser.add_argument("--threshold", type=real("--threshold", 0.0), default=compare.DEFAULT_THRESHOLD,
                         help="distance beyond which anisotropic lattices are used (default %(default)s)")
     parser.add_argument("--reference-spp", type=positive_int("--reference-spp", 2, samplers.MAX_SPP),
-                        help="reference samples per pixel (default: 100 x the largest N, at least 4096)")
+                        help="reference samples per pixel (default: 200 x the largest N, at least 4096)")
     parser.add_argument("--cache", help="reference cache folder (default ~/.cache/rank1-lattice/checkerboard)")
     parser.add_argument("--seed", type=positive_int("--seed", 0, (1 << 31) - 1), default=0)
     parser.add_argument("--no-cycles", action="store_true", help="skip the Cycles peer")

@@ -35,9 +35,11 @@ MAGNIFY = 4
 
 
 def default_reference_spp(spp_list):
-    """A square count at least 100 times the largest N (its jittered error, falling at
-    least as N^-1/2, is then ten times below) and never below 4096."""
-    side = math.isqrt(max(MIN_REFERENCE_SPP, 100 * max(spp_list)) - 1) + 1
+    """A square count at least 200 times the largest N and never below 4096.  A jittered
+    grid's error falls at least as N^-1/2, so 100x would put it ten times below the
+    largest N's jittered error; the better samplers are up to 1.7x lower than jittered
+    on the sample scene, hence 200x (measured: README, "Checkerboard")."""
+    side = math.isqrt(max(MIN_REFERENCE_SPP, 200 * max(spp_list)) - 1) + 1
     return side * side
 
 
