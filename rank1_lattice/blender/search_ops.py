@@ -135,7 +135,7 @@ class RANK1_OT_search(bpy.types.Operator):
         if event.type == 'ESC' and event.value == 'PRESS':
             self._control.cancel()
             return {'RUNNING_MODAL'}
-        if event.type != 'TIMER' or event.timer != self._timer:
+        if event.type != 'TIMER':     # any timer tick polls the worker; Event has no timer id
             return {'PASS_THROUGH'}
         try:
             settings = self._scene.rank1

@@ -198,11 +198,20 @@ def check_modal_search(pkg, search_ops):
         def report(self, level, message):
             self.reports.append((set(level), message))
 
-    timer, removed = Timer(), []
+    class Workspace:
+        def status_text_set(self, text):
+            status_texts.append(text)
+
+    # The stand-ins offer only what the real types offer.
+    for cls, real in ((WindowManager, bpy.types.WindowManager), (Workspace, bpy.types.WorkSpace)):
+        for name in (n for n in vars(cls) if not n.startswith("_")):
+            assert name in real.bl_rna.functions or name in real.bl_rna.properties or hasattr(real, name), name
+    timer, removed, status_texts = Timer(), [], []
     context = types.SimpleNamespace(scene=bpy.context.scene, window=object(), window_manager=WindowManager(),
-                                    workspace=None, preferences=bpy.context.preferences,
+                                    workspace=Workspace(), preferences=bpy.context.preferences,
                                     active_object=None)
-    tick = types.SimpleNamespace(type='TIMER', value='NOTHING', timer=timer)
+    # Only what bpy.types.Event offers: type and value.
+    tick = types.SimpleNamespace(type='TIMER', value='NOTHING')
     settings = bpy.context.scene.rank1
     settings.search_kind, settings.method, settings.aspect_source = 'LATTICE', 'exhaustive', 'SQUARE'
 
@@ -220,7 +229,7 @@ def check_modal_search(pkg, search_ops):
             break
         time.sleep(0.02)
     assert progress[-1] > 0, "no progress shown"
-    assert op.modal(context, types.SimpleNamespace(type='ESC', value='PRESS', timer=None)) == {'RUNNING_MODAL'}
+    assert op.modal(context, types.SimpleNamespace(type='ESC', value='PRESS')) == {'RUNNING_MODAL'}
     for _ in range(500):
         status = op.modal(context, tick)
         if status != {'RUNNING_MODAL'}:
@@ -229,6 +238,7 @@ def check_modal_search(pkg, search_ops):
     assert status == {'CANCELLED'}, status
     assert any("cancelled" in message for _, message in op.reports), op.reports
     assert scene_state() == before and not settings.searching and removed == [timer]
+    assert any(text and "Esc: cancel" in text for text in status_texts) and status_texts[-1] is None
     assert search_ops._active is None
 
     # A short one runs to the end and stores its result.
