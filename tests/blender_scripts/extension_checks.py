@@ -321,36 +321,50 @@ def check_cells(mesh, count, size):
 
 
 class RecordingLayout:
-    """Stands in for UILayout in draw(): every prop and operator must exist."""
+    """Stands in for UILayout in draw(): every prop and operator must exist,
+    and every keyword and icon must be one that UILayout takes."""
 
     def __init__(self, drawn):
         self.drawn = drawn
         self.use_property_split = self.use_property_decorate = False
 
+    @staticmethod
+    def _check(function, kwargs):
+        parameters = bpy.types.UILayout.bl_rna.functions[function].parameters
+        assert set(kwargs) <= set(parameters.keys()), (function, kwargs)
+        if "icon" in kwargs:
+            assert kwargs["icon"] in parameters["icon"].enum_items.keys(), kwargs["icon"]
+
     def prop(self, data, name, **kwargs):
+        self._check("prop", kwargs)
         assert name in data.bl_rna.properties, f"{type(data).__name__} has no property {name!r}"
         self.drawn.append(name)
 
     def operator(self, idname, **kwargs):
+        self._check("operator", kwargs)
         module, _, name = idname.partition(".")
-        assert hasattr(getattr(bpy.ops, module), name) and getattr(getattr(bpy.ops, module), name).poll is not None
         getattr(getattr(bpy.ops, module), name).get_rna_type()      # raises if not registered
         self.drawn.append(idname)
 
-    def label(self, text="", **kwargs):
-        self.drawn.append(text)
+    def label(self, **kwargs):
+        self._check("label", kwargs)
+        self.drawn.append(kwargs.get("text", ""))
 
-    def progress(self, factor=0.0, type="", text=""):
-        assert 0.0 <= factor <= 1.0
-        self.drawn.append(text)
+    def progress(self, **kwargs):
+        self._check("progress", kwargs)
+        assert 0.0 <= kwargs["factor"] <= 1.0
+        self.drawn.append(kwargs.get("text", ""))
 
     def column(self, **kwargs):
+        self._check("column", kwargs)
         return self
 
-    row = box = column
+    def row(self, **kwargs):
+        self._check("row", kwargs)
+        return self
 
     def separator(self, **kwargs):
-        pass
+        self._check("separator", kwargs)
 
 
 def check_drawing(modules):
@@ -382,6 +396,9 @@ def check_drawing(modules):
         props = types.SimpleNamespace(kind=kind, generator=generator, layout=holder.layout, bl_rna=operator_rna)
         operator.draw(props, bpy.context)
     assert {"n", "g", "count", "base", "aspect", "width", "cells", "location"} <= set(drawn[before:])
+    before = len(drawn)
+    modules["menus"].draw_add_mesh(holder, bpy.context)
+    assert drawn[before:] == ["rank1.add_point_set", "rank1.search"]
     preferences = modules["preferences"].Rank1Preferences
     before = len(drawn)
     preferences.draw(types.SimpleNamespace(layout=holder.layout, bl_rna=preferences.bl_rna), bpy.context)
