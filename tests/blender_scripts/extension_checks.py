@@ -506,6 +506,13 @@ def main():
         assert bpy.ops.preferences.addon_disable(module=module_name) == {'FINISHED'}
         assert module_name not in bpy.context.preferences.addons
         check_nothing_left(modules)
+        # Enabling again (Blender re-imports the package) registers everything once more.
+        assert bpy.ops.preferences.addon_enable(module=module_name) == {'FINISHED'}
+        again = {name: sys.modules[f"{module_name}.blender.{name}"] for name in MODULE_NAMES}
+        check_registered(sys.modules[module_name], again)
+        assert bpy.ops.rank1.add_point_set(n=13, generator='MMD') == {'FINISHED'}
+        assert bpy.ops.preferences.addon_disable(module=module_name) == {'FINISHED'}
+        check_nothing_left(again)
         repo_index = [repo.module for repo in bpy.context.preferences.extensions.repos].index('user_default')
         assert bpy.ops.extensions.package_uninstall(repo_index=repo_index, pkg_id="rank1_lattice") == {'FINISHED'}
         assert not os.path.exists(os.path.join(user, "user_default", "rank1_lattice"))
