@@ -16,6 +16,8 @@ from ..core import MAX_ASPECT
 from ..errors import ParameterError
 from .properties import INT32_MAX
 
+DEFAULT_MAX_COUNT = 1 << 20     # sequence points offered by default after a sequence search
+
 
 def _fill(mesh, layer_name, key, values, fallback, fallback_key):
     """Write values into an attribute layer, or the older per-element API."""
@@ -117,8 +119,13 @@ class RANK1_OT_add_point_set(bpy.types.Operator, AddObjectHelper):
         if settings is None or any(self.properties.is_property_set(p) for p in ("kind", "n", "g", "count")):
             return
         g, n = _fits(settings.result_g), _fits(settings.result_n)
-        if settings.result_kind == 'SEQUENCE' and g and n:
-            self.kind, self.g, self.base, self.count = 'SEQUENCE', g, settings.result_base, n[0]
+        if settings.result_kind == 'SEQUENCE' and g:
+            # The largest power of the base up to the sequence's last lattice and
+            # DEFAULT_MAX_COUNT: a quick mesh that can still have cells.
+            base, count = settings.result_base, 1
+            while count * base <= min(int(settings.result_n), DEFAULT_MAX_COUNT):
+                count *= base
+            self.kind, self.g, self.base, self.count = 'SEQUENCE', g, base, count
         elif settings.result_kind in {'LATTICE', 'ANISOTROPIC'} and g and n:
             mmd = settings.result_kind == 'LATTICE' and settings.result_method in {"exact", "exhaustive"}
             self.kind, self.n, self.aspect = 'LATTICE', n[0], tuple(settings.result_aspect)

@@ -302,6 +302,39 @@ def check_point_sets(pkg):
     checked("rank1.add_point_set: bad input is reported by name and adds nothing")
 
 
+def check_defaults_from_scene(pointset_ops):
+    """What Add > Mesh > Rank-1 Point Set starts from (its invoke)."""
+    settings = bpy.context.scene.rank1
+    operator = pointset_ops.RANK1_OT_add_point_set
+
+    def defaults(already_set=()):
+        props = types.SimpleNamespace(properties=types.SimpleNamespace(is_property_set=lambda p: p in already_set),
+                                      kind='LATTICE', generator='MMD', n=1024, g=(47, 19), count=729, base=3,
+                                      aspect=(1, 1))
+        operator._defaults_from_scene(props, bpy.context)
+        return props
+
+    settings.result_kind, settings.n = 'NONE', 77
+    assert (defaults().kind, defaults().n, defaults().generator) == ('LATTICE', 77, 'MMD')
+    settings.search_kind, settings.n, settings.method, settings.aspect_source = 'LATTICE', 56, 'ring', 'CUSTOM'
+    settings.aspect, settings.k = (2, 1), 3
+    assert bpy.ops.rank1.search() == {'FINISHED'}
+    props = defaults()
+    assert (props.n, props.generator, tuple(props.aspect)) == (56, 'CUSTOM', (2, 1))
+    assert props.g == tuple(int(v) for v in settings.result_g.split(","))
+    settings.method = 'exact'
+    assert bpy.ops.rank1.search() == {'FINISHED'} and defaults().generator == 'MMD'
+    settings.search_kind, settings.base, settings.m_min, settings.m_max = 'SEQUENCE', 2, 1, 24
+    settings.sequence_method = 'restricted'
+    assert bpy.ops.rank1.search() == {'FINISHED'}
+    props = defaults()
+    # 2^24 points would be slow to add by default: the largest power of 2 up to 2^20.
+    assert (props.kind, props.base, props.count) == ('SEQUENCE', 2, 1 << 20)
+    assert defaults(already_set=("n",)).kind == 'LATTICE'      # what the caller set wins
+    settings.search_kind, settings.aspect_source, settings.aspect = 'LATTICE', 'SQUARE', (1, 1)
+    checked("Add > Mesh > Rank-1 Point Set starts from the scene's last result")
+
+
 def check_cells(mesh, count, size):
     assert not mesh.validate(verbose=True), "invalid mesh"
     k = len(mesh.vertices) // count - 1
@@ -444,6 +477,7 @@ def run_checks(pkg, set_preferences=None):
     check_modal_search(pkg, modules["search_ops"])
     check_drawing(modules)
     check_point_sets(pkg)
+    check_defaults_from_scene(modules["pointset_ops"])
     check_cli(pkg, modules["cli_command"])
     return modules
 
