@@ -14,6 +14,7 @@ from bpy_extras.object_utils import AddObjectHelper, object_data_add
 from .. import core, pointset
 from ..core import MAX_ASPECT
 from ..errors import ParameterError
+from .aspect import from_settings as aspect_from_settings
 from .properties import INT32_MAX
 
 DEFAULT_MAX_COUNT = 1 << 20     # sequence points offered by default after a sequence search
@@ -132,6 +133,10 @@ class RANK1_OT_add_point_set(bpy.types.Operator, AddObjectHelper):
             self.generator, self.g = ('MMD' if mmd else 'CUSTOM'), g
         else:
             self.kind, self.n, self.generator = 'LATTICE', settings.n, 'MMD'
+            try:
+                self.aspect = aspect_from_settings(settings, context)
+            except ParameterError:
+                pass                 # e.g. no active object: keep 1:1, the search reports it
 
     def execute(self, context):
         try:

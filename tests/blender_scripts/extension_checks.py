@@ -314,8 +314,9 @@ def check_defaults_from_scene(pointset_ops):
         operator._defaults_from_scene(props, bpy.context)
         return props
 
-    settings.result_kind, settings.n = 'NONE', 77
-    assert (defaults().kind, defaults().n, defaults().generator) == ('LATTICE', 77, 'MMD')
+    settings.result_kind, settings.n, settings.aspect_source, settings.aspect = 'NONE', 77, 'CUSTOM', (6, 4)
+    props = defaults()
+    assert (props.kind, props.n, props.generator, tuple(props.aspect)) == ('LATTICE', 77, 'MMD', (3, 2))
     settings.search_kind, settings.n, settings.method, settings.aspect_source = 'LATTICE', 56, 'ring', 'CUSTOM'
     settings.aspect, settings.k = (2, 1), 3
     assert bpy.ops.rank1.search() == {'FINISHED'}
