@@ -91,6 +91,7 @@ def test_cli_refuses_bad_scenes(case, scene_json, tmp_path, monkeypatch, capsys)
     (["--threshold", "-1"], r"--threshold must be a finite number in \[0.0, inf\]"),
     (["--threshold", "nan"], r"--threshold must be a finite number"),
     (["--samplers", "sobol"], r"--samplers must be among"),
+    (["--width", "1.5"], r"--width must be a finite number in \[0.0, 1.0\]"),
 ])
 def test_cli_refuses_bad_parameters(args, message, scene_json, tmp_path, monkeypatch, capsys):
     status, out, err = _main([scene_json(GOOD), "--out", str(tmp_path / "out"), *args], monkeypatch, capsys)

@@ -37,6 +37,9 @@ class RANK1_CheckerboardSettings(bpy.types.PropertyGroup):
         name="Distance Threshold", description="Anisotropic lattices are used where the pixel centre's hit is "
         "farther from the camera than this (scene units); the MMD lattice nearer",
         default=compare.DEFAULT_THRESHOLD, min=0.0, soft_max=100.0, subtype='DISTANCE')
+    width: bpy.props.FloatProperty(name="Spectrum Width", default=0.0, min=0.0, max=1.0,
+                                   description="Width w of the anisotropic lattice search: 0 is the most "
+                                               "anisotropic (the paper's choice), 1 isotropic")
     centre: bpy.props.BoolProperty(name="Centre Lattices", default=True,
                                    description="Shift each lattice so its points' centroid is the pixel centre")
     seed: bpy.props.IntProperty(name="Seed", default=0, min=0)
@@ -70,7 +73,7 @@ class RANK1_CheckerboardEngine(bpy.types.RenderEngine):
             prepared = Prepared(description)
             pattern = samplers.make(settings.sampler, settings.samples, settings.seed, prepared.centre
                                     if settings.sampler == 'anisotropic' else None,
-                                    settings.threshold, centre=settings.centre)
+                                    settings.threshold, centre=settings.centre, width=settings.width)
             control = Control()
 
             def progress(fraction):
@@ -112,6 +115,7 @@ class RANK1_PT_checkerboard(bpy.types.Panel):
         column = layout.column()
         column.active = settings.sampler == 'anisotropic'
         column.prop(settings, "threshold")
+        column.prop(settings, "width")
         layout.prop(settings, "centre")
         layout.prop(settings, "seed")
 

@@ -45,6 +45,8 @@ def add_commands(subparsers, common):
                         help="comma-separated, among " + ", ".join(samplers.SAMPLERS))
     parser.add_argument("--threshold", type=real("--threshold", 0.0), default=compare.DEFAULT_THRESHOLD,
                         help="distance beyond which anisotropic lattices are used (default %(default)s)")
+    parser.add_argument("--width", type=real("--width", 0.0, 1.0), default=0.0,
+                        help="spectrum width w of the anisotropic search, 0 (most anisotropic, the paper) to 1")
     parser.add_argument("--reference-spp", type=positive_int("--reference-spp", 2, samplers.MAX_SPP),
                         help="reference samples per pixel (default: 200 x the largest N, at least 4096)")
     parser.add_argument("--cache", help="reference cache folder (default ~/.cache/rank1-lattice/checkerboard)")
@@ -80,7 +82,8 @@ def run(args):
     records = []
     summary = run_interruptible(
         compare.comparison, scene, args.out, args.spp, args.samplers, args.threshold, args.reference_spp,
-        args.cache, blend, args.seed, args.overwrite, report=records.append, centre=not args.no_centre)
+        args.cache, blend, args.seed, args.overwrite, report=records.append, centre=not args.no_centre,
+        width=args.width)
     for warning in scene.unsupported:
         yield {"warning": warning}
     yield from records

@@ -109,7 +109,7 @@ def sheet(entries, prepared):
 
 def comparison(scene, out_dir, spp_list=DEFAULT_SPP, names=samplers.SAMPLERS, threshold=DEFAULT_THRESHOLD,
                reference_spp=None, cache_dir=None, blend_path=None, seed=0, overwrite=False,
-               sheet_spp=16, control=None, report=None, centre=True):
+               sheet_spp=16, control=None, report=None, centre=True, width=0.0):
     """Run the comparison; returns the dict written to comparison.json.
 
     blend_path: the .blend Cycles renders (None: no Cycles peer).
@@ -117,6 +117,8 @@ def comparison(scene, out_dir, spp_list=DEFAULT_SPP, names=samplers.SAMPLERS, th
     """
     spp_list = check_spp_list(spp_list)
     threshold = samplers.check_threshold(threshold, "--threshold")
+    if not 0.0 <= width <= 1.0:                   # also refuses NaN
+        raise ParameterError(f"--width must be a number in [0, 1], got {width!r}")
     for name in names:
         if name not in samplers.SAMPLERS:
             raise ParameterError(f"--samplers must be among {', '.join(samplers.SAMPLERS)}, got {name!r}")
@@ -142,7 +144,7 @@ def comparison(scene, out_dir, spp_list=DEFAULT_SPP, names=samplers.SAMPLERS, th
         for n in spp_list:
             check_cancel()
             start = time.perf_counter()
-            pattern = samplers.make(name, n, seed, prepared.centre, threshold, centre=centre)
+            pattern = samplers.make(name, n, seed, prepared.centre, threshold, centre=centre, width=width)
             setup = time.perf_counter() - start
             start = time.perf_counter()
             image = render(prepared, pattern, control)
@@ -152,7 +154,7 @@ def comparison(scene, out_dir, spp_list=DEFAULT_SPP, names=samplers.SAMPLERS, th
                       "setup_seconds": setup, "image": path}
             if name == "anisotropic":
                 record["anisotropic_pixels"] = pattern.anisotropic_fraction
-                record["lattices"] = pattern.used
+                record["lattices"] = pattern.generators
             results[name].append(record)
             report(record)
             if n == sheet_spp:
@@ -176,6 +178,7 @@ def comparison(scene, out_dir, spp_list=DEFAULT_SPP, names=samplers.SAMPLERS, th
     summary = {
         "scene_hash": scene.content_hash(), "resolution": list(prepared.scene.resolution),
         "threshold": threshold, "seed": seed, "spp": spp_list, "lattices_centred": centre,
+        "anisotropic_width": width,
         "error": "RMS over all pixels and RGB channels against the reference (linear)",
         "reference": {**ref_info, "path": paths["reference"], "cache_path": ref_info["path"],
                       "smallest_error_over_reference_error": smallest / max(ref_info["estimated_error"], 1e-30)},
@@ -207,7 +210,7 @@ def _write_index(summary, path, overwrite):
              f"Resolution {summary['resolution'][0]} x {summary['resolution'][1]}; error = {summary['error']}; "
              f"reference: jittered {ref['spp']} spp, its own estimated error {ref['estimated_error']:.2e} "
              f"(smallest error / reference error = {ref['smallest_error_over_reference_error']:.1f}). "
-             f"Anisotropic lattices beyond distance {summary['threshold']:g}; lattices "
+             f"Anisotropic lattices (width {summary['anisotropic_width']:g}) beyond distance {summary['threshold']:g}; lattices "
              f"{'centred' if summary['lattices_centred'] else 'uncentred'}.", "",
              f"![sheet]({name(summary['sheet'])})", "",
              f"![error against N]({name(summary['error_vs_spp'])}) ![error against time]({name(summary['error_vs_time'])})",

@@ -9,8 +9,9 @@ contiguous).  The box filter is the plain mean over them.
 - random: N uniform points.
 - mmd: the same maximized-minimum-distance rank-1 lattice in every pixel.
 - mmd-shift: that lattice with a random toroidal shift per pixel.
-- anisotropic: per pixel, the width-0 anisotropic lattice for the direction
-  of the surface normal projected onto the image plane (paper Section 5.1),
+- anisotropic: per pixel, the anisotropic lattice of width `width` (the
+  paper fixes 0) for the direction of the surface normal projected onto
+  the image plane (paper Section 5.1),
   where the centre ray's hit is farther than `threshold`; the MMD lattice
   elsewhere.  Directions are quantized to `direction_bins` angles over 180
   degrees; each lattice is searched once per process and cached.
@@ -110,8 +111,9 @@ class ShiftedLattice:
 
 class LatticeTable:
     """Per-pixel choice among a few lattices: table (K, N, 2), index per pixel."""
-    def __init__(self, table, index):
+    def __init__(self, table, index, generators=()):
         self.table, self.index = np.moveaxis(table, 2, 0).astype(np.float32), index
+        self.generators = list(generators)    # what each anisotropic row is, for reports
         self.count = table.shape[1]
         self.used = table.shape[0] - 1       # anisotropic lattices in use
         self.anisotropic_fraction = float(np.count_nonzero(index)) / max(1, index.size)
@@ -134,8 +136,8 @@ def mmd_lattice(n):
 
 
 @functools.lru_cache(maxsize=None)
-def anisotropic_lattice(n, angle_degrees):
-    return core.anisotropic_search(n, 0.0, angle=angle_degrees)
+def anisotropic_lattice(n, angle_degrees, width=0.0):
+    return core.anisotropic_search(n, width, angle=angle_degrees)
 
 
 def anisotropic_choice(distance, direction, threshold, bins=DEFAULT_DIRECTION_BINS):
@@ -146,11 +148,13 @@ def anisotropic_choice(distance, direction, threshold, bins=DEFAULT_DIRECTION_BI
     return np.where(usable, bin_index, -1)
 
 
-def make(name, n, seed=0, pixel_centres=None, threshold=None, bins=DEFAULT_DIRECTION_BINS, centre=True):
+def make(name, n, seed=0, pixel_centres=None, threshold=None, bins=DEFAULT_DIRECTION_BINS, centre=True,
+         width=0.0):
     """The pattern of sampler `name` for n samples per pixel.
 
     pixel_centres: (distance, direction) at the pixel centres, for anisotropic.
     centre: centre the lattices in the pixel (see above).
+    width: the anisotropic search's spectrum width w in [0, 1] (paper: 0).
     """
     n = check_spp(n)
     if name == "jittered":
@@ -166,9 +170,11 @@ def make(name, n, seed=0, pixel_centres=None, threshold=None, bins=DEFAULT_DIREC
         distance, direction = pixel_centres
         choice = anisotropic_choice(distance, direction, check_threshold(threshold), bins).ravel()
         used = np.unique(choice[choice >= 0])
-        table = [mmd] + [lattice_points(n, anisotropic_lattice(n, float(b) * 180.0 / bins).g, centre)
-                         for b in used]
+        lattices = [(float(b) * 180.0 / bins, anisotropic_lattice(n, float(b) * 180.0 / bins, width)) for b in used]
+        table = [mmd] + [lattice_points(n, lattice.g, centre) for _, lattice in lattices]
         slot = np.zeros(bins + 1, dtype=np.int64)       # bin -> row of the table; -1 -> row 0
         slot[used] = np.arange(1, len(used) + 1)
-        return LatticeTable(np.stack(table), np.where(choice >= 0, slot[choice], 0))
+        generators = [{"angle": angle, "g": list(lattice.g), "min_dist_sq": lattice.min_dist_sq,
+                       "pixels": int(np.count_nonzero(choice == b))} for (angle, lattice), b in zip(lattices, used)]
+        return LatticeTable(np.stack(table), np.where(choice >= 0, slot[choice], 0), generators)
     raise ParameterError(f"sampler must be one of {', '.join(SAMPLERS)}, got {name!r}")
