@@ -12,3 +12,11 @@ demo-checkerboard: $(SETUP)
 
 bench-checkerboard: $(SETUP)
 	$(PY53) bench/checkerboard_bench.py --out $(BENCH_OUT)
+
+# The full comparison of paper Figure 12 (all samplers, N = 4..256, Cycles too) that
+# README quotes: bench/results/checkerboard_comparison/ (the reference is cached).
+.PHONY: bench-checkerboard-comparison
+BENCH_STEPS += bench-checkerboard-comparison
+bench-checkerboard-comparison: $(SETUP)
+	rm -rf $(BENCH_OUT)/checkerboard_comparison
+	$(PY53) -m rank1_lattice checkerboard sample_scenes/checkerboard.blend --out $(BENCH_OUT)/checkerboard_comparison --json
