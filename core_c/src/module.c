@@ -1,0 +1,372 @@
+/* rank1_lattice_core: a thin CPython module over the C library, Limited API
+ * only (abi3, Python >= 3.11).  Arguments are parsed and range-checked here,
+ * the library runs with the GIL released, and every failure becomes a
+ * Python exception with a message that names the parameter. */
+#define Py_LIMITED_API 0x030B0000
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+#include <string.h>
+
+#include "r1.h"
+
+static PyObject *Cancelled;
+
+static PyObject *from_i128(r1_i128 v)
+{
+    char text[48], *p = text + sizeof text - 1;
+    r1_u128 mag = v < 0 ? -(r1_u128)v : (r1_u128)v;
+    *p = '\0';
+    do {
+        *--p = (char)('0' + (int)(mag % 10));
+        mag /= 10;
+    } while (mag);
+    if (v < 0)
+        *--p = '-';
+    return PyLong_FromString(p, NULL, 10);
+}
+
+static PyObject *raise_status(r1_status s, const char *what)
+{
+    switch (s) {
+    case R1_EGCD:
+        PyErr_Format(PyExc_ValueError, "%s: gcd(g1, g2, n) must be 1 for an n-point rank-1 lattice", what);
+        break;
+    case R1_EOVERFLOW:
+        PyErr_Format(PyExc_OverflowError,
+                     "%s: squared norms would exceed 127 bits; use a smaller n or aspect", what);
+        break;
+    case R1_ECANCELLED:
+        PyErr_SetString(Cancelled, "cancelled");
+        break;
+    case R1_ENOMEM:
+        PyErr_NoMemory();
+        break;
+    case R1_EEMPTY:
+        PyErr_Format(PyExc_ValueError, "%s: the search region holds no valid generator (increase k)", what);
+        break;
+    default:
+        PyErr_Format(PyExc_ValueError, "%s: invalid arguments", what);
+    }
+    return NULL;
+}
+
+static bool check_range(long long v, long long lo, long long hi, const char *name)
+{
+    if (v < lo || v > hi) {
+        PyErr_Format(PyExc_ValueError, "%s must be in %lld..%lld, got %lld", name, lo, hi, v);
+        return false;
+    }
+    return true;
+}
+
+static bool make_norm(r1_norm *w, long long x, long long y)
+{
+    if (!check_range(x, 1, 1 << 20, "aspect x") || !check_range(y, 1, 1 << 20, "aspect y"))
+        return false;
+    r1_norm_init(w, x, y);
+    return true;
+}
+
+/* An optional writable int64[3] control buffer, held for the call. */
+typedef struct { Py_buffer view; bool held; } control_hold;
+
+static bool get_control(PyObject *obj, control_hold *hold, r1_control *out)
+{
+    hold->held = false;
+    *out = NULL;
+    if (obj == Py_None)
+        return true;
+    if (PyObject_GetBuffer(obj, &hold->view, PyBUF_WRITABLE | PyBUF_FORMAT | PyBUF_C_CONTIGUOUS) < 0)
+        return false;
+    hold->held = true;
+    if (hold->view.itemsize != 8 || hold->view.len < 24 ||
+        !(hold->view.format && (strcmp(hold->view.format, "q") == 0 || strcmp(hold->view.format, "l") == 0))) {
+        PyBuffer_Release(&hold->view);
+        hold->held = false;
+        PyErr_SetString(PyExc_TypeError, "control must be a writable int64 buffer of at least 3 items");
+        return false;
+    }
+    *out = (r1_control)hold->view.buf;
+    return true;
+}
+
+static void release_control(control_hold *hold)
+{
+    if (hold->held)
+        PyBuffer_Release(&hold->view);
+}
+
+static PyObject *basis_tuple(const r1_basis *b)
+{
+    return Py_BuildValue("(LLLL)", (long long)b->b1.p, (long long)b->b1.q,
+                         (long long)b->b2.p, (long long)b->b2.q);
+}
+
+static PyObject *lattice_tuple(const r1_result *r)
+{
+    PyObject *sq = from_i128(r->min_dist_sq), *basis = basis_tuple(&r->basis);
+    PyObject *t = sq && basis ? Py_BuildValue("(LLOO)", (long long)r->g.p, (long long)r->g.q, sq, basis) : NULL;
+    Py_XDECREF(sq);
+    Py_XDECREF(basis);
+    return t;
+}
+
+static PyObject *py_hexagonal_bound_sq(PyObject *self, PyObject *args)
+{
+    long long n, x, y;
+    (void)self;
+    if (!PyArg_ParseTuple(args, "LLL", &n, &x, &y) || !check_range(n, 1, INT64_MAX, "n") ||
+        !check_range(x, 1, 1 << 20, "aspect x") || !check_range(y, 1, 1 << 20, "aspect y"))
+        return NULL;
+    return from_i128(r1_hexagonal_bound_sq(n, x, y));
+}
+
+static PyObject *py_min_dist(PyObject *self, PyObject *args)
+{
+    long long n, g1, g2, x, y;
+    r1_norm w;
+    r1_basis basis;
+    (void)self;
+    if (!PyArg_ParseTuple(args, "LLLLL", &n, &g1, &g2, &x, &y) || !check_range(n, 1, INT64_MAX, "n") ||
+        !make_norm(&w, x, y))
+        return NULL;
+    r1_status s;
+    Py_BEGIN_ALLOW_THREADS
+    s = r1_min_dist(&w, n, (r1_vec){g1, g2}, &basis);
+    Py_END_ALLOW_THREADS
+    if (s != R1_OK)
+        return raise_status(s, "min_dist");
+    PyObject *sq = from_i128(basis.norm1), *b = basis_tuple(&basis);
+    PyObject *t = sq && b ? Py_BuildValue("(OO)", sq, b) : NULL;
+    Py_XDECREF(sq);
+    Py_XDECREF(b);
+    return t;
+}
+
+static bool parse_method(const char *name, const char *const *names, int count, int *out, const char *param)
+{
+    for (int i = 0; i < count; i++)
+        if (strcmp(name, names[i]) == 0) {
+            *out = i;
+            return true;
+        }
+    PyErr_Format(PyExc_ValueError, "%s must be one of the known methods, got '%s'", param, name);
+    return false;
+}
+
+static PyObject *py_search(PyObject *self, PyObject *args)
+{
+    static const char *const names[] = {"exact", "ring", "korobov", "exhaustive"};
+    long long n, k, x, y;
+    const char *method_name;
+    PyObject *control_obj;
+    int method;
+    r1_norm w;
+    r1_result result;
+    control_hold hold;
+    r1_control control;
+    (void)self;
+    if (!PyArg_ParseTuple(args, "LsLLLO", &n, &method_name, &k, &x, &y, &control_obj) ||
+        !check_range(n, 1, INT64_MAX, "n") || !parse_method(method_name, names, 4, &method, "method") ||
+        (method == R1_RING && !check_range(k, 1, 1 << 20, "k")) || !make_norm(&w, x, y) ||
+        !get_control(control_obj, &hold, &control))
+        return NULL;
+    r1_status s;
+    Py_BEGIN_ALLOW_THREADS
+    s = r1_search((r1_method)method, n, k, &w, control, &result);
+    Py_END_ALLOW_THREADS
+    release_control(&hold);
+    return s != R1_OK ? raise_status(s, "search") : lattice_tuple(&result);
+}
+
+static PyObject *py_anisotropic_search(PyObject *self, PyObject *args)
+{
+    static const char *const names[] = {"fast", "exhaustive"};
+    long long n, x, y;
+    double dx, dy, width;
+    const char *method_name;
+    PyObject *control_obj;
+    int method;
+    r1_norm w;
+    r1_aniso_result result;
+    control_hold hold;
+    r1_control control;
+    (void)self;
+    if (!PyArg_ParseTuple(args, "LdddLLsO", &n, &dx, &dy, &width, &x, &y, &method_name, &control_obj) ||
+        !check_range(n, 1, INT64_MAX, "n") || !parse_method(method_name, names, 2, &method, "method") ||
+        !make_norm(&w, x, y))
+        return NULL;
+    if (!(width >= 0.0 && width <= 1.0))
+        return PyErr_Format(PyExc_ValueError, "width must be in [0, 1], got %R", PyTuple_GetItem(args, 3));
+    if (!isfinite(dx) || !isfinite(dy) || (dx == 0.0 && dy == 0.0))
+        return PyErr_Format(PyExc_ValueError, "direction must be a finite nonzero vector");
+    if (!get_control(control_obj, &hold, &control))
+        return NULL;
+    r1_status s;
+    Py_BEGIN_ALLOW_THREADS
+    s = r1_anisotropic_search(method == 1, n, dx, dy, width, &w, control, &result);
+    Py_END_ALLOW_THREADS
+    release_control(&hold);
+    if (s != R1_OK)
+        return raise_status(s, "anisotropic_search");
+    PyObject *sq = from_i128(result.lattice.min_dist_sq), *basis = basis_tuple(&result.lattice.basis);
+    PyObject *op = from_i128(result.omega_p), *oq = from_i128(result.omega_q);
+    PyObject *t = NULL;
+    if (sq && basis && op && oq)
+        t = Py_BuildValue("(LLOO(OO)dd)", (long long)result.lattice.g.p, (long long)result.lattice.g.q,
+                          sq, basis, op, oq, result.w_l, result.similarity);
+    Py_XDECREF(sq);
+    Py_XDECREF(basis);
+    Py_XDECREF(op);
+    Py_XDECREF(oq);
+    return t;
+}
+
+static PyObject *py_sequence_search(PyObject *self, PyObject *args)
+{
+    static const char *const names[] = {"initial", "restricted", "exhaustive"};
+    long long base, m_min, m_max, k, g1, g2;
+    int has_initial, method;
+    const char *method_name;
+    PyObject *control_obj;
+    control_hold hold;
+    r1_control control;
+    r1_vec g, initial;
+    r1_i128 d[64];
+    (void)self;
+    if (!PyArg_ParseTuple(args, "LLLsLpLLO", &base, &m_min, &m_max, &method_name, &k, &has_initial,
+                          &g1, &g2, &control_obj) ||
+        !check_range(base, 2, INT64_MAX, "base") || !check_range(m_max, 1, 62, "m_max") ||
+        !check_range(m_min, 0, m_max, "m_min") || !check_range(k, 1, 1 << 20, "k") ||
+        !parse_method(method_name, names, 3, &method, "method") ||
+        !get_control(control_obj, &hold, &control))
+        return NULL;
+    initial = (r1_vec){g1, g2};
+    r1_status s;
+    Py_BEGIN_ALLOW_THREADS
+    s = r1_sequence_search((r1_seq_method)method, base, (int)m_min, (int)m_max, k,
+                           has_initial ? &initial : NULL, control, &g, d);
+    Py_END_ALLOW_THREADS
+    release_control(&hold);
+    if (s != R1_OK)
+        return raise_status(s, s == R1_EOVERFLOW ? "sequence_search: base**m_max" : "sequence_search");
+    PyObject *list = PyList_New(m_max - m_min + 1);
+    if (!list)
+        return NULL;
+    for (long long m = m_min; m <= m_max; m++) {
+        PyObject *item = from_i128(d[m - m_min]);
+        if (!item || PyList_SetItem(list, m - m_min, item) < 0) {
+            Py_DECREF(list);
+            return NULL;
+        }
+    }
+    PyObject *t = Py_BuildValue("(LLO)", (long long)g.p, (long long)g.q, list);
+    Py_DECREF(list);
+    return t;
+}
+
+/* A writable C-contiguous float64 or float32 buffer of `rows` × 2 items. */
+static bool get_points_buffer(PyObject *obj, Py_buffer *view, long long *rows, bool *is_double)
+{
+    if (PyObject_GetBuffer(obj, view, PyBUF_WRITABLE | PyBUF_FORMAT | PyBUF_C_CONTIGUOUS) < 0)
+        return false;
+    *is_double = view->itemsize == 8 && view->format && strcmp(view->format, "d") == 0;
+    bool is_float = view->itemsize == 4 && view->format && strcmp(view->format, "f") == 0;
+    if ((!*is_double && !is_float) || view->len % (2 * view->itemsize) != 0) {
+        PyBuffer_Release(view);
+        PyErr_SetString(PyExc_TypeError, "out must be a writable contiguous float64 or float32 array of shape (count, 2)");
+        return false;
+    }
+    *rows = view->len / (2 * view->itemsize);
+    return true;
+}
+
+static PyObject *py_fill_points(PyObject *self, PyObject *args)
+{
+    long long n, g1, g2, rows;
+    PyObject *out;
+    Py_buffer view;
+    bool is_double;
+    (void)self;
+    if (!PyArg_ParseTuple(args, "LLLO", &n, &g1, &g2, &out) || !check_range(n, 1, INT64_MAX, "n") ||
+        !get_points_buffer(out, &view, &rows, &is_double))
+        return NULL;
+    if (rows != n) {
+        PyBuffer_Release(&view);
+        return PyErr_Format(PyExc_ValueError, "out must have n = %lld rows, got %lld", n, rows);
+    }
+    if (!is_double && n > (1 << 24)) {
+        PyBuffer_Release(&view);
+        return PyErr_Format(PyExc_ValueError, "float32 cannot keep n = %lld coordinates distinct (n > 2^24)", n);
+    }
+    r1_status s;
+    Py_BEGIN_ALLOW_THREADS
+    s = is_double ? r1_fill_points_f64(n, (r1_vec){g1, g2}, view.buf)
+                  : r1_fill_points_f32(n, (r1_vec){g1, g2}, view.buf);
+    Py_END_ALLOW_THREADS
+    PyBuffer_Release(&view);
+    if (s != R1_OK)
+        return raise_status(s, "points");
+    Py_RETURN_NONE;
+}
+
+static PyObject *py_fill_sequence_points(PyObject *self, PyObject *args)
+{
+    long long base, g1, g2, rows;
+    PyObject *out;
+    Py_buffer view;
+    bool is_double;
+    (void)self;
+    if (!PyArg_ParseTuple(args, "LLLO", &base, &g1, &g2, &out) || !check_range(base, 2, INT64_MAX, "base") ||
+        !get_points_buffer(out, &view, &rows, &is_double))
+        return NULL;
+    r1_status s;
+    Py_BEGIN_ALLOW_THREADS
+    s = r1_fill_sequence_points(base, (r1_vec){g1, g2}, rows, is_double ? view.buf : NULL,
+                                is_double ? NULL : view.buf);
+    Py_END_ALLOW_THREADS
+    PyBuffer_Release(&view);
+    if (s == R1_EINVAL)
+        return PyErr_Format(PyExc_ValueError, "float32 cannot keep base^M > 2^24 coordinates distinct; use float64");
+    if (s != R1_OK)
+        return raise_status(s, "sequence_points");
+    Py_RETURN_NONE;
+}
+
+static PyMethodDef methods[] = {
+    {"hexagonal_bound_sq", py_hexagonal_bound_sq, METH_VARARGS,
+     "hexagonal_bound_sq(n, x, y) -> floor(2nxy/sqrt(3)), exactly"},
+    {"min_dist", py_min_dist, METH_VARARGS,
+     "min_dist(n, g1, g2, x, y) -> (lambda1_sq, reduced basis (p1, q1, p2, q2))"},
+    {"search", py_search, METH_VARARGS,
+     "search(n, method, k, x, y, control) -> (g1, g2, lambda1_sq, basis)"},
+    {"anisotropic_search", py_anisotropic_search, METH_VARARGS,
+     "anisotropic_search(n, dx, dy, width, x, y, method, control) -> (g1, g2, lambda1_sq, basis, omega, w_L, similarity)"},
+    {"sequence_search", py_sequence_search, METH_VARARGS,
+     "sequence_search(base, m_min, m_max, method, k, has_initial, g1, g2, control) -> (g1, g2, d)"},
+    {"fill_points", py_fill_points, METH_VARARGS, "fill_points(n, g1, g2, out): the n lattice points"},
+    {"fill_sequence_points", py_fill_sequence_points, METH_VARARGS,
+     "fill_sequence_points(base, g1, g2, out): the first len(out) points of the lattice sequence"},
+    {NULL, NULL, 0, NULL},
+};
+
+static struct PyModuleDef module = {
+    PyModuleDef_HEAD_INIT, "rank1_lattice_core",
+    "Exact integer core of rank1-lattice: reduction and every search (Limited API).", -1, methods,
+    NULL, NULL, NULL, NULL,
+};
+
+PyMODINIT_FUNC PyInit_rank1_lattice_core(void)
+{
+    PyObject *m = PyModule_Create(&module);
+    if (!m)
+        return NULL;
+    Cancelled = PyErr_NewException("rank1_lattice_core.Cancelled", NULL, NULL);
+    if (!Cancelled || PyModule_AddObject(m, "Cancelled", Cancelled) < 0) {
+        Py_XDECREF(Cancelled);
+        Py_DECREF(m);
+        return NULL;
+    }
+    Py_INCREF(Cancelled);   /* PyModule_AddObject stole one reference; keep ours */
+    return m;
+}

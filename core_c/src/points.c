@@ -1,0 +1,106 @@
+/* Point sets in exact integers (notes §7): x_i = (i·g mod n) / n, stepped
+ * incrementally, and lattice sequences x_i = (rev(i)·g mod b^M) / b^M with
+ * the M-digit reversal rev updated digit by digit.  Only the final
+ * division is floating point. */
+#include "r1.h"
+
+static r1_status prepare(r1_i64 n, r1_vec *g)
+{
+    if (n < 1)
+        return R1_EINVAL;
+    g->p = r1_mod(g->p, n);
+    g->q = r1_mod(g->q, n);
+    return r1_gcd(r1_gcd(g->p, g->q), n) == 1 ? R1_OK : R1_EGCD;
+}
+
+r1_status r1_fill_points_f64(r1_i64 n, r1_vec g, double *out)
+{
+    r1_status s = prepare(n, &g);
+    if (s != R1_OK)
+        return s;
+    r1_i64 x = 0, y = 0;
+    const double dn = (double)n;
+    for (r1_i64 i = 0; i < n; i++) {
+        out[2 * i] = (double)x / dn;
+        out[2 * i + 1] = (double)y / dn;
+        x += g.p - n;   /* x + g - n stays within int64 for any x, g < n */
+        if (x < 0)
+            x += n;
+        y += g.q - n;
+        if (y < 0)
+            y += n;
+    }
+    return R1_OK;
+}
+
+r1_status r1_fill_points_f32(r1_i64 n, r1_vec g, float *out)
+{
+    if (n > (1 << 24))
+        return R1_EINVAL;   /* float32 would merge distinct coordinates */
+    r1_status s = prepare(n, &g);
+    if (s != R1_OK)
+        return s;
+    r1_i64 x = 0, y = 0;
+    const float fn = (float)n;   /* exact for n <= 2^24: one correctly rounded division */
+    for (r1_i64 i = 0; i < n; i++) {
+        out[2 * i] = (float)x / fn;
+        out[2 * i + 1] = (float)y / fn;
+        x += g.p;
+        if (x >= n)
+            x -= n;
+        y += g.q;
+        if (y >= n)
+            y -= n;
+    }
+    return R1_OK;
+}
+
+r1_status r1_fill_sequence_points(r1_i64 base, r1_vec g, r1_i64 count, double *out64, float *out32)
+{
+    if (base < 2 || count < 0)
+        return R1_EINVAL;
+    int digits = 0;
+    r1_i64 scale = 1;
+    r1_i64 place[64];   /* place[j] = b^(M-1-j): the weight of digit j in rev(i) */
+    while (scale < count || digits == 0) {
+        if (scale > INT64_MAX / base)
+            return R1_EOVERFLOW;
+        scale *= base;
+        digits++;
+    }
+    if (out32 && scale > (1 << 24))
+        return R1_EINVAL;
+    for (int j = 0; j < digits; j++) {
+        place[j] = 1;
+        for (int t = 0; t < digits - 1 - j; t++)
+            place[j] *= base;
+    }
+    if (r1_gcd(r1_gcd(g.p, g.q), base) != 1)
+        return R1_EGCD;
+    g.p = r1_mod(g.p, scale);
+    g.q = r1_mod(g.q, scale);
+    int digit[64] = {0};
+    r1_i64 rev = 0;
+    for (r1_i64 i = 0; i < count; i++) {
+        r1_i64 x = (r1_i64)(((r1_i128)rev * g.p) % scale);
+        r1_i64 y = (r1_i64)(((r1_i128)rev * g.q) % scale);
+        if (out64) {
+            /* long double keeps x and b^M exact below 2^64 */
+            out64[2 * i] = (double)((long double)x / scale);
+            out64[2 * i + 1] = (double)((long double)y / scale);
+        } else {
+            out32[2 * i] = (float)x / (float)scale;
+            out32[2 * i + 1] = (float)y / (float)scale;
+        }
+        /* i + 1: carry through the digits, mirrored in rev */
+        for (int j = 0; j < digits; j++) {
+            if (++digit[j] < base) {
+                rev += place[j];
+                break;
+            }
+            digit[j] = 0;
+            rev -= (base - 1) * place[j];
+        }
+    }
+    return R1_OK;
+}

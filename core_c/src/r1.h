@@ -1,0 +1,130 @@
+/* rank1-lattice core: exact integer arithmetic for 2D rank-1 lattices.
+ *
+ * Everything works in the n-scaled lattice  Λ = Z·g + n·Z²  ⊂ Z²  and in the
+ * weighted norm ‖(p,q)‖² = X²p² + Y²q² of an X:Y domain (X = Y = 1 is the
+ * Euclidean case).  Coordinates fit int64; squared norms and inner products
+ * use 128-bit integers with overflow checks, so every n < 2^63 is exact and
+ * anything that would overflow is reported as R1_EOVERFLOW, never wrapped.
+ *
+ * Pure functions: no globals, no I/O, no Python.  Long loops poll an
+ * optional control block so a caller in another thread can cancel.
+ */
+#ifndef R1_H
+#define R1_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+typedef int64_t r1_i64;
+typedef __int128 r1_i128;
+typedef unsigned __int128 r1_u128;
+
+typedef enum {
+    R1_OK = 0,
+    R1_EINVAL,      /* an argument is out of range (the caller names it) */
+    R1_EGCD,        /* gcd(g1, g2, n) != 1: not an n-point rank-1 lattice */
+    R1_EOVERFLOW,   /* a squared norm would not fit 127 bits */
+    R1_ECANCELLED,  /* control->cancel was set */
+    R1_ENOMEM,
+    R1_EEMPTY       /* the search region holds no valid generator */
+} r1_status;
+
+/* Shared with another thread: [0] cancel flag (read), [1] done, [2] total
+ * (written).  NULL means no control. */
+typedef volatile r1_i64 *r1_control;
+
+typedef struct { r1_i64 p, q; } r1_vec;
+
+/* The norm of an X:Y domain. */
+typedef struct {
+    r1_i64 x, y;
+    r1_i128 x2, y2;
+} r1_norm;
+
+typedef struct {
+    r1_vec b1, b2;      /* reduced: ‖b1‖ <= ‖b2‖, |<b1,b2>| <= ‖b1‖²/2 */
+    r1_i128 norm1;      /* ‖b1‖² = λ1² */
+} r1_basis;
+
+typedef struct {
+    r1_vec g;           /* reported generator */
+    r1_i128 min_dist_sq;
+    r1_basis basis;     /* reduced basis of Λ(n, g) */
+} r1_result;
+
+typedef enum { R1_EXACT, R1_RING, R1_KOROBOV, R1_EXHAUSTIVE } r1_method;
+typedef enum { R1_SEQ_INITIAL, R1_SEQ_RESTRICTED, R1_SEQ_EXHAUSTIVE } r1_seq_method;
+
+/* ---- arithmetic.c ---- */
+r1_i64 r1_gcd(r1_i64 a, r1_i64 b);                 /* >= 0, of |a|, |b| */
+r1_i64 r1_bezout(r1_i64 a, r1_i64 b, r1_i64 *u, r1_i64 *v);  /* u·a + v·b = gcd >= 0 */
+r1_i64 r1_mod(r1_i64 a, r1_i64 n);                 /* in [0, n) */
+r1_i128 r1_round_ratio(r1_i128 dot, r1_i128 den);  /* floor(dot/den + 1/2), den > 0 */
+uint64_t r1_isqrt(r1_u128 v);                      /* floor(sqrt(v)) */
+bool r1_norm_init(r1_norm *w, r1_i64 x, r1_i64 y);
+bool r1_norm_sq(const r1_norm *w, r1_vec v, r1_i128 *out);
+bool r1_dot(const r1_norm *w, r1_vec a, r1_vec b, r1_i128 *out);
+r1_i128 r1_hexagonal_bound_sq(r1_i64 n, r1_i64 x, r1_i64 y);  /* floor(2nXY/√3) */
+bool r1_poll(r1_control c, r1_i64 done);           /* true: cancelled */
+void r1_mul_wide(r1_u128 a, r1_u128 b, r1_u128 *hi, r1_u128 *lo);  /* 256-bit a·b */
+
+/* ---- reduce.c ---- */
+bool r1_is_generator(r1_vec v, r1_i64 n);
+r1_status r1_hnf(r1_i64 n, r1_vec g, r1_vec *b1, r1_vec *b2);
+r1_status r1_reduce(const r1_norm *w, r1_vec b1, r1_vec b2, r1_basis *out);
+r1_status r1_min_dist(const r1_norm *w, r1_i64 n, r1_vec g, r1_basis *out);
+
+/* Tie-break key of a lattice: its shortest generator in the norm, folded
+ * (fold = 2: swap and signs, the octant 0 <= q <= p; 1: signs, the quadrant;
+ * 0: sign of the whole vector only, so p > 0 or p = 0 < q). */
+typedef struct { r1_i128 norm; r1_vec v; } r1_key;
+bool r1_key_less(const r1_key *a, const r1_key *b);
+r1_vec r1_fold(r1_vec v, int fold);
+r1_status r1_shortest_generator(const r1_norm *w, r1_i64 n, const r1_basis *basis,
+                                int fold, r1_key *out);
+int r1_fold_for(const r1_norm *w);                 /* 2 if X == Y else 1 */
+
+/* ---- shells.c: integer vectors by norm ---- */
+/* Calls visit(ctx, v, ‖v‖²) for every v != 0 with lo <= ‖v‖² <= hi in the
+ * region of `fold` (2: octant 0 <= q <= p; 1: quadrant p, q >= 0; 0: the
+ * half-plane p > 0 or p = 0 < q).  Stops at the first non-OK status. */
+typedef r1_status (*r1_point_visitor)(void *ctx, r1_vec v, r1_i128 norm);
+r1_status r1_visit_region(const r1_norm *w, r1_i128 lo, r1_i128 hi, int fold,
+                          r1_point_visitor visit, void *ctx);
+r1_i128 r1_max_min_dist_sq(const r1_norm *w, r1_i64 n);   /* min(bound, X²n², Y²n²) */
+
+/* Lattices of determinant n that have b1 as a shortest vector (notes §3):
+ * calls visit(ctx, basis) with each one's reduced basis (b1 first). */
+typedef r1_status (*r1_lattice_visitor)(void *ctx, const r1_basis *basis);
+r1_status r1_lattices_with_shortest(const r1_norm *w, r1_i64 n, r1_vec b1, r1_i128 norm1,
+                                    r1_lattice_visitor visit, void *ctx);
+
+/* ---- search.c ---- */
+/* Squared-norm range of the paper's ring nl ± k/2, nl = sqrt(2nXY/√3). */
+void r1_ring_bounds(const r1_norm *w, r1_i64 n, r1_i64 k, r1_i128 *lo, r1_i128 *hi);
+r1_status r1_search(r1_method method, r1_i64 n, r1_i64 k, const r1_norm *w,
+                    r1_control c, r1_result *out);
+
+/* ---- sequence.c ---- */
+/* d_out holds λ1²(L(base^m, g)) for m = m_min..m_max. */
+r1_status r1_sequence_search(r1_seq_method method, r1_i64 base, int m_min, int m_max,
+                             r1_i64 k, const r1_vec *initial, r1_control c,
+                             r1_vec *g_out, r1_i128 *d_out);
+r1_status r1_sequence_d(r1_i64 base, int m_min, int m_max, r1_vec g, r1_i128 *d_out);
+
+/* ---- anisotropic.c ---- */
+typedef struct {
+    r1_result lattice;
+    r1_i128 omega_p, omega_q;   /* orientation in domain coordinates (Eq. 7) */
+    double w_l, similarity;
+} r1_aniso_result;
+r1_status r1_anisotropic_search(bool exhaustive, r1_i64 n, double dx, double dy, double width,
+                                const r1_norm *w, r1_control c, r1_aniso_result *out);
+
+/* ---- points.c ---- */
+r1_status r1_fill_points_f64(r1_i64 n, r1_vec g, double *out);
+r1_status r1_fill_points_f32(r1_i64 n, r1_vec g, float *out);
+r1_status r1_fill_sequence_points(r1_i64 base, r1_vec g, r1_i64 count, double *out64, float *out32);
+
+#endif

@@ -1,0 +1,118 @@
+/* Integer vectors by norm, and the lattices that have a given vector as
+ * their shortest (notes §3): the building blocks of the exact, ring,
+ * sequence and anisotropic searches. */
+#include "r1.h"
+
+r1_i128 r1_max_min_dist_sq(const r1_norm *w, r1_i64 n)
+{
+    /* (n, 0) and (0, n) lie in every lattice, so λ1² <= min(X²n², Y²n²). */
+    r1_i128 best = r1_hexagonal_bound_sq(n, w->x, w->y), side;
+    if (r1_norm_sq(w, (r1_vec){n, 0}, &side) && side < best)
+        best = side;
+    if (r1_norm_sq(w, (r1_vec){0, n}, &side) && side < best)
+        best = side;
+    return best;
+}
+
+/* smallest v >= 0 with v² >= m (m may be <= 0) */
+static r1_i64 ceil_sqrt(r1_i128 m)
+{
+    if (m <= 0)
+        return 0;
+    return (r1_i64)r1_isqrt((r1_u128)(m - 1)) + 1;
+}
+
+static r1_i128 ceil_div(r1_i128 a, r1_i128 b)   /* b > 0 */
+{
+    return a <= 0 ? -((-a) / b) : (a + b - 1) / b;
+}
+
+/* Rows over the coordinate of the larger weight (fewer rows), columns by
+ * exact integer square roots. */
+r1_status r1_visit_region(const r1_norm *w, r1_i128 lo, r1_i128 hi, int fold,
+                          r1_point_visitor visit, void *ctx)
+{
+    if (lo < 1)
+        lo = 1;
+    if (hi < lo)
+        return R1_OK;
+    bool rows_p = w->x2 >= w->y2;
+    r1_i128 wu = rows_p ? w->x2 : w->y2, wv = rows_p ? w->y2 : w->x2;
+    r1_i64 umax = (r1_i64)r1_isqrt((r1_u128)(hi / wu));
+    for (r1_i64 u = 0; u <= umax; u++) {
+        r1_i128 uu = wu * u * u;
+        r1_i64 vmax = (r1_i64)r1_isqrt((r1_u128)((hi - uu) / wv));
+        r1_i64 vmin = ceil_sqrt(ceil_div(lo - uu, wv));
+        if (fold == 2 && vmax > u)
+            vmax = u;   /* octant 0 <= q <= p (fold 2 needs X == Y, so rows_p) */
+        for (r1_i64 v = vmin; v <= vmax; v++) {
+            r1_vec pt = rows_p ? (r1_vec){u, v} : (r1_vec){v, u};
+            if (pt.p == 0 && pt.q == 0)
+                continue;
+            r1_i128 norm = uu + wv * v * v;
+            r1_status s = visit(ctx, pt, norm);
+            if (s == R1_OK && fold == 0 && pt.p > 0 && pt.q > 0)
+                s = visit(ctx, (r1_vec){pt.p, -pt.q}, norm);
+            if (s != R1_OK)
+                return s;
+        }
+    }
+    return R1_OK;
+}
+
+/* b2 -= round(<b1,b2>/‖b1‖²)·b1 with checked 128-bit arithmetic. */
+static r1_status size_reduce(const r1_norm *w, r1_vec b1, r1_i128 norm1, r1_vec *b2, r1_i128 *norm2)
+{
+    r1_i128 dot, q, mp, mq;
+    if (!r1_dot(w, b1, *b2, &dot))
+        return R1_EOVERFLOW;
+    q = r1_round_ratio(dot, norm1);
+    if (__builtin_mul_overflow(q, (r1_i128)b1.p, &mp) || __builtin_mul_overflow(q, (r1_i128)b1.q, &mq))
+        return R1_EOVERFLOW;
+    mp = b2->p - mp;
+    mq = b2->q - mq;
+    if (mp > INT64_MAX || mp < -INT64_MAX || mq > INT64_MAX || mq < -INT64_MAX)
+        return R1_EOVERFLOW;
+    *b2 = (r1_vec){(r1_i64)mp, (r1_i64)mq};
+    return r1_norm_sq(w, *b2, norm2) ? R1_OK : R1_EOVERFLOW;
+}
+
+r1_status r1_lattices_with_shortest(const r1_norm *w, r1_i64 n, r1_vec b1, r1_i128 norm1,
+                                    r1_lattice_visitor visit, void *ctx)
+{
+    r1_i64 h = r1_gcd(b1.p, b1.q);
+    if (h == 0 || n % h != 0)
+        return R1_OK;
+    r1_i64 p = b1.p / h, q = b1.q / h, big_n = n / h;
+    /* Solve p·s − q·r = N with a small solution: s ≡ N·p⁻¹ (mod |q|). */
+    r1_i64 r0, s0;
+    if (q == 0) {               /* then p = ±1 */
+        r0 = 0;
+        s0 = p * big_n;
+    } else {
+        r1_i64 m = q < 0 ? -q : q, inv, unused;
+        r1_bezout(r1_mod(p, m), m, &inv, &unused);
+        uint64_t inv_m = (uint64_t)r1_mod(inv, m), n_m = (uint64_t)(big_n % m);
+        s0 = m < (1LL << 32) ? (r1_i64)(n_m * inv_m % (uint64_t)m)
+                             : (r1_i64)((r1_u128)n_m * inv_m % (r1_u128)m);
+        r1_i64 pa = p < 0 ? -p : p;
+        r0 = pa < (1LL << 31) && m < (1LL << 31) ? (p * s0 - big_n) / q
+                                               : (r1_i64)(((r1_i128)p * s0 - big_n) / q);
+    }
+    for (r1_i64 t = 0; t < h; t++) {
+        r1_vec b2 = {r0 + t * p, s0 + t * q};
+        if (r1_gcd(r1_gcd(h, b2.p), b2.q) != 1)
+            continue;           /* the gcd of all entries must be 1: a rank-1 lattice */
+        r1_i128 norm2;
+        r1_status s = size_reduce(w, b1, norm1, &b2, &norm2);
+        if (s != R1_OK)
+            return s;
+        if (norm2 < norm1)
+            continue;           /* b1 is not a shortest vector of this lattice */
+        r1_basis basis = {b1, b2, norm1};
+        s = visit(ctx, &basis);
+        if (s != R1_OK)
+            return s;
+    }
+    return R1_OK;
+}
