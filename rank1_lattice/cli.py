@@ -20,6 +20,10 @@ PROGRAM = "rank1"
 
 class _Parser(argparse.ArgumentParser):
     def error(self, message):
+        # "argument --n: --n must be ..." says the name twice; keep one.
+        head, _, rest = message.partition(": ")
+        if head.startswith("argument ") and head.split()[-1].split("/")[0] in rest:
+            message = rest
         raise ParameterError(f"{self.prog}: {message}")
 
 
@@ -58,7 +62,7 @@ def main(argv=None):
         message = "interrupted"
     except SystemExit as exit_:  # --help
         return exit_.code or 0
-    print(f"{PROGRAM}: error: {message}", file=sys.stderr)
+    print(message if message.startswith(PROGRAM) else f"{PROGRAM}: {message}", file=sys.stderr)
     if want_json:
         print(json.dumps({"error": message}), flush=True)
     return 2
