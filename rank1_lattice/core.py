@@ -129,7 +129,7 @@ def check_generator(n, g, name="g"):
     g1, g2 = _pair(g, name)
     if math.gcd(math.gcd(g1, g2), n) != 1:
         raise ParameterError(
-            f"{name}={g1},{g2} does not define an {n}-point rank-1 lattice: "
+            f"{name}=({g1}, {g2}) does not define a rank-1 lattice with n={n} points: "
             f"gcd(g1, g2, n) must be 1, got {math.gcd(math.gcd(g1, g2), n)}")
     return g1, g2
 
