@@ -18,12 +18,15 @@ SETUP := $(VENV53)/.core $(VENV50)/.core
 DEMO_OUT ?= demo_output
 BENCH_OUT ?= bench/results
 
+# Scripts and tests import the add-on from this checkout.
+export PYTHONPATH := $(CURDIR)
+
 # Feature fragments append to these lists.
-DEMO_STEPS :=
+DEMO_STEPS := demo-core
 BENCH_STEPS :=
 TEST_STEPS :=
 
-.PHONY: all setup core test test-53 test-50 demo bench clean
+.PHONY: all setup core test test-53 test-50 demo demo-core bench clean
 all: setup
 
 $(VENV53)/.ready:
@@ -60,6 +63,12 @@ test-53: $(SETUP)
 	$(PY53) -m pytest -q
 test-50: $(SETUP)
 	$(PY50) -m pytest -q
+
+# The main job: searches on a table of n, and the paper's numerical evidence.
+demo-core: $(SETUP)
+	rm -rf $(DEMO_OUT)/core $(DEMO_OUT)/reproduce
+	$(PY53) tools/demo_core.py $(DEMO_OUT)/core
+	$(PY53) -m rank1_lattice reproduce --out $(DEMO_OUT)/reproduce
 
 demo: $(SETUP) $(DEMO_STEPS)
 	$(PY53) tools/demo_index.py $(DEMO_OUT)
