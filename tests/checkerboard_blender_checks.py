@@ -1,7 +1,7 @@
 """Run inside Blender (bpy) by test_checkerboard_blender.py: one check per argument.
 
     python tests/checkerboard_blender_checks.py SCENE.blend OUT_DIR CHECK...
-Prints "PASS <check>" for each check that passed; any failure raises.
+Prints "PASS <check>" for each check that passed, "FAIL <check>" and the traceback otherwise.
 """
 import os
 import sys
@@ -86,6 +86,25 @@ def check_engine_matches_numpy():
     assert not np.array_equal(results["mmd"], results["anisotropic"])
 
 
+def check_engine_reports():
+    """F12 warns about what it does not render and refuses a bad scene with an error."""
+    scene = open_scene()
+    scene.render.engine = 'RANK1_CHECKERBOARD'
+    bpy.ops.mesh.primitive_cube_add(location=(0, 5, 0.5))
+    bpy.ops.render.render()               # the warning goes to the log the test reads
+    print("ENGINE-WARNING-ABOVE", flush=True)
+    scene.camera.location = (0, 0, -1)
+    bpy.context.view_layer.update()
+    before = snapshot(scene)
+    try:
+        bpy.ops.render.render()
+    except RuntimeError as error:
+        assert "is below plane 'Checker Plane'" in str(error), str(error)
+    else:
+        raise AssertionError("a camera below the plane was rendered")
+    assert snapshot(scene) == before
+
+
 def check_operator_refuses_bad_scenes():
     scene = open_scene()
     camera = scene.camera
@@ -125,8 +144,13 @@ def check_operator_comparison():
 
 
 if __name__ == "__main__":
+    import traceback
     rank1_lattice.register()
     for name in sys.argv[3:]:
-        globals()["check_" + name]()
-        print("PASS", name, flush=True)
+        try:
+            globals()["check_" + name]()
+        except Exception:                    # report it and go on with the other checks
+            print("FAIL", name, traceback.format_exc(), flush=True)
+        else:
+            print("PASS", name, flush=True)
     rank1_lattice.unregister()

@@ -14,8 +14,8 @@ from rank1_lattice.checkerboard.scene import scene_from_dict
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SCENE = os.path.join(ROOT, "sample_scenes", "checkerboard.blend")
-CHECKS = ["reader", "generated_coordinates", "engine_matches_numpy", "operator_refuses_bad_scenes",
-          "operator_comparison"]
+CHECKS = ["reader", "generated_coordinates", "engine_matches_numpy", "engine_reports",
+          "operator_refuses_bad_scenes", "operator_comparison"]
 
 
 @pytest.fixture(scope="module")
@@ -30,6 +30,11 @@ def blender_checks(tmp_path_factory):
 @pytest.mark.parametrize("check", CHECKS)
 def test_in_blender(blender_checks, check):
     assert f"PASS {check}" in blender_checks.stdout, blender_checks.stdout[-2000:] + blender_checks.stderr[-3000:]
+
+
+def test_engine_warning_lists_the_unsupported_object(blender_checks):
+    log = (blender_checks.stdout + blender_checks.stderr).split("ENGINE-WARNING-ABOVE")[0]
+    assert "Rank-1 Checkerboard does not render: Cube (MESH): mesh is not flat" in log
 
 
 def test_engine_shading_matches_cycles(tmp_path):

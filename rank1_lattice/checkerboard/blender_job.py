@@ -76,7 +76,8 @@ def cycles(blend, out_dir, resolution, counts, out):
         bpy.data.images["Render Result"].save_render(filepath=path, scene=scene)
         results.append({"spp": n, "seconds": seconds, "image": path})
     with open(out, "w") as stream:
-        json.dump({"blender": bpy.app.version_string, "results": results}, stream)
+        json.dump({"blender": bpy.app.version_string, "sampling_pattern": settings.sampling_pattern,
+                   "results": results}, stream)
 
 
 if __name__ == "__main__":

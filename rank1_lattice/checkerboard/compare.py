@@ -239,5 +239,5 @@ def _cycles(blend_path, prepared, spp_list, paths, ref_image, overwrite):
                                      f"{ref_image.shape[1]}x{ref_image.shape[0]}")
             results.append({"sampler": "cycles", "spp": item["spp"], "error": rmse(image, ref_image),
                             "seconds": item["seconds"], "image": target})
-    return {"blender": answer["blender"], "results": results,
+    return {"blender": answer["blender"], "sampling_pattern": answer.get("sampling_pattern"), "results": results,
             "settings": "CPU, box pixel filter width 1, no denoising, no adaptive sampling, seed 0, Standard view"}
