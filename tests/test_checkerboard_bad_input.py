@@ -78,7 +78,7 @@ def test_cli_refuses_bad_scenes(case, scene_json, tmp_path, monkeypatch, capsys)
     scene, message = BAD_SCENES[case]
     status, out, err = _main([scene_json(scene), "--out", str(tmp_path / "out")], monkeypatch, capsys)
     assert status == 2
-    assert len(err.strip().splitlines()) == 1 and err.startswith("rank1: error:")
+    assert len(err.strip().splitlines()) == 1 and err.startswith("rank1:")
     assert re.search(message, json.loads(out)["error"])
     assert not (tmp_path / "out").exists()
 

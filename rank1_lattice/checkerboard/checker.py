@@ -9,12 +9,12 @@ equals the z parity.  Factor 1 selects Color1, 0 selects Color2.
 """
 import numpy as np
 
-_NUDGE = np.float32(0.000001)
-_SHRINK = np.float32(0.999999)
+NUDGE = np.float32(0.000001)
+SHRINK = np.float32(0.999999)
 
 
 def _parity(coordinate):
-    p = (coordinate + _NUDGE) * _SHRINK          # float32 arithmetic, as in the kernel
+    p = (coordinate + NUDGE) * SHRINK          # float32 arithmetic, as in the kernel
     return np.abs(np.floor(p)).astype(np.int64) & 1
 
 

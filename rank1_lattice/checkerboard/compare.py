@@ -73,8 +73,8 @@ def _prepare_out(out_dir, paths, overwrite):
         raise ParameterError(f"--out must be a folder, got the file {out_dir}")
     existing = [p for p in _all_paths(paths) if os.path.exists(p)]
     if existing and not overwrite:
-        raise ParameterError(f"--out: {existing[0]} exists (and {len(existing) - 1} more); "
-                             f"pass --overwrite to replace them or choose another folder")
+        raise ParameterError(f"output folder: {existing[0]} exists (and {len(existing) - 1} more); "
+                             f"pass --overwrite (in Blender: tick Overwrite) or choose another folder")
     os.makedirs(out_dir, exist_ok=True)
 
 
@@ -175,13 +175,17 @@ def comparison(scene, out_dir, spp_list=DEFAULT_SPP, names=samplers.SAMPLERS, th
     timed = [(name, [r["seconds"] for r in rs], [r["error"] for r in rs]) for name, rs in results.items()]
     _plot(timed, paths["error_vs_time"], overwrite, "L2 error against render time", "seconds")
     smallest = min(r["error"] for rs in results.values() for r in rs)
+    ratio = smallest / max(ref_info["estimated_error"], 1e-30)
+    if ratio < 10:
+        report({"warning": f"the reference's own error ({ref_info['estimated_error']:.2e}) is only {ratio:.1f} "
+                           f"times below the smallest error compared; raise --reference-spp"})
     summary = {
         "scene_hash": scene.content_hash(), "resolution": list(prepared.scene.resolution),
         "threshold": threshold, "seed": seed, "spp": spp_list, "lattices_centred": centre,
         "anisotropic_width": width,
         "error": "RMS over all pixels and RGB channels against the reference (linear)",
         "reference": {**ref_info, "path": paths["reference"], "cache_path": ref_info["path"],
-                      "smallest_error_over_reference_error": smallest / max(ref_info["estimated_error"], 1e-30)},
+                      "smallest_error_over_reference_error": ratio, "ten_times_below": ratio >= 10},
         "results": results, "cycles": cycles_info, "unsupported": list(scene.unsupported),
         "sheet": paths["sheet"], "error_vs_spp": paths["error_vs_spp"], "error_vs_time": paths["error_vs_time"],
         "json": paths["json"],

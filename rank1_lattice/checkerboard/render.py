@@ -14,7 +14,7 @@ import os
 import numpy as np
 
 from ..errors import Cancelled
-from .checker import _NUDGE, _SHRINK
+from .checker import NUDGE, SHRINK
 from .projection import PlaneMap, View, centre_hits
 from .scene import check_resolution, validate
 
@@ -51,7 +51,7 @@ def _texture_rows(rows, scale):
     homography, so that floor(row · s / w) is the checker's floor directly.  This
     agrees with checker.py to within a float32 rounding (tests check it)."""
     rows = rows.copy()
-    nudge, shrink = float(_NUDGE), float(_SHRINK)
+    nudge, shrink = float(NUDGE), float(SHRINK)
     rows[:3] = (rows[:3] * scale + nudge * rows[4]) * shrink
     return rows
 
@@ -63,7 +63,7 @@ def _constant_z_parity(plane):
     if np.abs(texture[2, :2]).max() > 1e-12 * max(1.0, np.abs(texture[:3, :3]).max()):
         return None
     z = np.float32(texture[2, 3]) * np.float32(plane.scale)
-    return int(np.floor((z + _NUDGE) * _SHRINK)) % 2
+    return int(np.floor((z + NUDGE) * SHRINK)) % 2
 
 
 def _affine(row, px, py, ox, oy, out):
