@@ -94,8 +94,8 @@ class RANK1_CheckerboardEngine(bpy.types.RenderEngine):
         self.end_result(result)
 
 
-class RANK1_PT_checkerboard(bpy.types.Panel):
-    bl_label = "Rank-1 Checkerboard"
+class _RenderPanel:
+    """Render Properties panels shown only for this engine (as Hydra Storm's ui.Panel)."""
     bl_space_type = 'PROPERTIES'
     bl_region_type = 'WINDOW'
     bl_context = 'render'
@@ -104,6 +104,10 @@ class RANK1_PT_checkerboard(bpy.types.Panel):
     @classmethod
     def poll(cls, context):
         return context.engine in cls.COMPAT_ENGINES
+
+
+class RANK1_PT_checkerboard(_RenderPanel, bpy.types.Panel):
+    bl_label = "Rank-1 Checkerboard"
 
     def draw(self, context):
         layout = self.layout
@@ -120,17 +124,9 @@ class RANK1_PT_checkerboard(bpy.types.Panel):
         layout.prop(settings, "seed")
 
 
-class RANK1_PT_checkerboard_comparison(bpy.types.Panel):
+class RANK1_PT_checkerboard_comparison(_RenderPanel, bpy.types.Panel):
     bl_label = "Comparison"
     bl_parent_id = "RANK1_PT_checkerboard"
-    bl_space_type = 'PROPERTIES'
-    bl_region_type = 'WINDOW'
-    bl_context = 'render'
-    COMPAT_ENGINES = {ENGINE_ID}
-
-    @classmethod
-    def poll(cls, context):
-        return context.engine in cls.COMPAT_ENGINES
 
     def draw(self, context):
         layout = self.layout
