@@ -84,8 +84,12 @@ r1_status r1_fill_sequence_points(r1_i64 base, r1_vec g, r1_i64 count, double *o
     for (r1_i64 i = 0; i < count; i++) {
         r1_i64 x = (r1_i64)(((r1_i128)rev * g.p) % scale);
         r1_i64 y = (r1_i64)(((r1_i128)rev * g.q) % scale);
-        if (out64) {
-            /* long double keeps x and b^M exact below 2^64 */
+        if (out64 && scale <= (1LL << 53)) {
+            /* exact operands: one correctly rounded division */
+            out64[2 * i] = (double)x / (double)scale;
+            out64[2 * i + 1] = (double)y / (double)scale;
+        } else if (out64) {
+            /* beyond 2^53 only long double keeps x and b^M exact */
             out64[2 * i] = (double)((long double)x / scale);
             out64[2 * i + 1] = (double)((long double)y / scale);
         } else {
