@@ -61,3 +61,24 @@ def test_engine_shading_matches_cycles(tmp_path):
           f"reference's own error {info['estimated_error']:.5f}")
     assert errors[1024] < 1.5 * jittered
     assert errors[1024] < errors[256] / 1.5
+
+
+def test_command_line_on_the_blend_file_includes_cycles(tmp_path):
+    """`python -m rank1_lattice checkerboard SCENE.blend`: the scene is read by a Blender
+    subprocess, Cycles renders the peer, every number and file lands in the output."""
+    import json
+    out = tmp_path / "out"
+    result = subprocess.run(
+        [sys.executable, "-m", "rank1_lattice", "checkerboard", SCENE, "--out", str(out), "--resolution", "32x16",
+         "--spp", "4,9", "--samplers", "mmd,anisotropic", "--reference-spp", "256", "--cache", str(tmp_path / "c"),
+         "--json"], capture_output=True, text=True, cwd=ROOT, timeout=300)
+    assert result.returncode == 0, result.stderr[-2000:]
+    summary = json.loads((out / "comparison.json").read_text())
+    assert list(summary["results"]) == ["mmd", "anisotropic", "cycles"]
+    assert summary["resolution"] == [32, 16] and summary["cycles"]["blender"]
+    for rows in summary["results"].values():
+        assert [r["spp"] for r in rows] == [4, 9]
+        for r in rows:
+            assert read_exr(r["image"]).shape == (16, 32, 3) and 0 < r["error"] < 0.5
+    assert sorted(p.name for p in out.iterdir() if p.suffix != ".exr") == [
+        "comparison.json", "error_vs_spp.png", "error_vs_time.png", "index.md", "sheet_4spp.png"]
