@@ -131,7 +131,11 @@ static r1_status search_ring(best_lattice *b, r1_i64 k)
     r1_i128 lo, hi;
     r1_ring_bounds(b->w, b->n, k, &lo, &hi);
     ring_best r = {.b = b};
-    r1_status s = r1_visit_region(b->w, lo, hi, b->fold, ring_point, &r);
+    r1_status s = R1_OK;
+    if (lo == 0)   /* the zero vector: a generator only of n = 1, which it generates best */
+        s = ring_point(&r, (r1_vec){0, 0}, 0);
+    if (s == R1_OK)
+        s = r1_visit_region(b->w, lo, hi, b->fold, ring_point, &r);
     if (s != R1_OK)
         return s;
     b->key = r.key;   /* the ring reports the scanned generator itself */
