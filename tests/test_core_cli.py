@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 import rank1_lattice as r1
+from rank1_lattice.cli import main
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -99,15 +100,23 @@ def test_points_writes_the_api_array_and_never_overwrites(tmp_path):
     (["anisotropic", "--n", "56", "--angle", "nan", "--width", "0.5"], "angle"),
     (["search"], "n"),
 ])
-def test_bad_arguments_exit_2_with_one_line_naming_the_parameter(args, name):
+def test_bad_arguments_exit_2_with_one_line_naming_the_parameter(args, name, capsys):
+    # In-process main() (the function `python -m rank1_lattice` runs) keeps this fast.
     for json_flag in ([], ["--json"]):
-        done = run(*args, *json_flag)
-        assert done.returncode == 2, (args, done.stdout, done.stderr)
-        lines = done.stderr.strip().splitlines()
-        assert len(lines) == 1 and name in lines[0], done.stderr
-        assert "Traceback" not in done.stderr + done.stdout
+        assert main([*args, *json_flag]) == 2, args
+        out, err = capsys.readouterr()
+        lines = err.strip().splitlines()
+        assert len(lines) == 1 and name in lines[0], err
+        assert "Traceback" not in err + out
         if json_flag:
-            assert "error" in json.loads(done.stdout.strip().splitlines()[-1])
+            assert "error" in json.loads(out.strip().splitlines()[-1])
+
+
+def test_bad_arguments_through_the_module_exit_2():
+    done = run("search", "--n", "0", "--json")
+    assert done.returncode == 2 and "Traceback" not in done.stderr
+    assert len(done.stderr.strip().splitlines()) == 1 and "--n" in done.stderr
+    assert "error" in json.loads(done.stdout)
 
 
 def test_the_lattice_commands_never_import_bpy():
