@@ -31,22 +31,24 @@ def grid_size(n, width, height):
     return min(candidates)[3]
 
 
-def box_matrix(source, target):
-    """(target, source) weights: the share of each source pixel in each target pixel."""
-    edges = np.arange(target + 1) * (source / target)
-    left, right = edges[:-1, None], edges[1:, None]
-    cols = np.arange(source)[None, :]
-    overlap = np.clip(np.minimum(right, cols + 1) - np.maximum(left, cols), 0.0, None)
-    return overlap / (source / target)
+def _box_axis(values, target, axis):
+    """Area-average along axis onto `target` cells: differences of the running integral."""
+    size = values.shape[axis]
+    values = np.moveaxis(values, axis, 0).astype(np.float64)
+    integral = np.concatenate([np.zeros((1,) + values.shape[1:]), np.cumsum(values, axis=0)])
+    edges = np.arange(target + 1) * (size / target)
+    whole = np.minimum(np.floor(edges).astype(np.int64), size - 1)
+    part = (edges - whole).reshape((-1,) + (1,) * (values.ndim - 1))
+    at_edges = integral[whole] + part * values[whole]          # integral from 0 to each edge
+    return np.moveaxis((at_edges[1:] - at_edges[:-1]) / (size / target), 0, axis)
 
 
 def box_down(pixels, w, h):
-    """Area-average (H, W, C) pixels onto w x h."""
-    height, width, _ = pixels.shape
-    rows = box_matrix(height, h)
-    cols = box_matrix(width, w)
-    tmp = np.tensordot(rows, pixels.astype(np.float64), axes=(1, 0))        # (h, W, C)
-    return np.tensordot(tmp, cols, axes=(1, 1)).transpose(0, 2, 1).astype(np.float32)
+    """Area-average (H, W, C) pixels onto w x h (exact area weights for any ratio)."""
+    height, width, channels = pixels.shape
+    if height % h == 0 and width % w == 0:
+        return pixels.reshape(h, height // h, w, width // w, channels).mean(axis=(1, 3), dtype=np.float64).astype(np.float32)
+    return _box_axis(_box_axis(pixels, h, 0), w, 1).astype(np.float32)
 
 
 def nearest_up(small, width, height):

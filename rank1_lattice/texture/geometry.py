@@ -104,30 +104,44 @@ def _check_size(width, height):
 
 
 class CellCoordinates:
-    """For rows [r0, r1) of a W x H raster: the basis cell (floor) and fraction of each pixel centre."""
+    """For rows [r0, r1) of a W x H raster: each pixel centre's basis cell and its place in it.
+
+    s = S / D with S = A[c] + B[r] (and t alike): the two separable parts are
+    divided by D exactly, per column and per row, and added with one exact
+    carry, so floor(s) and the cell's point index cost no division per pixel.
+    """
 
     def __init__(self, geometry, width, height, r0, r1):
         _check_size(width, height)
         n = geometry.n
         (b1x, b1y), (b2x, b2y) = geometry.acute_basis
         sign = 1 if b1x * b2y - b1y * b2x > 0 else -1
-        denominator = 2 * width * height
+        d = 2 * width * height
         cols = 2 * np.arange(width, dtype=np.int64) + 1                  # 2c + 1
         rows = 2 * (height - np.arange(r0, r1, dtype=np.int64)) - 1      # 2(H - r) - 1
         # s = sign (x b2y - y b2x) / n, t = sign (b1x y - b1y x) / n with x = n(2c+1)/2W, y = n rows/2H
-        # S = A[c] + B[r]: divide the two separable parts by D, then add with one carry
-        self.floor_s, self.frac_s = _split_sum(sign * cols * (height * b2y),
-                                               -sign * rows * (width * b2x), denominator)
-        self.floor_t, self.frac_t = _split_sum(-sign * cols * (height * b1y),
-                                               sign * rows * (width * b1x), denominator)
+        qcs, rcs = np.divmod(sign * cols * (height * b2y), d)
+        qrs, rrs = np.divmod(-sign * rows * (width * b2x), d)
+        qct, rct = np.divmod(-sign * cols * (height * b1y), d)
+        qrt, rrt = np.divmod(sign * rows * (width * b1x), d)
+        self.carry_s = ((rcs[None, :] + rrs[:, None]) >= d).astype(np.int64)   # ints: bool + bool is "or"
+        self.carry_t = ((rct[None, :] + rrt[:, None]) >= d).astype(np.int64)
+        self.frac_s = (rcs / d)[None, :] + (rrs / d)[:, None] - self.carry_s
+        self.frac_t = (rct / d)[None, :] + (rrt / d)[:, None] - self.carry_t
         i1 = geometry.index_of((b1x, b1y))
         i2 = geometry.index_of((b2x, b2y))
         self.i1, self.i2, self.n = i1, i2, n
-        # index of the cell's corner 0: floor_s i1 + floor_t i2 (mod n), kept below 2^62
-        self.base = ((self.floor_s % n) * i1 + (self.floor_t % n) * i2) % n
+        # index of corner 0 without the carries, per column and per row (mod n: below 2^62)
+        self.col_index = ((qcs % n) * i1 + (qct % n) * i2) % n
+        self.row_index = ((qrs % n) * i1 + (qrt % n) * i2) % n
         self.gram = tuple(float(v) for v in (geometry.dot((b1x, b1y), (b1x, b1y)),
                                              geometry.dot((b1x, b1y), (b2x, b2y)),
                                              geometry.dot((b2x, b2y), (b2x, b2y))))
+
+    def corner(self, k1, k2):
+        """Index of the point k1 b1 + k2 b2 of each pixel's cell (k in {0, 1}, scalars or arrays)."""
+        return (self.col_index[None, :] + self.row_index[:, None]
+                + (self.carry_s + k1) * self.i1 + (self.carry_t + k2) * self.i2) % self.n
 
     def nearest(self):
         """Index of the nearest lattice point (its Voronoi cell) for every pixel.
@@ -143,29 +157,17 @@ class CellCoordinates:
         v = u + 2.0 * g12                                  # cost of k2 = 1 when k1 = 1
         k1 = cost1 + np.minimum(v, 0.0) < np.minimum(u, 0.0)
         k2 = np.where(k1, v < 0.0, u < 0.0)
-        return (self.base + k1 * self.i1 + k2 * self.i2) % self.n
+        return self.corner(k1, k2)
 
     def triangle(self):
         """(indices (3, ...), weights (3, ...)): the Delaunay triangle and barycentric weights."""
         s, t = self.frac_s, self.frac_t
         upper = s + t >= 1.0
-        n = self.n
-        corner = np.where(upper, (self.base + self.i1 + self.i2) % n, self.base)
-        indices = np.stack([corner, (self.base + self.i1) % n, (self.base + self.i2) % n])
+        indices = np.stack([self.corner(upper, upper), self.corner(1, 0), self.corner(0, 1)])
         weights = np.stack([np.where(upper, s + t - 1.0, 1.0 - s - t),
                             np.where(upper, 1.0 - t, s),
                             np.where(upper, 1.0 - s, t)])
         return indices, weights
-
-
-def _split_sum(col_part, row_part, denominator):
-    """floor and fraction of (col_part[None, :] + row_part[:, None]) / denominator, exactly."""
-    qc, rc = np.divmod(col_part, denominator)
-    qr, rr = np.divmod(row_part, denominator)
-    rem = rc[None, :] + rr[:, None]                    # in [0, 2 D)
-    carry = rem >= denominator
-    floor = qc[None, :] + qr[:, None] + carry
-    return floor, (rem - carry * denominator) / denominator
 
 
 def row_chunks(width, height):
