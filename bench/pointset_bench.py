@@ -94,7 +94,7 @@ def main():
     result = {
         "n": N, "generator": list(g), "repeats": REPEATS, "statistic": "median seconds",
         "machine": f"{platform.machine()}, {os.cpu_count()} CPUs, Python {platform.python_version()}, "
-                   f"Blender {bpy.app.version_string}",
+                   f"Blender {bpy.app.version_string}, load average {os.getloadavg()[0]:.1f} at the end",
         "arrays_only": arrays, "arrays_only_cells": arrays_cells,
         "add_point_set": points, "add_point_set_runs": points_runs,
         "add_point_set_cells": cells, "add_point_set_cells_runs": cells_runs,
