@@ -143,6 +143,86 @@ def check_operator_comparison():
     assert os.path.isfile(os.path.join(OUT, "comparison", "comparison.json"))
 
 
+class _WindowManager:
+    """Just what the modal operator calls, for running it without a window."""
+    windows = ()
+
+    def __init__(self):
+        self.progress, self.removed = [], []
+
+    def event_timer_add(self, step, window=None):
+        return "timer"
+
+    def event_timer_remove(self, timer):
+        self.removed.append(timer)
+
+    def modal_handler_add(self, op):
+        pass
+
+    def progress_begin(self, low, high):
+        self.progress.append(("begin", high))
+
+    def progress_update(self, value):
+        self.progress.append(value)
+
+    def progress_end(self):
+        self.progress.append("end")
+
+
+def _run_modal(cancel_after=None):
+    import time
+    import types
+    from rank1_lattice.blender import checkerboard_ops
+    operator_class = checkerboard_ops.RANK1_OT_checkerboard_comparison
+
+    class Operator:
+        invoke, modal, _work, _finish, _prepare = (operator_class.invoke, operator_class.modal,
+                                                   operator_class._work, operator_class._finish,
+                                                   operator_class._prepare)
+
+        def __init__(self):
+            self.reports = []
+
+        def report(self, level, message):
+            self.reports.append((set(level), message))
+
+    wm = _WindowManager()
+    context = types.SimpleNamespace(scene=bpy.context.scene, window=object(), window_manager=wm, workspace=None,
+                                    evaluated_depsgraph_get=bpy.context.evaluated_depsgraph_get)
+    op = Operator()
+    assert op.invoke(context, None) == {'RUNNING_MODAL'}
+    tick = types.SimpleNamespace(type='TIMER', value='NOTHING', timer="timer")
+    for step in range(6000):
+        if step == cancel_after:
+            esc = types.SimpleNamespace(type='ESC', value='PRESS', timer=None)
+            assert op.modal(context, esc) == {'RUNNING_MODAL'}
+        status = op.modal(context, tick)
+        if status != {'RUNNING_MODAL'}:
+            assert wm.removed == ["timer"] and wm.progress[-1] == "end"
+            return status, op.reports, wm.progress
+        time.sleep(0.01)
+    raise AssertionError("the comparison did not end")
+
+
+def check_operator_modal():
+    """Progress while it runs, Esc cancels leaving the scene as it was, then a full run."""
+    scene = open_scene()
+    settings = scene.rank1_checkerboard
+    # A reference large enough (1.5e8 samples) that Esc always comes first.
+    settings.comparison_samples, settings.reference_samples, settings.use_cycles = "4,16", 1 << 17, False
+    settings.output = os.path.join(OUT, "modal")
+    before, images = snapshot(scene), len(bpy.data.images)
+    status, reports, _ = _run_modal(cancel_after=1)
+    assert status == {'CANCELLED'} and any("cancelled" in text for _, text in reports), reports
+    assert snapshot(scene) == before and len(bpy.data.images) == images
+    settings.reference_samples, settings.overwrite = 64, True
+    status, reports, progress = _run_modal()
+    assert status == {'FINISHED'}, reports
+    counts = [p for p in progress if isinstance(p, int)]
+    assert counts == sorted(counts) and counts[-1] > 0, progress
+    assert os.path.isfile(os.path.join(OUT, "modal", "comparison.json"))
+
+
 if __name__ == "__main__":
     import traceback
     rank1_lattice.register()

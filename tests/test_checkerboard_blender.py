@@ -15,7 +15,7 @@ from rank1_lattice.checkerboard.scene import scene_from_dict
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SCENE = os.path.join(ROOT, "sample_scenes", "checkerboard.blend")
 CHECKS = ["reader", "generated_coordinates", "engine_matches_numpy", "engine_reports",
-          "operator_refuses_bad_scenes", "operator_comparison"]
+          "operator_refuses_bad_scenes", "operator_comparison", "operator_modal"]
 
 
 @pytest.fixture(scope="module")
