@@ -136,6 +136,7 @@ def main():
     fileio = rank1_addon.check_outputs(SCRIPT, args.overwrite, out=args.out, render=args.render)
     sequence_g, count = build(args)
     with fileio.atomic_output(args.out, args.overwrite, parameter="--out") as tmp:
+        os.remove(tmp)        # else Blender keeps the empty placeholder as a .blend1 backup
         bpy.ops.wm.save_as_mainfile(filepath=tmp, copy=True)
     print(f"wrote {args.out}: MMD lattice n = {args.n}, sequence base {args.base} g = ({sequence_g}), {count} cells")
     if args.render:

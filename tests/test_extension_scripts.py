@@ -61,6 +61,7 @@ def test_build_point_sets_writes_a_blend_with_both_sets(tmp_path):
     out = tmp_path / "sets.blend"
     run_script([os.path.join(SCRIPTS, "build_point_sets.py"), "--", "--out", str(out), "--n", "144",
                 "--base", "2", "--m", "6"], tmp_path)
+    assert not [name for name in os.listdir(tmp_path) if name.startswith(".rank1-")], "temporary files left"
     listing = run_script(["-c", INSPECT, str(out)], tmp_path).stdout
     meshes = [line.split() for line in listing.splitlines() if line.startswith("MESH")]
     counts = [(int(m[-4]), int(m[-3]), int(m[-1])) for m in meshes]
