@@ -82,3 +82,36 @@ def test_command_line_on_the_blend_file_includes_cycles(tmp_path):
             assert read_exr(r["image"]).shape == (16, 32, 3) and 0 < r["error"] < 0.5
     assert sorted(p.name for p in out.iterdir() if p.suffix != ".exr") == [
         "comparison.json", "error_vs_spp.png", "error_vs_time.png", "index.md", "sheet_4spp.png"]
+
+
+GENERATED_VARIANT = """
+import sys
+import bpy
+bpy.ops.wm.open_mainfile(filepath=sys.argv[1])
+plane = bpy.data.objects["Checker Plane"]
+tree = plane.active_material.node_tree
+checker = next(n for n in tree.nodes if n.type == 'TEX_CHECKER')
+tree.links.remove(checker.inputs["Vector"].links[0])          # unlinked Vector: Generated
+checker.inputs["Scale"].default_value = 4.0
+plane.data.use_auto_texspace = False
+plane.data.texspace_location = (0.3, 0.2, 0.0)
+plane.data.texspace_size = (2.0, 3.0, 1.0)
+bpy.ops.wm.save_as_mainfile(filepath=sys.argv[2], copy=True)
+"""
+
+
+def test_generated_coordinates_match_cycles(tmp_path):
+    """Unlinked Vector (Generated coordinates, a hand-set texture space): Cycles at 256 spp
+    against the engine's reference; a wrong texture-space formula would differ by the
+    checker contrast, not by sampling noise."""
+    blend = str(tmp_path / "generated.blend")
+    subprocess.run([sys.executable, "-c", GENERATED_VARIANT, SCENE, blend], check=True, capture_output=True)
+    scene = scene_from_dict(bpy_process.export_scene(blend)).with_resolution((64, 32))
+    assert scene.planes[0].coordinate == "GENERATED"
+    prepared = Prepared(scene)
+    ref, _ = reference(prepared, 16384, cache_dir=str(tmp_path / "cache"))
+    image = read_exr(bpy_process.render_cycles(blend, str(tmp_path), (64, 32), [256])["results"][0]["image"])
+    error = rmse(image, ref)
+    jittered = rmse(render(prepared, samplers.Jittered(256, seed=5)), ref)
+    print(f"Generated coordinates: RMSE Cycles 256 spp vs engine reference {error:.5f}, jittered 256 {jittered:.5f}")
+    assert error < 1.5 * jittered
