@@ -27,6 +27,7 @@ SAMPLES = (("wood", "wood/wood.png"), ("courtyard", "images/courtyard.exr"),
 NS = (1024, 4096, 16384, 65536)
 MODES = choose_mod.MODES
 SHEET_N = 16384
+FIGURES = "texture_figures"       # plots and crop sheets, beside texture.md
 CROP = 64
 ZOOM = 4
 
@@ -208,7 +209,8 @@ def paper_claim(results, n=SHEET_N, method="nearest"):
 
 def run(out_dir, samples=None, ns=NS, sheet_n=SHEET_N):
     """Run the comparison, write texture.json, texture.md, plots and crop sheets into out_dir."""
-    os.makedirs(out_dir, exist_ok=True)
+    figures = os.path.join(out_dir, FIGURES)
+    os.makedirs(figures, exist_ok=True)
     results, files = {}, []
     for name, path in samples or sample_paths():
         image = image_io.read_image(path)
@@ -219,11 +221,11 @@ def run(out_dir, samples=None, ns=NS, sheet_n=SHEET_N):
             row, pictures = compare_image(image, n, keep=True)
             rows.append(row)
             if n == sheet_n:
-                files.append(crop_sheet(image, row, pictures, os.path.join(out_dir, f"texture_{name}_crops.png")))
+                files.append(crop_sheet(image, row, pictures, os.path.join(figures, f"{name}_crops.png")))
         results[name] = {"size": [image.width, image.height], "aspect": list(aspect_of(image.width, image.height)),
                          "rows": rows}
         if rows:
-            files.append(error_plot(name, rows, os.path.join(out_dir, f"texture_{name}_mse.png")))
+            files.append(error_plot(name, rows, os.path.join(figures, f"{name}_mse.png")))
     a_max = estimate_a_max([row for entry in results.values() for row in entry["rows"]])
     claim = paper_claim(results, sheet_n)
     summary = {"results": results, "a_max_fit": a_max, "paper_claim": claim}
@@ -234,7 +236,8 @@ def run(out_dir, samples=None, ns=NS, sheet_n=SHEET_N):
         handle.write("# Lattice textures against the regular grid and the MMD lattice (Figures 13, 14)\n\n")
         handle.write(claim_text(claim) + "\n\n")
         handle.write(markdown(results, a_max))
-        handle.write("\nPictures: " + ", ".join(f"[{os.path.basename(f)}]({os.path.basename(f)})" for f in files) + "\n")
+        for path in files:
+            handle.write(f"![{os.path.basename(path)}]({FIGURES}/{os.path.basename(path)})\n\n")
     files += [os.path.join(out_dir, "texture.json"), table]
     return {"files": files, "paper_claim": claim, "a_max_fit": a_max}
 
@@ -244,12 +247,17 @@ def claim_text(claim):
         return "The wood-grain sample was not measured at n = 16384."
     r, m = claim["ratio_to_regular"], claim["ratio_to_mmd"]
     parts = ", ".join(f"{mode} {r[mode]:.2f} / {m[mode]:.2f}" for mode in MODES)
-    half = min(r.values()) <= 0.6 and min(m.values()) <= 0.6
-    verdict = ("about half or less, as the paper reports" if half else
-               "not the paper's 'about half'")
+    best = claim["best_mode"]
+    if r[best] <= 0.6 and m[best] <= 0.6:
+        verdict = "about half or less, as the paper reports"
+    elif r[best] < 1.0 and m[best] < 1.0:
+        verdict = "lower than both, but a smaller gain than the paper's 'about half'"
+    else:
+        verdict = "not lower than both baselines, unlike the paper"
     return (f"Paper (Figure 13): on wood grain at 16384 pixels the anisotropic lattice has about half the MSE "
             f"of the regular grid and the MMD lattice. Measured here ({claim['method']} reconstruction), "
-            f"anisotropic MSE relative to regular / MMD: {parts}; best mode {claim['best_mode']}: {verdict}.")
+            f"anisotropic MSE relative to regular / MMD: {parts}. Best mode {best} "
+            f"({r[best]:.2f} / {m[best]:.2f}): {verdict}.")
 
 
 def reproduce(out_dir):
@@ -280,8 +288,10 @@ def demo(out_dir, n=SHEET_N):
         if os.path.exists(record_path):
             with open(record_path) as handle:
                 record = json.loads(handle.read().splitlines()[-1])
-            lines.append(f"- `rank1 bake --mode {mode}`: g = {tuple(record['g'])}, w = {record['w']:.3f}, "
-                         f"MSE {record['mse']}, {record['seconds']:.2f} s "
+            mse = record["mse"]
+            lines.append(f"- `rank1 bake --mode {mode}`: g = {tuple(record['g'])}, w = {record['w']:.3f}, MSE "
+                         f"anisotropic {mse['anisotropic']:.3e}, regular {mse['regular']:.3e}, "
+                         f"MMD {mse['mmd']:.3e}, {record['seconds']:.2f} s "
                          f"([texture](wood_{mode}.exr), [json](wood_{mode}.json))")
         if os.path.exists(recon_path):
             preview = os.path.join(out_dir, f"wood_{mode}_reconstruction.png")
