@@ -1,4 +1,6 @@
 """`reproduce` on a small range: its statistics equal the oracle's, Table 1 comes out, files are safe."""
+import json
+
 import pytest
 
 import oracle
@@ -49,3 +51,15 @@ def test_an_earlier_report_is_never_overwritten_unless_asked(small_run):
     with pytest.raises(ParameterError, match="exists"):
         list(reproduce.reproduce_command(Args()))
     assert (folder / "reproduce.md").read_bytes() == before
+
+
+def test_the_command_line_writes_the_report(tmp_path, capsys):
+    from rank1_lattice.cli import main
+    folder = tmp_path / "paper"
+    assert main(["reproduce", "--out", str(folder), "--n-max", "60", "--figure4-samples", "5", "--json"]) == 0
+    records = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
+    assert records[-1]["out"] == str(folder / "reproduce.md") and (folder / "reproduce.md").exists()
+    assert main(["reproduce", "--out", str(folder), "--n-max", "60", "--json"]) == 2  # refuses to overwrite
+    assert main(["reproduce", "--out", str(folder), "--n-max", "3"]) == 2           # n_max below 4
+    assert main(["reproduce", "--out", str(folder), "--n-max", "60", "--figure4-samples", "0",
+                 "--overwrite"]) == 0
