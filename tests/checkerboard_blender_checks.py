@@ -191,10 +191,10 @@ def _run_modal(cancel_after=None):
                                     evaluated_depsgraph_get=bpy.context.evaluated_depsgraph_get)
     op = Operator()
     assert op.invoke(context, None) == {'RUNNING_MODAL'}
-    tick = types.SimpleNamespace(type='TIMER', value='NOTHING', timer="timer")
+    tick = types.SimpleNamespace(type='TIMER', value='NOTHING')     # like bpy.types.Event: no timer id
     for step in range(6000):
         if step == cancel_after:
-            esc = types.SimpleNamespace(type='ESC', value='PRESS', timer=None)
+            esc = types.SimpleNamespace(type='ESC', value='PRESS')
             assert op.modal(context, esc) == {'RUNNING_MODAL'}
         status = op.modal(context, tick)
         if status != {'RUNNING_MODAL'}:

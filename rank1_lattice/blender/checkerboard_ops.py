@@ -141,7 +141,7 @@ class RANK1_OT_checkerboard_comparison(bpy.types.Operator):
         if event.type == 'ESC' and event.value == 'PRESS':
             self._control.cancel()
             return {'RUNNING_MODAL'}
-        if event.type != 'TIMER' or event.timer != self._timer:
+        if event.type != 'TIMER':            # bpy's Event carries no timer id: any tick polls
             return {'PASS_THROUGH'}
         if self._thread.is_alive():
             context.window_manager.progress_update(self._done)
