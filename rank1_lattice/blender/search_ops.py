@@ -1,12 +1,10 @@
-"""rank1.search: run the scene's search in a worker thread.
+"""rank1.search: run the scene's search in a worker thread (ModalWorker).
 
-The C core releases the GIL, so the modal timer keeps the UI alive, shows
-progress from the Control and cancels it on Esc.  Scripts and background
-runs (no window) get execute(), which blocks.  The scene's last result is
-written only when a search succeeds; the worker thread never touches bpy.
+The sidebar and the status bar show progress from the Control, Esc
+cancels.  Scripts and background runs (no window) get execute(), which
+blocks.  The scene's last result is written only when a search succeeds.
 """
 import math
-import threading
 import traceback
 
 import bpy
@@ -15,6 +13,7 @@ from .. import core
 from ..control import Control
 from ..errors import Cancelled, ParameterError
 from . import aspect, preferences
+from .modal_worker import ModalWorker, redraw
 
 _active = None   # the Control of the running search, so unregister can stop it
 
@@ -74,14 +73,7 @@ def summary(result):
     return f"g = ({result.g[0]}, {result.g[1]}) in {result.seconds:.3g} s"
 
 
-def _redraw(context):
-    for window in context.window_manager.windows:
-        for area in window.screen.areas:
-            if area.type == 'VIEW_3D':
-                area.tag_redraw()
-
-
-class RANK1_OT_search(bpy.types.Operator):
+class RANK1_OT_search(ModalWorker, bpy.types.Operator):
     bl_idname = "rank1.search"
     bl_label = "Search Rank-1 Lattice"
     bl_description = ("Search the generator vector for the Rank-1 settings of the scene "
@@ -115,53 +107,32 @@ class RANK1_OT_search(bpy.types.Operator):
             self.report({'ERROR'}, str(error))
             return {'CANCELLED'}
         self._scene = context.scene
-        self._control = _active = Control()
-        self._outcome = {}
-        self._thread = threading.Thread(target=self._work, args=(work, self._control), daemon=True)
-        self._thread.start()
-        window_manager = context.window_manager
-        self._timer = window_manager.event_timer_add(0.1, window=context.window)
-        window_manager.modal_handler_add(self)
+        _active = Control()
         settings.searching, settings.progress = True, 0.0
-        return {'RUNNING_MODAL'}
+        return self.start(context, work, _active)
 
-    def _work(self, work, control):
+    def _settings(self):
+        """scene.rank1 of the scene the search started in, or None if it is gone."""
         try:
-            self._outcome["result"] = work(control)
-        except BaseException as error:   # handed to the main thread in modal()
-            self._outcome["error"] = error
-
-    def modal(self, context, event):
-        if event.type == 'ESC' and event.value == 'PRESS':
+            return self._scene.rank1
+        except ReferenceError:             # the file was reloaded
             self._control.cancel()
-            return {'RUNNING_MODAL'}
-        if event.type != 'TIMER':     # any timer tick polls the worker; Event has no timer id
-            return {'PASS_THROUGH'}
-        try:
-            settings = self._scene.rank1
-        except ReferenceError:             # the scene went away (file reloaded)
-            self._control.cancel()
-            settings = None
-        if self._thread.is_alive():
-            if settings is not None:
-                settings.progress = self._control.progress
-            if context.workspace is not None:
-                context.workspace.status_text_set(
-                    f"Rank-1 search: {100 * self._control.progress:.0f}%   Esc: cancel")
-            _redraw(context)
-            return {'RUNNING_MODAL'}
-        return self._finish(context, settings)
+            return None
 
-    def _finish(self, context, settings):
+    def on_progress(self, context):
+        settings = self._settings()
+        if settings is not None:
+            settings.progress = self._control.progress
+        redraw(context, 'VIEW_3D')
+        return f"Rank-1 search: {100 * self._control.progress:.0f}%"
+
+    def on_finish(self, context, result, error):
         global _active
         _active = None
-        context.window_manager.event_timer_remove(self._timer)
-        if context.workspace is not None:
-            context.workspace.status_text_set(None)
+        settings = self._settings()
         if settings is not None:
             settings.searching, settings.progress = False, 0.0
-        _redraw(context)
-        error = self._outcome.get("error")
+        redraw(context, 'VIEW_3D')
         if isinstance(error, Cancelled):
             self.report({'WARNING'}, "Rank-1 search cancelled; the last result is kept")
             return {'CANCELLED'}
@@ -174,8 +145,8 @@ class RANK1_OT_search(bpy.types.Operator):
             return {'CANCELLED'}
         if settings is None:
             return {'CANCELLED'}
-        store_result(settings, self._outcome["result"])
-        self.report({'INFO'}, f"Rank-1 search: {summary(self._outcome['result'])}")
+        store_result(settings, result)
+        self.report({'INFO'}, f"Rank-1 search: {summary(result)}")
         return {'FINISHED'}
 
 

@@ -187,10 +187,11 @@ def check_modal_search(pkg, search_ops):
         def modal_handler_add(self, op):
             pass
 
-    class FakeOperator:
-        invoke, modal, _work, _finish = (search_ops.RANK1_OT_search.invoke, search_ops.RANK1_OT_search.modal,
-                                         search_ops.RANK1_OT_search._work, search_ops.RANK1_OT_search._finish)
-        execute = search_ops.RANK1_OT_search.execute
+    real = search_ops.RANK1_OT_search
+
+    class FakeOperator(search_ops.ModalWorker):
+        invoke, execute, _settings = real.invoke, real.execute, real._settings
+        on_progress, on_finish = real.on_progress, real.on_finish
 
         def __init__(self):
             self.reports = []
