@@ -72,6 +72,9 @@ r1_status r1_reduce(const r1_norm *w, r1_vec b1, r1_vec b2, r1_basis *out)
         return R1_EOVERFLOW;
     if (n1 == 0 || n2 == 0)
         return R1_EINVAL;
+    /* dependent vectors reduce to a zero vector: no lattice basis */
+    if ((r1_i128)b1.p * b2.q == (r1_i128)b1.q * b2.p)
+        return R1_EINVAL;
     const r1_i128 fast_limit = (r1_i128)1 << 60;
     if (n1 < fast_limit && n2 < fast_limit) {
         reduce64((r1_i64)w->x2, (r1_i64)w->y2, b1, b2, out);
