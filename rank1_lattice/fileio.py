@@ -33,6 +33,9 @@ def atomic_output(path, overwrite=False, parameter="--out", suffix=None):
     suffix = suffix if suffix is not None else os.path.splitext(path)[1]
     fd, tmp = tempfile.mkstemp(prefix=".rank1-", suffix=suffix, dir=folder)
     os.close(fd)
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(tmp, 0o666 & ~umask)   # mkstemp makes 0600; give the file the usual mode
     try:
         yield tmp
         if os.path.exists(path) and not overwrite:
