@@ -102,6 +102,7 @@ class FakeOperator:
     _work = texture_ops.RANK1_OT_bake_lattice_texture._work
     _finish = texture_ops.RANK1_OT_bake_lattice_texture._finish
     execute = texture_ops.RANK1_OT_bake_lattice_texture.execute
+    _report_results = texture_ops.RANK1_OT_bake_lattice_texture._report_results
 
     def __init__(self):
         self.reports = []
@@ -139,6 +140,40 @@ status, seen = run_modal(op)
 assert status == {'FINISHED'} and os.path.isfile(settings.out), (status, op.reports)
 assert any(text for text in seen), "no progress text shown"
 print("CHECK modal bake finished")
+
+
+# The lattice material: the shader looks the file up from UV; Cycles bakes its colour, which must
+# be the nearest (Voronoi) reconstruction at the bake's pixel centres.
+settings.source, settings.image, settings.mode, settings.n = 'IMAGE', source, 'tensor', 1024
+settings.out, settings.lookup_material, settings.make_material = os.path.join(WORK, "lookup.exr"), True, False
+assert bpy.ops.rank1.bake_lattice_texture() == {'FINISHED'}
+lookup = next(m for m in bpy.data.materials if "lattice lookup" in m.name)
+scene = bpy.context.scene
+scene.render.engine, scene.cycles.samples, scene.cycles.device = 'CYCLES', 1, 'CPU'
+scene.cycles.use_denoising = False
+bpy.ops.mesh.primitive_plane_add(size=2.0)
+plane = bpy.context.active_object
+plane.data.materials.append(lookup)
+size = 96
+target = bpy.data.images.new("lookup bake", size, size, float_buffer=True)
+tree = lookup.node_tree
+texel = next(n for n in tree.nodes if n.type == 'TEX_IMAGE')
+emission = tree.nodes.new("ShaderNodeEmission")        # bake the looked-up colour as it is
+tree.links.new(texel.outputs["Color"], emission.inputs["Color"])
+output = next(n for n in tree.nodes if n.type == 'OUTPUT_MATERIAL')
+tree.links.new(emission.outputs[0], output.inputs["Surface"])
+node = tree.nodes.new("ShaderNodeTexImage")
+node.image = target
+tree.nodes.active = node
+bpy.ops.object.bake(type='EMIT', margin=0)
+baked = np.empty(size * size * 4, np.float32)
+target.pixels.foreach_get(baked)
+baked = baked.reshape(size, size, 4)[::-1]                 # top row first, like reconstruct()
+texture = rank1_lattice.texture.lattice_texture.load(settings.out)
+expected = rank1_lattice.texture.reconstruct.reconstruct(texture.geometry, texture.samples, size, size)
+same = np.all(np.abs(baked[..., :3] - expected[..., :3]) < 1e-5, axis=2)
+assert same.mean() > 0.98, same.mean()
+print(f"CHECK lattice material: shader lookup equals the nearest reconstruction on {100 * same.mean():.1f}% of pixels")
 
 rank1_lattice.unregister()
 assert not hasattr(bpy.types.Scene, "rank1_texture")

@@ -5,7 +5,8 @@ The bake runs in a worker thread (numpy and the C core; it never touches
 bpy), the modal timer shows its progress and Esc cancels it.  Only a
 finished bake changes anything: it writes the lattice texture file (never
 over an existing one unless Overwrite is on), adds the reconstruction as a
-new float image and, if asked, a new material that uses it.  Scripts and
+new float image and, if asked, a new material that uses it, and a material
+that looks the lattice texture file up in the shader (lookup_group).  Scripts and
 background runs get execute(), which blocks.
 """
 import os
@@ -50,6 +51,10 @@ class RANK1_PG_texture(bpy.types.PropertyGroup):
                                       description="Replace an existing output file")
     make_material: bpy.props.BoolProperty(name="Material", default=False,
                                           description="Also add a material that uses the reconstruction")
+    lookup_material: bpy.props.BoolProperty(
+        name="Lattice Material", default=False,
+        description="Also add a material that looks the lattice texture file up from UV in the shader "
+                    "(no reconstructed image; exact while the lattice's integers stay below 2^24)")
     running: bpy.props.BoolProperty(default=False)
     progress: bpy.props.FloatProperty(default=0.0, min=0.0, max=1.0, subtype='FACTOR')
     status: bpy.props.StringProperty(default="")
@@ -159,6 +164,12 @@ def add_results(settings, result, name, out):
         if shader is not None:
             material.node_tree.links.new(texture.outputs["Color"], shader.inputs["Base Color"])
         material.use_fake_user = True
+    warning = None
+    if settings.lookup_material:
+        try:
+            lookup_material(out, result.texture.geometry, f"{name} lattice lookup {n}")
+        except ParameterError as error:
+            warning = f"no lattice material: {error}"
     geometry = result.texture.geometry
     settings.result_g = f"{geometry.g[0]}, {geometry.g[1]}"
     settings.result_w = result.choice.width
@@ -168,7 +179,115 @@ def add_results(settings, result, name, out):
     settings.result_seconds = result.seconds["total"]
     settings.result_image = image.name
     settings.result_file = out
-    return image
+    return warning
+
+
+# ----------------------------------------------------------------- shader lookup (going further)
+FLOAT32_EXACT = 1 << 24
+
+
+def lookup_constants(geometry):
+    """Everything the shader needs, checked so that its float32 integer arithmetic is exact.
+
+    The shader computes the basis coordinates s, t of UV (wrapped to the unit
+    square), the cell corner floor(s), floor(t), the nearest corner k and the
+    index ((floor s + k1) i1 + (floor t + k2) i2) mod n.  Every integer it forms
+    stays below 2^24 in magnitude when (|b2x| + |b2y| + 1) |i1| + (|b1x| + |b1y| + 1) |i2| < 2^24
+    (i1, i2 taken in (-n/2, n/2]); otherwise the lookup is refused.
+    """
+    (b1x, b1y), (b2x, b2y) = geometry.acute_basis
+    n = geometry.n
+    i1, i2 = geometry.index_of((b1x, b1y)), geometry.index_of((b2x, b2y))
+    i1, i2 = (i - n if i > n // 2 else i for i in (i1, i2))
+    bound = (abs(b2x) + abs(b2y) + 1) * abs(i1) + (abs(b1x) + abs(b1y) + 1) * abs(i2) + n
+    if bound >= FLOAT32_EXACT or n >= FLOAT32_EXACT:
+        raise ParameterError(f"the shader lookup needs integers below 2^24 in float32; this lattice "
+                             f"(n={n}, g={geometry.g}) reaches {bound}: use the reconstructed image")
+    sign = 1 if b1x * b2y - b1y * b2x > 0 else -1
+    g11, g12, g22 = (float(geometry.dot(a, b)) for a, b in (((b1x, b1y), (b1x, b1y)), ((b1x, b1y), (b2x, b2y)),
+                                                            ((b2x, b2y), (b2x, b2y))))
+    scale = g11                     # costs are compared, so any positive scale keeps them exact enough
+    rows, width = lattice_texture.sample_layout(n)
+    return {"s": (sign * b2y, -sign * b2x), "t": (-sign * b1y, sign * b1x), "i1": i1, "i2": i2, "n": n,
+            "g11": g11 / scale, "g12": g12 / scale, "g22": g22 / scale, "width": width, "rows": rows}
+
+
+def lookup_group(constants, name):
+    """A shader node group: UV in, the nearest lattice sample's texture coordinate out."""
+    group = bpy.data.node_groups.new(name, 'ShaderNodeTree')
+    group.interface.new_socket("UV", in_out='INPUT', socket_type='NodeSocketVector')
+    group.interface.new_socket("Vector", in_out='OUTPUT', socket_type='NodeSocketVector')
+    group.interface.new_socket("Index", in_out='OUTPUT', socket_type='NodeSocketFloat')
+    nodes, links = group.nodes, group.links
+    inputs, outputs = nodes.new('NodeGroupInput'), nodes.new('NodeGroupOutput')
+    outputs.location = (1600, 0)
+    column = [0]
+
+    def math(operation, *operands):
+        node = nodes.new('ShaderNodeMath')
+        node.operation = operation
+        node.location = (200 + 60 * column[0], -40 * (column[0] % 12))
+        column[0] += 1
+        for socket, value in zip(node.inputs, operands):
+            if isinstance(value, (int, float)):
+                socket.default_value = float(value)
+            else:
+                links.new(value, socket)
+        return node.outputs[0]
+
+    split = nodes.new('ShaderNodeSeparateXYZ')
+    links.new(inputs.outputs["UV"], split.inputs[0])
+    u, v = math('FRACT', split.outputs[0]), math('FRACT', split.outputs[1])
+    c = constants
+    s = math('MULTIPLY_ADD', u, c["s"][0], math('MULTIPLY', v, c["s"][1]))
+    t = math('MULTIPLY_ADD', u, c["t"][0], math('MULTIPLY', v, c["t"][1]))
+    fs, ft = math('FLOOR', s), math('FLOOR', t)
+    rs, rt = math('SUBTRACT', s, fs), math('SUBTRACT', t, ft)
+    # nearest corner k1 b1 + k2 b2 (geometry.CellCoordinates.nearest)
+    a = math('MULTIPLY_ADD', rs, c["g11"], math('MULTIPLY', rt, c["g12"]))
+    b = math('MULTIPLY_ADD', rs, c["g12"], math('MULTIPLY', rt, c["g22"]))
+    cost_u = math('MULTIPLY_ADD', b, -2.0, c["g22"])
+    cost_1 = math('MULTIPLY_ADD', a, -2.0, c["g11"])
+    cost_v = math('ADD', cost_u, 2.0 * c["g12"])
+    k1 = math('LESS_THAN', math('ADD', cost_1, math('MINIMUM', cost_v, 0.0)), math('MINIMUM', cost_u, 0.0))
+    k2_if_1, k2_if_0 = math('LESS_THAN', cost_v, 0.0), math('LESS_THAN', cost_u, 0.0)
+    k2 = math('ADD', math('MULTIPLY', k1, k2_if_1), math('MULTIPLY', math('SUBTRACT', 1.0, k1), k2_if_0))
+    raw = math('MULTIPLY_ADD', math('ADD', fs, k1), c["i1"], math('MULTIPLY', math('ADD', ft, k2), c["i2"]))
+    index = math('FLOORED_MODULO', raw, c["n"])
+    row = math('FLOOR', math('DIVIDE', math('ADD', index, 0.5), c["width"]))
+    col = math('MULTIPLY_ADD', row, -c["width"], index)
+    x = math('DIVIDE', math('ADD', col, 0.5), c["width"])
+    y = math('SUBTRACT', 1.0, math('DIVIDE', math('ADD', row, 0.5), c["rows"]))   # file row 0 is the top
+    join = nodes.new('ShaderNodeCombineXYZ')
+    links.new(x, join.inputs[0])
+    links.new(y, join.inputs[1])
+    links.new(join.outputs[0], outputs.inputs["Vector"])
+    links.new(index, outputs.inputs["Index"])
+    return group
+
+
+def lookup_material(texture_path, geometry, name):
+    """A material showing the lattice texture file itself, looked up per shading point from UV."""
+    constants = lookup_constants(geometry)
+    image = bpy.data.images.load(texture_path, check_existing=False)
+    image.colorspace_settings.name = 'Non-Color'          # the samples are linear values: no transform
+    material = bpy.data.materials.new(name)
+    if material.node_tree is None:
+        material.use_nodes = True
+    nodes, links = material.node_tree.nodes, material.node_tree.links
+    uv = nodes.new('ShaderNodeTexCoord')
+    lookup = nodes.new('ShaderNodeGroup')
+    lookup.node_tree = lookup_group(constants, f"{name} lookup")
+    texel = nodes.new('ShaderNodeTexImage')
+    texel.image, texel.interpolation, texel.extension = image, 'Closest', 'EXTEND'
+    links.new(uv.outputs["UV"], lookup.inputs["UV"])
+    links.new(lookup.outputs["Vector"], texel.inputs["Vector"])
+    shader = next((node for node in nodes if node.type == 'BSDF_PRINCIPLED'), None)
+    if shader is not None:
+        links.new(texel.outputs["Color"], shader.inputs["Base Color"])
+    uv.location, lookup.location, texel.location = (-900, 200), (-700, 200), (-450, 200)
+    material.use_fake_user = True
+    return material
 
 
 def summary(result):
@@ -202,9 +321,14 @@ class RANK1_OT_bake_lattice_texture(bpy.types.Operator):
         except USER_ERRORS as error:
             self.report({'ERROR'}, str(error))
             return {'CANCELLED'}
-        add_results(settings, result, name, out)
-        self.report({'INFO'}, summary(result))
+        self._report_results(settings, result, name, out)
         return {'FINISHED'}
+
+    def _report_results(self, settings, result, name, out):
+        warning = add_results(settings, result, name, out)
+        if warning:
+            self.report({'WARNING'}, warning)
+        self.report({'INFO'}, summary(result))
 
     def invoke(self, context, event):
         global _active
@@ -277,9 +401,7 @@ class RANK1_OT_bake_lattice_texture(bpy.types.Operator):
             message = str(error) if isinstance(error, USER_ERRORS) else f"{type(error).__name__}: {error}"
             self.report({'ERROR'}, message)
             return {'CANCELLED'}
-        result = self._outcome["result"]
-        add_results(settings, result, self._name, self._out)
-        self.report({'INFO'}, summary(result))
+        self._report_results(settings, self._outcome["result"], self._name, self._out)
         return {'FINISHED'}
 
 
@@ -313,6 +435,7 @@ class RANK1_PT_lattice_texture(bpy.types.Panel):
         row = layout.row()
         row.prop(settings, "overwrite")
         row.prop(settings, "make_material")
+        layout.prop(settings, "lookup_material")
         if settings.running:
             layout.progress(factor=settings.progress, text=f"{settings.status}  (Esc: cancel)")
         else:
