@@ -160,6 +160,19 @@ def hexagonal_bound_sq(n, aspect=(1, 1)):
     return _core.hexagonal_bound_sq(n, x, y)
 
 
+def reduce_basis(basis, aspect=(1, 1)):
+    """Lagrange–Gauss reduction of any integer basis ((p1, q1), (p2, q2)) in the aspect norm."""
+    try:
+        b1, b2 = basis
+    except (TypeError, ValueError):
+        raise ParameterError(f"basis must be two integer vectors, got {basis!r}") from None
+    (p1, q1), (p2, q2) = _pair(b1, "basis[0]"), _pair(b2, "basis[1]")
+    if p1 * q2 - q1 * p2 == 0:
+        raise ParameterError(f"basis must hold two independent vectors, got {basis!r}")
+    x, y = check_aspect(aspect)
+    return _basis(_core.reduce(p1, q1, p2, q2, x, y)[1])
+
+
 def min_dist(n, g, aspect=(1, 1)):
     """Exact reduced basis and λ1² of L(n, g) (weighted by aspect)."""
     n = check_n(n)

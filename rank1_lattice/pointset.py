@@ -47,26 +47,6 @@ def _dot(u, v, aspect):
     return x * x * u[0] * v[0] + y * y * u[1] * v[1]
 
 
-def reduce_basis(basis, aspect=(1, 1)):
-    """Lagrange–Gauss reduction in the aspect norm, in exact integers.
-
-    Returns (b1, b2) with ‖b1‖ <= ‖b2‖ and |<b1, b2>| <= ‖b1‖²/2.
-    """
-    (b1, b2) = (tuple(int(c) for c in basis[0]), tuple(int(c) for c in basis[1]))
-    if b1[0] * b2[1] - b1[1] * b2[0] == 0:
-        raise ParameterError(f"basis must hold two independent vectors, got {basis!r}")
-    if _dot(b1, b1, aspect) > _dot(b2, b2, aspect):
-        b1, b2 = b2, b1
-    while True:
-        n1 = _dot(b1, b1, aspect)
-        # nearest integer to <b1,b2>/|b1|², exact: floor((2<b1,b2> + |b1|²) / (2|b1|²))
-        q = (2 * _dot(b1, b2, aspect) + n1) // (2 * n1)
-        b2 = (b2[0] - q * b1[0], b2[1] - q * b1[1])
-        if _dot(b2, b2, aspect) >= n1:
-            return b1, b2
-        b1, b2 = b2, b1
-
-
 def voronoi_cell(basis, n, aspect=(1, 1)):
     """Corners of the Voronoi cell of the lattice point 0, counter-clockwise.
 
@@ -76,7 +56,7 @@ def voronoi_cell(basis, n, aspect=(1, 1)):
     extra edges shrink to points).
     """
     x, y = core.check_aspect(aspect)
-    b1, b2 = reduce_basis(basis, (x, y))
+    b1, b2 = core.reduce_basis(basis, (x, y))
     det = b1[0] * b2[1] - b1[1] * b2[0]
     if abs(det) != n:
         raise ParameterError(f"basis must span a lattice of determinant n={n}, got determinant {abs(det)}")

@@ -11,7 +11,7 @@ from itertools import product
 import numpy as np
 import pytest
 
-from rank1_lattice import pointset
+from rank1_lattice import core, pointset
 from rank1_lattice.errors import ParameterError
 
 
@@ -82,7 +82,7 @@ def test_any_basis_gives_the_same_cell():
 
 def test_reduce_basis_meets_the_lagrange_conditions():
     for aspect in ((1, 1), (4, 1), (2, 5)):
-        b1, b2 = pointset.reduce_basis(((1, 0), (123456789, 987654321)), aspect)
+        b1, b2 = core.reduce_basis(((1, 0), (123456789, 987654321)), aspect)
         dot = lambda u, v: aspect[0] ** 2 * u[0] * v[0] + aspect[1] ** 2 * u[1] * v[1]
         assert dot(b1, b1) <= dot(b2, b2)
         assert 2 * abs(dot(b1, b2)) <= dot(b1, b1)

@@ -143,6 +143,26 @@ static PyObject *py_min_dist(PyObject *self, PyObject *args)
     return t;
 }
 
+static PyObject *py_reduce(PyObject *self, PyObject *args)
+{
+    long long p1, q1, p2, q2, x, y;
+    r1_norm w;
+    r1_basis basis;
+    (void)self;
+    if (!PyArg_ParseTuple(args, "LLLLLL", &p1, &q1, &p2, &q2, &x, &y) || !make_norm(&w, x, y))
+        return NULL;
+    if ((r1_i128)p1 * q2 - (r1_i128)q1 * p2 == 0)
+        return PyErr_Format(PyExc_ValueError, "basis must hold two independent vectors");
+    r1_status s = r1_reduce(&w, (r1_vec){p1, q1}, (r1_vec){p2, q2}, &basis);
+    if (s != R1_OK)
+        return raise_status(s, "reduce");
+    PyObject *sq = from_i128(basis.norm1), *b = basis_tuple(&basis);
+    PyObject *t = sq && b ? Py_BuildValue("(OO)", sq, b) : NULL;
+    Py_XDECREF(sq);
+    Py_XDECREF(b);
+    return t;
+}
+
 static bool parse_method(const char *name, const char *const *names, int count, int *out, const char *param)
 {
     for (int i = 0; i < count; i++)
@@ -338,6 +358,8 @@ static PyMethodDef methods[] = {
      "hexagonal_bound_sq(n, x, y) -> floor(2nxy/sqrt(3)), exactly"},
     {"min_dist", py_min_dist, METH_VARARGS,
      "min_dist(n, g1, g2, x, y) -> (lambda1_sq, reduced basis (p1, q1, p2, q2))"},
+    {"reduce", py_reduce, METH_VARARGS,
+     "reduce(p1, q1, p2, q2, x, y) -> (lambda1_sq, Lagrange-Gauss reduced basis) of any integer basis"},
     {"search", py_search, METH_VARARGS,
      "search(n, method, k, x, y, control) -> (g1, g2, lambda1_sq, basis)"},
     {"anisotropic_search", py_anisotropic_search, METH_VARARGS,
