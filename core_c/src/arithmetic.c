@@ -125,11 +125,22 @@ r1_i128 r1_hexagonal_bound_sq(r1_i64 n, r1_i64 x, r1_i64 y)
 {
     r1_u128 k = (r1_u128)2 * (r1_u128)n * (r1_u128)x * (r1_u128)y;
     r1_u128 est = (r1_u128)((long double)k / sqrtl(3.0L));
-    while (est > 0 && !three_sq_le(est, k))
-        est--;
-    while (three_sq_le(est + 1, k))
-        est++;
-    return (r1_i128)est;
+    /* long double is within ~2^-62 relative (2^42 units for k near 2^105):
+     * bisect inside that bracket, never step unit by unit. */
+    r1_u128 delta = (est >> 58) + 2;
+    r1_u128 lo = est > delta ? est - delta : 0, hi = est + delta;
+    while (hi - lo > 1) {
+        r1_u128 mid = lo + (hi - lo) / 2;
+        if (three_sq_le(mid, k))
+            lo = mid;
+        else
+            hi = mid;
+    }
+    while (lo > 0 && !three_sq_le(lo, k))   /* guards only: no steps when the bracket holds */
+        lo--;
+    while (three_sq_le(lo + 1, k))
+        lo++;
+    return (r1_i128)lo;
 }
 
 bool r1_poll(r1_control c, r1_i64 done)
