@@ -1,9 +1,10 @@
 """Benchmark of the exact core: speed against error, and the issue's speed targets.
 
 Writes OUT/core.md and OUT/core.json (the same numbers).  Every time is the
-best of a few runs on one core (the core is single-threaded); targets are
-reported beside the measurement and as ratios to a baseline measured in
-the same run, never asserted.
+best of a few runs of the CPU time of this process (the core is
+single-threaded, and CPU time is less disturbed than wall time on a shared
+machine); targets are reported beside the measurement and as ratios to a
+baseline measured in the same run, never asserted.
 
     python bench/core_bench.py --out bench/results
 """
@@ -13,6 +14,7 @@ import math
 import os
 import platform
 import sys
+import threading
 import time
 
 import numpy as np
@@ -34,15 +36,34 @@ COMPLEXITY = {
 
 
 def best_time(function, budget=0.3, repeats=7):
-    """Best wall time of up to `repeats` calls, stopping once `budget` seconds are spent."""
+    """Best CPU time of up to `repeats` calls, stopping once `budget` seconds are spent."""
     times, spent = [], 0.0
     while len(times) < repeats and (not times or spent < budget):
-        start = time.perf_counter()
+        start = time.process_time()
         value = function()
-        elapsed = time.perf_counter() - start
+        elapsed = time.process_time() - start
         times.append(elapsed)
         spent += elapsed
     return min(times), value
+
+
+def budgeted_time(function, budget):
+    """(CPU seconds, value) of function(control), cancelled after `budget` wall seconds (value None).
+
+    The core polls the Control with the GIL released, so a timer thread can
+    cancel it; the searches at 2^50 and 2^61 take minutes.
+    """
+    control = r1.Control()
+    timer = threading.Timer(budget, control.cancel)
+    timer.start()
+    start = time.process_time()
+    try:
+        value = function(control)
+    except r1.Cancelled:
+        value = None
+    finally:
+        timer.cancel()
+    return time.process_time() - start, value
 
 
 def decade_table():
@@ -65,14 +86,14 @@ def decade_table():
 
 def ring_sweep():
     """Ring width k against exact over n = 4..10000: total time and share of optimal answers."""
-    start = time.perf_counter()
+    start = time.process_time()
     exact = {n: r1.search(n, "exact").min_dist_sq for n in SWEEP}
-    rows = [{"k": "exact", "seconds": time.perf_counter() - start, "optimal": len(SWEEP),
+    rows = [{"k": "exact", "seconds": time.process_time() - start, "optimal": len(SWEEP),
              "share": 1.0, "empty": 0, "worst_ratio": 1.0}]
     for k in RING_WIDTHS:
         optimal = empty = 0
         worst = 1.0
-        start = time.perf_counter()
+        start = time.process_time()
         for n in SWEEP:
             try:
                 sq = r1.search(n, "ring", k=k).min_dist_sq
@@ -81,43 +102,55 @@ def ring_sweep():
                 continue
             optimal += sq == exact[n]
             worst = min(worst, math.sqrt(sq / exact[n]))
-        rows.append({"k": k, "seconds": time.perf_counter() - start, "optimal": optimal,
+        rows.append({"k": k, "seconds": time.process_time() - start, "optimal": optimal,
                      "share": optimal / len(SWEEP), "empty": empty, "worst_ratio": worst})
     return rows
 
 
-def target_rows():
-    """The issue's "speed to reach" list, each beside a baseline measured now."""
+def target_rows(budget):
+    """The issue's "speed to reach" list, each beside a baseline measured now.
+
+    Searches longer than `budget` seconds are cancelled and reported as such.
+    """
     rows = []
 
-    def add(name, seconds, target, baseline_name, baseline_seconds, complexity):
-        rows.append({"item": name, "seconds": seconds, "target": target, "met": seconds <= target,
+    def add(name, seconds, target, baseline_name, baseline_seconds, complexity,
+            cancelled=False, baseline_cancelled=False, **extra):
+        rows.append({"item": name, "seconds": seconds, "cancelled": cancelled, "target": target,
+                     "met": None if target is None else not cancelled and seconds <= target,
                      "baseline": baseline_name, "baseline_seconds": baseline_seconds,
-                     "ratio": seconds / baseline_seconds, "complexity": complexity})
+                     "baseline_cancelled": baseline_cancelled,
+                     "ratio": None if cancelled or baseline_cancelled else seconds / baseline_seconds,
+                     "complexity": complexity, **extra})
 
     for n, target in [(10**6, 1e-3), ((1 << 31) - 1, 20e-3), (1 << 40, 0.5), (1 << 50, None), (1 << 61, None)]:
-        seconds, _ = best_time(lambda: r1.search(n, "exact"), budget=1.0, repeats=5)
-        ring, _ = best_time(lambda: r1.search(n, "ring", k=6), budget=1.0, repeats=3)
-        add(f"exact, n = {_name(n)}", seconds, target if target else math.inf,
-            "ring k=6, same n", ring, COMPLEXITY["exact"])
-        rows[-1]["exact_not_slower_than_ring"] = seconds <= ring
+        seconds, exact = budgeted_time(lambda c: r1.search(n, "exact", control=c), budget)
+        if exact and seconds < 1.0:
+            seconds, exact = best_time(lambda: r1.search(n, "exact"), budget=1.0, repeats=5)
+        ring, ring_result = budgeted_time(lambda c: r1.search(n, "ring", k=6, control=c), budget)
+        if ring_result and ring < 1.0:
+            ring, ring_result = best_time(lambda: r1.search(n, "ring", k=6), budget=1.0, repeats=3)
+        add(f"exact, n = {_name(n)}", seconds, target, "ring k=6, same n", ring, COMPLEXITY["exact"],
+            cancelled=exact is None, baseline_cancelled=ring_result is None,
+            n=n, bound_ratio=exact.bound_ratio if exact else None,
+            exact_not_slower_than_ring=(seconds <= ring) if exact else None)
+        print(f"exact at {_name(n)}: {seconds:.3f} s{' (cancelled)' if exact is None else ''}", file=sys.stderr)
     n = 10**6
     ring, _ = best_time(lambda: r1.search(n, "ring", k=6))
     for method, target in [("exhaustive", 1.0), ("korobov", 0.3)]:
         seconds, _ = best_time(lambda: r1.search(n, method), budget=1.0, repeats=3)
         add(f"{method}, n = 10^6", seconds, target, "ring k=6, same n", ring, COMPLEXITY[method])
 
-    aniso_full_16k, _ = best_time(lambda: r1.anisotropic_search(16384, 0.3, angle=303, method="exhaustive"))
-    seconds, _ = best_time(lambda: r1.anisotropic_search(16384, 0.3, angle=303, method="fast"))
-    add("anisotropic fast, n = 16384", seconds, 5e-3, "anisotropic exhaustive, n = 16384", aniso_full_16k,
-        "about √n candidate shortest vectors (notes §4)")
-    add("anisotropic exhaustive, n = 16384", aniso_full_16k, math.inf, "anisotropic fast, n = 16384", seconds,
-        "O(ψ(n) log n) (paper: O(n² log n))")
-    seconds, _ = best_time(lambda: r1.anisotropic_search(10**6, 0.3, angle=303, method="exhaustive"),
+    aniso = "about √n candidate shortest vectors (notes §4)"
+    aniso_full = "O(ψ(n) log n) (paper: O(n² log n))"
+    full_16k, _ = best_time(lambda: r1.anisotropic_search(16384, 0.3, angle=303, method="exhaustive"))
+    fast_16k, _ = best_time(lambda: r1.anisotropic_search(16384, 0.3, angle=303, method="fast"))
+    add("anisotropic fast, n = 16384", fast_16k, 5e-3, "anisotropic exhaustive, n = 16384", full_16k, aniso)
+    add("anisotropic exhaustive, n = 16384", full_16k, None, "anisotropic fast, n = 16384", fast_16k, aniso_full)
+    full_1m, _ = best_time(lambda: r1.anisotropic_search(10**6, 0.3, angle=303, method="exhaustive"),
                            budget=1.0, repeats=2)
-    fast, _ = best_time(lambda: r1.anisotropic_search(10**6, 0.3, angle=303, method="fast"))
-    add("anisotropic exhaustive, n = 10^6", seconds, 2.0, "anisotropic fast, n = 10^6", fast,
-        "O(ψ(n) log n) (paper: O(n² log n))")
+    fast_1m, _ = best_time(lambda: r1.anisotropic_search(10**6, 0.3, angle=303, method="fast"))
+    add("anisotropic exhaustive, n = 10^6", full_1m, 2.0, "anisotropic fast, n = 10^6", fast_1m, aniso_full)
 
     full, _ = best_time(lambda: r1.sequence_search(3, 7, method="exhaustive"), budget=1.0, repeats=2)
     seconds, _ = best_time(lambda: r1.sequence_search(3, 7, method="restricted"))
@@ -152,13 +185,14 @@ def _name(n):
 
 
 def _ms(seconds):
-    return "∞" if seconds == math.inf else f"{seconds * 1e3:.3f} ms" if seconds < 1 else f"{seconds:.3f} s"
+    return f"{seconds * 1e3:.3f} ms" if seconds < 1 else f"{seconds:.3f} s"
 
 
 def markdown(decades, sweep, targets, meta):
     lines = ["# Exact core benchmark", "",
-             f"{meta['machine']}; Python {meta['python']}; best of a few runs, one core. "
-             f"Total bench time {meta['seconds']:.1f} s.", "",
+             f"{meta['machine']}; Python {meta['python']}; best CPU time of a few runs, one thread. "
+             f"Total bench wall time {meta['seconds']:.1f} s; load average at the start "
+             f"{meta['load']}.", "",
              "## Searches by n (quality: bound ratio; optimal = same λ1² as exact)", "",
              "| n | method | time | × ring k=6 | bound ratio | optimal | g |", "|---|---|---|---|---|---|---|"]
     for row in decades:
@@ -176,14 +210,27 @@ def markdown(decades, sweep, targets, meta):
               "| item | measured | target | met | baseline (same run) | baseline time | ratio | complexity |",
               "|---|---|---|---|---|---|---|---|"]
     for row in targets:
-        target = "none (reported)" if row["target"] == math.inf else _ms(row["target"])
-        met = "—" if row["target"] == math.inf else "yes" if row["met"] else "**MISSED**"
-        lines.append(f"| {row['item']} | {_ms(row['seconds'])} | {target} | {met} | {row['baseline']} | "
-                     f"{_ms(row['baseline_seconds'])} | {row['ratio']:.3g} | {row['complexity']} |")
+        target = "none (reported)" if row["target"] is None else _ms(row["target"])
+        met = "—" if row["met"] is None else "yes" if row["met"] else "**MISSED**"
+        measured = f"> {_ms(row['seconds'])} (cancelled)" if row["cancelled"] else _ms(row["seconds"])
+        baseline = (f"> {_ms(row['baseline_seconds'])} (cancelled)" if row["baseline_cancelled"]
+                    else _ms(row["baseline_seconds"]))
+        ratio = f"{row['ratio']:.3g}" if row["ratio"] is not None else (
+            f"< {row['seconds'] / row['baseline_seconds']:.3g}" if not row["cancelled"] else "?")
+        lines.append(f"| {row['item']} | {measured} | {target} | {met} | {row['baseline']} | "
+                     f"{baseline} | {ratio} | {row['complexity']} |")
     slower = [row["item"] for row in targets if row.get("exact_not_slower_than_ring") is False]
     slower += [f"exact, n = {_name(r['n'])}" for r in decades if r["method"] == "exact" and r["ratio_to_ring6"] > 1]
-    missed = [row["item"] for row in targets if not row["met"] and row["target"] != math.inf]
-    lines += ["", "Targets missed: " + (", ".join(missed) if missed else "none") + ".",
+    missed = [row["item"] for row in targets if row["met"] is False]
+    lines += ["", f"Searches running past {meta['budget']:.0f} s (wall) are cancelled through their Control."]
+    exact = [row for row in targets if "n" in row]
+    done = [row for row in exact if not row["cancelled"]]
+    for row in exact:
+        if row["cancelled"] and done:
+            last = done[-1]
+            lines.append(f"Projection, not a measurement: {row['item']} by √n scaling from {last['item']} "
+                         f"({_ms(last['seconds'])}) ≈ {_ms(last['seconds'] * math.sqrt(row['n'] / last['n']))}.")
+    lines += ["Targets missed: " + (", ".join(missed) if missed else "none") + ".",
               "Exact slower than ring k=6 at: " + (", ".join(sorted(set(slower))) if slower else "nowhere") + ".",
               ""]
     return "\n".join(lines)
@@ -192,16 +239,20 @@ def markdown(decades, sweep, targets, meta):
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", default="bench/results", help="output folder (default bench/results)")
+    parser.add_argument("--budget", type=float, default=40.0,
+                        help="seconds after which one search is cancelled (default 40; exact at 2^61 "
+                             "needs several minutes: --budget 600 measures it)")
     args = parser.parse_args(argv)
     os.makedirs(args.out, exist_ok=True)
+    load = " ".join(f"{x:.2f}" for x in os.getloadavg())
     start = time.perf_counter()
     decades = decade_table()
     sweep = ring_sweep()
-    targets = target_rows()
+    targets = target_rows(args.budget)
     meta = {"machine": f"{platform.machine()} {platform.processor() or platform.platform()}",
-            "python": platform.python_version(), "seconds": time.perf_counter() - start}
-    data = {"meta": meta, "decades": decades, "ring_sweep": sweep,
-            "targets": [{**row, "target": None if row["target"] == math.inf else row["target"]} for row in targets]}
+            "python": platform.python_version(), "seconds": time.perf_counter() - start,
+            "budget": args.budget, "load": load}
+    data = {"meta": meta, "decades": decades, "ring_sweep": sweep, "targets": targets}
     for name, text in [("core.json", json.dumps(data, indent=1)), ("core.md", markdown(decades, sweep, targets, meta))]:
         with atomic_output(os.path.join(args.out, name), overwrite=True) as tmp:
             with open(tmp, "w", encoding="utf-8") as stream:
