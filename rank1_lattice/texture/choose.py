@@ -53,7 +53,7 @@ from .lattice_texture import bake
 from .reconstruct import reconstruct
 
 MODES = ("paper", "tensor", "fit")
-DEFAULT_A_MAX = 390.0     # fitted on the bundled textures (bench/results/texture.md: 387)
+DEFAULT_A_MAX = 343.0     # fitted on the bundled textures: bench/results/texture.md (A_max fitted ...)
 RATIO_CAP = 1000.0
 FLAT = 1e-9
 FIT_WIDTHS = tuple(round(0.2 + 0.04 * k, 2) for k in range(21))     # 0.20, 0.24, ..., 1.00
