@@ -68,12 +68,6 @@ def working_set_bytes(width, height, channels):
     return width * height * (4 * channels * 6 + 8 * 6 + 4 * 12)
 
 
-def read_header(path, parameter="IMAGE"):
-    """(width, height, channels) of an image file, refusing unreadable files."""
-    spec = _open(path, parameter)[1]
-    return spec.width, spec.height, spec.nchannels
-
-
 def _open(path, parameter):
     path = os.fspath(path)
     if not os.path.isfile(path):
