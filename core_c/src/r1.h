@@ -73,6 +73,7 @@ void r1_mul_wide(r1_u128 a, r1_u128 b, r1_u128 *hi, r1_u128 *lo);  /* 256-bit aÂ
 bool r1_is_generator(r1_vec v, r1_i64 n);
 r1_status r1_hnf(r1_i64 n, r1_vec g, r1_vec *b1, r1_vec *b2);
 r1_status r1_reduce(const r1_norm *w, r1_vec b1, r1_vec b2, r1_basis *out);
+bool r1_sub_multiple(r1_vec *v, r1_i128 mu, r1_vec b);   /* v -= muÂ·b; false on overflow */
 r1_status r1_min_dist(const r1_norm *w, r1_i64 n, r1_vec g, r1_basis *out);
 
 /* Tie-break key of a lattice: its shortest generator in the norm, folded

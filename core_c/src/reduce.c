@@ -51,7 +51,7 @@ static void reduce64(r1_i64 x2, r1_i64 y2, r1_vec b1, r1_vec b2, r1_basis *out)
     out->norm1 = n1;
 }
 
-static bool sub_multiple(r1_vec *v, r1_i128 mu, r1_vec b)
+bool r1_sub_multiple(r1_vec *v, r1_i128 mu, r1_vec b)
 {
     r1_i128 p, q;
     if (__builtin_mul_overflow(mu, (r1_i128)b.p, &p) || __builtin_mul_overflow(mu, (r1_i128)b.q, &q))
@@ -89,7 +89,7 @@ r1_status r1_reduce(const r1_norm *w, r1_vec b1, r1_vec b2, r1_basis *out)
             return R1_EOVERFLOW;
         r1_i128 mu = r1_round_ratio(dot, n1);
         if (mu) {
-            if (!sub_multiple(&b2, mu, b1) || !r1_norm_sq(w, b2, &n2))
+            if (!r1_sub_multiple(&b2, mu, b1) || !r1_norm_sq(w, b2, &n2))
                 return R1_EOVERFLOW;
         }
         if (n2 >= n1)
@@ -158,15 +158,15 @@ static r1_status scan_row(const r1_norm *w, r1_i64 n, const r1_basis *bs, r1_i64
     if (!r1_dot(w, bs->b1, bs->b2, &dot) || __builtin_mul_overflow((r1_i128)y, dot, &ydot))
         return R1_EOVERFLOW;
     r1_vec base = {0, 0};
-    if (!sub_multiple(&base, -(r1_i128)y, bs->b2) ||
-        !sub_multiple(&base, r1_round_ratio(ydot, bs->norm1), bs->b1))
+    if (!r1_sub_multiple(&base, -(r1_i128)y, bs->b2) ||
+        !r1_sub_multiple(&base, r1_round_ratio(ydot, bs->norm1), bs->b1))
         return R1_EOVERFLOW;
     const r1_i64 max_blind = 1 << 12;   /* steps per side before any generator is known */
     for (int side = 0; side < 2; side++) {
         for (r1_i64 j = side; ; j++) {
             r1_vec v = base;
             r1_key k;
-            if (!sub_multiple(&v, side ? j : -j, bs->b1) || !r1_norm_sq(w, v, &k.norm))
+            if (!r1_sub_multiple(&v, side ? j : -j, bs->b1) || !r1_norm_sq(w, v, &k.norm))
                 return R1_EOVERFLOW;
             if (*found ? k.norm > best->norm : j > max_blind)
                 break;
@@ -194,7 +194,7 @@ r1_status r1_shortest_generator(const r1_norm *w, r1_i64 n, const r1_basis *bs,
         if (found && row_beyond(det, y, out->norm, bs->norm1))
             return R1_OK;
         r1_vec yb2 = {0, 0};
-        if (!sub_multiple(&yb2, -(r1_i128)y, bs->b2))
+        if (!r1_sub_multiple(&yb2, -(r1_i128)y, bs->b2))
             return R1_EOVERFLOW;
         if (r1_gcd(r1_gcd(yb2.p, yb2.q), g0) != 1)
             continue;

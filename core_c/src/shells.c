@@ -63,18 +63,11 @@ r1_status r1_visit_region(const r1_norm *w, r1_i128 lo, r1_i128 hi, int fold,
 /* b2 -= round(<b1,b2>/‖b1‖²)·b1 with checked 128-bit arithmetic. */
 static r1_status size_reduce(const r1_norm *w, r1_vec b1, r1_i128 norm1, r1_vec *b2, r1_i128 *norm2)
 {
-    r1_i128 dot, q, mp, mq;
-    if (!r1_dot(w, b1, *b2, &dot))
+    r1_i128 dot;
+    if (!r1_dot(w, b1, *b2, &dot) || !r1_sub_multiple(b2, r1_round_ratio(dot, norm1), b1) ||
+        !r1_norm_sq(w, *b2, norm2))
         return R1_EOVERFLOW;
-    q = r1_round_ratio(dot, norm1);
-    if (__builtin_mul_overflow(q, (r1_i128)b1.p, &mp) || __builtin_mul_overflow(q, (r1_i128)b1.q, &mq))
-        return R1_EOVERFLOW;
-    mp = b2->p - mp;
-    mq = b2->q - mq;
-    if (mp > INT64_MAX || mp < -INT64_MAX || mq > INT64_MAX || mq < -INT64_MAX)
-        return R1_EOVERFLOW;
-    *b2 = (r1_vec){(r1_i64)mp, (r1_i64)mq};
-    return r1_norm_sq(w, *b2, norm2) ? R1_OK : R1_EOVERFLOW;
+    return R1_OK;
 }
 
 r1_status r1_lattices_with_shortest(const r1_norm *w, r1_i64 n, r1_vec b1, r1_i128 norm1,
