@@ -365,7 +365,7 @@ class RANK1_OT_bake_lattice_texture(bpy.types.Operator):
         if event.type == 'ESC' and event.value == 'PRESS':
             self._control.cancel()
             return {'RUNNING_MODAL'}
-        if event.type != 'TIMER' or event.timer != self._timer:
+        if event.type != 'TIMER':          # bpy's Event carries no timer id: any tick polls
             return {'PASS_THROUGH'}
         try:
             settings = self._scene.rank1_texture
