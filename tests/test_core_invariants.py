@@ -76,4 +76,4 @@ def test_scaling_both_sides_of_the_domain_scales_lambda1():
         for c in [2, 5]:
             scaled = r1.search(n, aspect=(c, c))
             assert scaled.min_dist_sq == c * c * base.min_dist_sq and scaled.g == base.g
-            assert scaled.bound_ratio == base.bound_ratio or abs(scaled.bound_ratio - base.bound_ratio) < 1e-15
+            assert abs(scaled.bound_ratio - base.bound_ratio) < 1e-15

@@ -1,0 +1,55 @@
+"""Long searches report progress and can be cancelled from another thread."""
+import threading
+import time
+
+import pytest
+
+import rank1_lattice as r1
+
+
+def _cancel_later(control, seconds):
+    timer = threading.Timer(seconds, control.cancel)
+    timer.start()
+    return timer
+
+
+@pytest.mark.parametrize("call", [
+    lambda c: r1.search(1 << 50, "exact", control=c),
+    lambda c: r1.search(1 << 50, "ring", control=c),
+    lambda c: r1.search(10**9, "korobov", control=c),
+    lambda c: r1.search(10**9, "exhaustive", control=c),
+    lambda c: r1.anisotropic_search(10**9, 0.5, angle=10, method="exhaustive", control=c),
+    lambda c: r1.sequence_search(2, 40, method="initial", control=c),
+], ids=["exact", "ring", "korobov", "exhaustive", "anisotropic", "sequence"])
+def test_a_cancelled_search_raises_cancelled_promptly(call):
+    control = r1.Control()
+    timer = _cancel_later(control, 0.2)
+    start = time.perf_counter()
+    with pytest.raises(r1.Cancelled):
+        call(control)
+    timer.cancel()
+    # The core polls every 65536 steps; a second or two covers a loaded machine.
+    assert time.perf_counter() - start < 3
+    assert r1.search(56, control=r1.Control()).g == (7, 4)  # the core is usable afterwards
+
+
+@pytest.mark.parametrize("method", ["korobov", "exhaustive"])
+def test_progress_is_visible_while_the_search_runs(method):
+    control = r1.Control()
+    seen = []
+
+    def watch():
+        while not control.cancelled:
+            seen.append(control.progress)
+            if seen[-1] > 0:
+                control.cancel()
+            time.sleep(0.01)
+
+    watcher = threading.Thread(target=watch)
+    watcher.start()
+    timer = _cancel_later(control, 5.0)  # a safety net if progress never moves
+    with pytest.raises(r1.Cancelled):
+        r1.search(10**9, method, control=control)
+    timer.cancel()
+    watcher.join()
+    assert 0 < max(seen) <= 1
