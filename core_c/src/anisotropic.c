@@ -240,6 +240,11 @@ r1_status r1_anisotropic_search(bool exhaustive, r1_i64 n, double dx, double dy,
     if (n < 1 || !(width >= 0.0 && width <= 1.0) || !isfinite(dx) || !isfinite(dy) ||
         (dx == 0.0 && dy == 0.0))
         return R1_EINVAL;
+    /* Only d's direction matters: scale it to max(|dx|, |dy|) = 1 so that a
+     * subnormal or huge d cannot make |d·ω|/(|d||ω|) leave [0, 1] or be NaN. */
+    double scale = fmax(fabs(dx), fabs(dy));
+    dx /= scale;
+    dy /= scale;
     aniso_best a = {.w = w, .n = n, .dx = dx, .dy = dy, .width = width, .control = c};
     r1_status s = exhaustive ? search_exhaustive(&a) : search_fast(&a);
     if (s != R1_OK)
