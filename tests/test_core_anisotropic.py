@@ -61,6 +61,16 @@ def test_small_n_equal_the_oracle(method, aspect):
             check_against_oracle(r1.anisotropic_search(n, width, angle=angle, aspect=aspect, method=method))
 
 
+@pytest.mark.parametrize("method", ["exhaustive", "fast"])
+def test_random_n_up_to_2000_equal_the_oracle(method):
+    rng = random.Random(9)
+    for _ in range(100):
+        n = rng.randrange(49, 2000)
+        aspect = rng.choice([(1, 1), (3, 2), (1, 4)])
+        check_against_oracle(r1.anisotropic_search(n, rng.random(), angle=rng.uniform(0, 360),
+                                                   aspect=aspect, method=method))
+
+
 def test_fast_returns_the_lattice_of_the_exhaustive_criterion():
     rng = random.Random(5)
     for _ in range(300):

@@ -8,7 +8,7 @@ import oracle
 from core_checks import assert_consistent, describe
 
 N_RANGE = range(4, 1001)
-ASPECTS = [(1, 1), (2, 1), (1, 3), (4, 1)]
+ASPECTS = [(1, 1), (2, 1), (1, 3), (4, 1), (3, 2)]
 METHODS = [("exact", None), ("exhaustive", None), ("korobov", None)] + [
     ("ring", k) for k in oracle.RING_WIDTHS]
 
