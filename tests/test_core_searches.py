@@ -49,20 +49,21 @@ def test_exact_equals_oracle_exhaustive_for_random_n_up_to_4000(aspect):
         assert (got.g, got.min_dist_sq) == oracle.exhaustive(n, aspect), (n, aspect)
 
 
-def test_exact_dominates_the_approximate_searches_for_random_n_up_to_1e7():
-    rng = random.Random(7)
-    for n in [rng.randrange(10**3, 10**7) for _ in range(40)]:
-        exact = r1.search(n, "exact")
+@pytest.mark.parametrize("aspect", [(1, 1), (3, 1), (2, 5)], ids=lambda a: f"{a[0]}x{a[1]}")
+def test_exact_dominates_the_approximate_searches_for_random_n_up_to_1e7(aspect):
+    rng = random.Random(7 + aspect[1])
+    for n in [int(10 ** rng.uniform(3, 7)) for _ in range(30)]:  # log-uniform in [10^3, 10^7)
+        exact = r1.search(n, "exact", aspect=aspect)
         assert_consistent(exact)
-        ring = r1.search(n, "ring", k=6)
+        ring = r1.search(n, "ring", k=6, aspect=aspect)
         assert_consistent(ring)
-        assert ring.min_dist_sq <= exact.min_dist_sq <= oracle.hexagonal_bound_sq(n)
-        assert 0 <= exact.g[1] <= exact.g[0]
+        assert ring.min_dist_sq <= exact.min_dist_sq <= oracle.hexagonal_bound_sq(n, aspect)
+        assert oracle.fold(exact.g, aspect) == exact.g
         if n <= 2 * 10**5:  # korobov and exhaustive scan O(n) lattices
-            korobov = r1.search(n, "korobov")
+            korobov = r1.search(n, "korobov", aspect=aspect)
             assert_consistent(korobov)
             assert korobov.min_dist_sq <= exact.min_dist_sq
-            exhaustive = r1.search(n, "exhaustive")
+            exhaustive = r1.search(n, "exhaustive", aspect=aspect)
             assert (exhaustive.g, exhaustive.min_dist_sq) == (exact.g, exact.min_dist_sq), n
 
 
