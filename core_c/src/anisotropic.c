@@ -240,11 +240,14 @@ r1_status r1_anisotropic_search(bool exhaustive, r1_i64 n, double dx, double dy,
     if (n < 1 || !(width >= 0.0 && width <= 1.0) || !isfinite(dx) || !isfinite(dy) ||
         (dx == 0.0 && dy == 0.0))
         return R1_EINVAL;
-    /* Only d's direction matters: scale it to max(|dx|, |dy|) = 1 so that a
-     * subnormal or huge d cannot make |d·ω|/(|d||ω|) leave [0, 1] or be NaN. */
-    double scale = fmax(fabs(dx), fabs(dy));
-    dx /= scale;
-    dy /= scale;
+    /* Only d's direction matters: scale it by a power of two (exact, so the
+     * similarity of an ordinary d is bit for bit unchanged) to max(|dx|, |dy|)
+     * in [1/2, 1), so that a subnormal or huge d cannot make
+     * |d·ω|/(|d||ω|) leave [0, 1] or be NaN. */
+    int exponent;
+    frexp(fmax(fabs(dx), fabs(dy)), &exponent);
+    dx = ldexp(dx, -exponent);
+    dy = ldexp(dy, -exponent);
     aniso_best a = {.w = w, .n = n, .dx = dx, .dy = dy, .width = width, .control = c};
     r1_status s = exhaustive ? search_exhaustive(&a) : search_fast(&a);
     if (s != R1_OK)
