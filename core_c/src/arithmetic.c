@@ -59,11 +59,13 @@ r1_i64 r1_mod(r1_i64 a, r1_i64 n)
 
 uint64_t r1_isqrt(r1_u128 v)
 {
-    uint64_t r = (uint64_t)sqrtl((long double)v);
-    /* sqrtl is within a few units; settle exactly. */
+    /* sqrtl is within a few units; settle exactly.  Near 2^128 it rounds up
+     * to 2^64, which uint64_t cannot hold, and r + 1 must not wrap. */
+    long double s = sqrtl((long double)v);
+    uint64_t r = s >= 18446744073709551615.0L ? UINT64_MAX : (uint64_t)s;
     while ((r1_u128)r * r > v)
         r--;
-    while ((r1_u128)(r + 1) * (r + 1) <= v)
+    while (r < UINT64_MAX && (r1_u128)(r + 1) * (r + 1) <= v)
         r++;
     return r;
 }
