@@ -14,12 +14,23 @@ static r1_i64 power(r1_i64 base, int m)
     return p;
 }
 
+/* Progress totals as int64, saturated: b^M may be near 2^63. */
+static r1_i64 saturate(r1_i128 v)
+{
+    return v > INT64_MAX ? INT64_MAX : (r1_i64)v;
+}
+
 r1_status r1_sequence_d(r1_i64 base, int m_min, int m_max, r1_vec g, r1_i128 *d_out)
 {
     r1_norm euclid;
     r1_norm_init(&euclid, 1, 1);
+    if (base < 2 || m_min < 0 || m_max < m_min || m_max > 62)
+        return R1_EINVAL;
     if (r1_gcd(r1_gcd(g.p, g.q), base) != 1)
         return R1_EGCD;
+    for (r1_i128 top = 1, m = 0; m < m_max; m++)
+        if ((top *= base) > INT64_MAX)
+            return R1_EOVERFLOW;
     for (int m = m_min; m <= m_max; m++) {
         r1_basis basis;
         r1_status s = r1_min_dist(&euclid, power(base, m), g, &basis);
@@ -72,7 +83,7 @@ static r1_status search_initial(best_sequence *b, r1_vec g0)
     r1_i64 step = power(b->base, b->m_min), top = power(b->base, b->m_max);
     r1_i64 span = power(b->base, b->m_max - b->m_min);
     if (b->control)
-        b->control[2] = span * span / 2;
+        b->control[2] = saturate((r1_i128)span * span / 2);
     for (r1_i64 i = 0; i <= (top - g0.p) / step; i++) {
         r1_i64 jmax = (top - g0.q) / step;
         if (span - i < jmax)
@@ -118,7 +129,7 @@ static r1_status search_exhaustive(best_sequence *b)
 {
     r1_i64 half = power(b->base, b->m_max) / 2;
     if (b->control)
-        b->control[2] = half * (half + 1) / 2;
+        b->control[2] = saturate((r1_i128)half * (half + 1) / 2);
     for (r1_i64 g1 = 0; g1 <= half; g1++)
         for (r1_i64 g2 = 0; g2 <= g1; g2++) {
             r1_status s = offer(b, (r1_vec){g1, g2});
