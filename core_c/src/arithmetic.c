@@ -61,7 +61,8 @@ uint64_t r1_isqrt(r1_u128 v)
 {
     /* sqrtl is within a few units; settle exactly.  Near 2^128 it rounds up
      * to 2^64, which uint64_t cannot hold, and r + 1 must not wrap. */
-    long double s = sqrtl((long double)v);
+    /* below 2^64 the conversion is a native one, not a libgcc call */
+    long double s = v >> 64 ? sqrtl((long double)v) : sqrtl((long double)(uint64_t)v);
     uint64_t r = s >= 18446744073709551615.0L ? UINT64_MAX : (uint64_t)s;
     while ((r1_u128)r * r > v)
         r--;

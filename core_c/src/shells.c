@@ -39,7 +39,9 @@ r1_status r1_visit_region(const r1_norm *w, r1_i128 lo, r1_i128 hi, int fold,
     bool rows_p = w->x2 >= w->y2;
     r1_i128 wu = rows_p ? w->x2 : w->y2, wv = rows_p ? w->y2 : w->x2;
     r1_i64 umax = (r1_i64)r1_isqrt((r1_u128)(hi / wu));
-    for (r1_i64 u = 0; u <= umax; u++) {
+    /* in the octant p >= q, so p² >= ‖v‖²/2 >= lo/2: skip the empty rows */
+    r1_i64 umin = fold == 2 ? ceil_sqrt(ceil_div(lo, 2 * wu)) : 0;
+    for (r1_i64 u = umin; u <= umax; u++) {
         r1_i128 uu = wu * u * u;
         r1_i64 vmax = (r1_i64)r1_isqrt((r1_u128)((hi - uu) / wv));
         r1_i64 vmin = ceil_sqrt(ceil_div(lo - uu, wv));
