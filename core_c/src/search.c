@@ -146,6 +146,8 @@ static r1_status search_ring(best_lattice *b, r1_i64 k)
 static r1_status search_korobov(best_lattice *b)
 {
     /* a and n - a give mirror images: a <= n/2 suffices. */
+    if (b->control)
+        b->control[2] = b->n / 2 + 1;
     for (r1_i64 a = 0; a <= b->n / 2; a++) {
         if (tick(b))
             return R1_ECANCELLED;
