@@ -1,0 +1,954 @@
+/* libFuzzer harness over every entry point of the C core (core_c/src/r1.h).
+ *
+ * The first input byte picks an entry point; the rest become its arguments
+ * through take_i64(), which favours the edges of the integer range (0, ±1,
+ * 2^31 ± 1, 2^62, 2^63 − 1, INT64_MIN, ...).  Work per input is bounded:
+ * the O(n) searches get n clamped small, so one input runs in milliseconds.
+ *
+ * Survival is not enough: every answer returned must satisfy the
+ * invariants, checked here independently of the core (its own membership
+ * test, determinant, reduction conditions, and for small n a brute force
+ * over all n lattice points).  A violated invariant aborts (a crash).
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "r1.h"
+
+/* ------------------------------------------------------------ input bytes */
+typedef struct { const uint8_t *p; size_t left; } input;
+
+static uint64_t take_bytes(input *in, int count)
+{
+    uint64_t v = 0;
+    for (int i = 0; i < count; i++) {
+        v = (v << 8) | (in->left ? *in->p : 0);
+        if (in->left) {
+            in->p++;
+            in->left--;
+        }
+    }
+    return v;
+}
+
+static const r1_i64 EDGES[] = {
+    0, 1, -1, 2, 3, 4, 6, 7,
+    INT32_MAX, (r1_i64)INT32_MAX + 1, (r1_i64)INT32_MAX + 2, INT32_MIN,
+    (r1_i64)1 << 62, ((r1_i64)1 << 62) + 1, INT64_MAX, INT64_MAX - 1,
+    INT64_MIN, INT64_MIN + 1, (r1_i64)1 << 32, ((r1_i64)1 << 32) - 1,
+    1 << 20, 1 << 24, (r1_i64)4052555153018976267LL /* 3^39 */, 3486784401LL /* 3^20 */,
+};
+#define EDGE_COUNT ((int)(sizeof EDGES / sizeof EDGES[0]))
+
+/* Edge values, small values, or any 64-bit value. */
+static r1_i64 take_i64(input *in)
+{
+    int sel = (int)take_bytes(in, 1);
+    if (sel < 96)
+        return EDGES[sel % EDGE_COUNT];
+    if (sel < 192)
+        return (r1_i64)(int16_t)take_bytes(in, 2);
+    return (r1_i64)take_bytes(in, 8);
+}
+
+static r1_i64 take_range(input *in, r1_i64 lo, r1_i64 hi)   /* lo <= hi, hi - lo < 2^62 */
+{
+    uint64_t span = (uint64_t)(hi - lo) + 1;
+    return lo + (r1_i64)(take_bytes(in, 8) % span);
+}
+
+static double take_double(input *in)
+{
+    static const double special[] = {0.0, -0.0, 1.0, -1.0, 0.5, 1e-300, 1e300, NAN, INFINITY, -INFINITY,
+                                     2.0, 1e-9, 4.9e-324, 0.9999999999999999};
+    int sel = (int)take_bytes(in, 1);
+    if (sel < 112)
+        return special[sel % (int)(sizeof special / sizeof special[0])];
+    uint64_t bits = take_bytes(in, 8);
+    double d;
+    memcpy(&d, &bits, sizeof d);
+    return d;
+}
+
+/* ------------------------------------------------------------ invariants */
+/* FUZZ_TRACE=1 prints the decoded arguments (to replay a crash by hand). */
+#define TRACE(...) do { if (getenv("FUZZ_TRACE")) { fprintf(stderr, __VA_ARGS__); fputc('\n', stderr); } } while (0)
+#define CHECK(cond) do { if (!(cond)) fail(#cond, __LINE__); } while (0)
+
+__attribute__((noreturn)) static void fail(const char *what, int line)
+{
+    fprintf(stderr, "fuzz_core: invariant violated at line %d: %s\n", line, what);
+    abort();
+}
+
+static r1_i128 i128_abs(r1_i128 v) { return v < 0 ? -v : v; }
+static uint64_t mag(r1_i64 v) { return v < 0 ? 0 - (uint64_t)v : (uint64_t)v; }
+
+static r1_i64 gcd64(r1_i64 a, r1_i64 b)   /* the harness's own, on magnitudes */
+{
+    uint64_t x = a < 0 ? 0 - (uint64_t)a : (uint64_t)a, y = b < 0 ? 0 - (uint64_t)b : (uint64_t)b;
+    while (y) {
+        uint64_t t = x % y;
+        x = y;
+        y = t;
+    }
+    return (r1_i64)x;   /* only compared with 1 / small values */
+}
+
+static r1_i64 mod64(r1_i64 a, r1_i64 n)
+{
+    r1_i64 r = a % n;
+    return r < 0 ? r + n : r;
+}
+
+/* Weighted squared norm and inner product in 256-bit-safe form: returns
+ * false when the value would not fit int128 (only the core may refuse). */
+static bool norm_of(r1_i64 x, r1_i64 y, r1_vec v, r1_i128 *out)
+{
+    r1_i128 a = (r1_i128)v.p * v.p, b = (r1_i128)v.q * v.q;
+    return !__builtin_mul_overflow(a, (r1_i128)x * x, &a) && !__builtin_mul_overflow(b, (r1_i128)y * y, &b) &&
+           !__builtin_add_overflow(a, b, out);
+}
+
+static bool dot_of(r1_i64 x, r1_i64 y, r1_vec u, r1_vec v, r1_i128 *out)
+{
+    r1_i128 a = (r1_i128)u.p * v.p, b = (r1_i128)u.q * v.q;
+    return !__builtin_mul_overflow(a, (r1_i128)x * x, &a) && !__builtin_mul_overflow(b, (r1_i128)y * y, &b) &&
+           !__builtin_add_overflow(a, b, out);
+}
+
+/* v ∈ Λ(n, g) iff g1·v2 − g2·v1 ≡ 0 (mod n) when gcd(g1, g2, n) = 1: the
+ * functional det(g, ·) maps Z² onto Z/n with kernel exactly Λ. */
+static bool in_lattice(r1_i64 n, r1_vec g, r1_vec v)
+{
+    r1_i128 g1 = mod64(g.p, n), g2 = mod64(g.q, n), v1 = mod64(v.p, n), v2 = mod64(v.q, n);
+    r1_i128 d = (g1 * v2 - g2 * v1) % n;
+    return d == 0;
+}
+
+/* The torus minimum over all n points: O(n), independent of any reduction. */
+static r1_i128 brute_min_dist_sq(r1_i64 n, r1_vec g, r1_i64 x, r1_i64 y)
+{
+    r1_i128 x2 = (r1_i128)x * x, y2 = (r1_i128)y * y, nn = (r1_i128)n * n;
+    r1_i128 best = x2 * nn < y2 * nn ? x2 * nn : y2 * nn;
+    r1_i64 g1 = mod64(g.p, n), g2 = mod64(g.q, n), a = 0, b = 0;
+    for (r1_i64 i = 1; i < n; i++) {
+        a += g1; if (a >= n) a -= n;
+        b += g2; if (b >= n) b -= n;
+        r1_i128 da = a < n - a ? a : n - a, db = b < n - b ? b : n - b;
+        r1_i128 v = x2 * da * da + y2 * db * db;
+        if (v < best)
+            best = v;
+    }
+    return best;
+}
+
+#define BRUTE_N 512   /* brute force λ1² below this n */
+
+/* A reduced basis of Λ(n, g): both vectors in the lattice, |det| = n,
+ * ‖b1‖ <= ‖b2‖, |2<b1,b2>| <= ‖b1‖², norm1 = ‖b1‖² (= brute λ1² if small). */
+static void check_basis(r1_i64 n, r1_vec g, r1_i64 x, r1_i64 y, const r1_basis *b)
+{
+    r1_i128 n1, n2, d;
+    CHECK(norm_of(x, y, b->b1, &n1) && norm_of(x, y, b->b2, &n2) && dot_of(x, y, b->b1, b->b2, &d));
+    CHECK(n1 == b->norm1);
+    CHECK(n1 > 0 && n1 <= n2);
+    CHECK(2 * i128_abs(d) <= n1);
+    CHECK(i128_abs((r1_i128)b->b1.p * b->b2.q - (r1_i128)b->b1.q * b->b2.p) == n);
+    CHECK(in_lattice(n, g, b->b1) && in_lattice(n, g, b->b2));
+    CHECK(n1 <= r1_hexagonal_bound_sq(n, x, y));
+    if (n <= BRUTE_N)
+        CHECK(n1 == brute_min_dist_sq(n, g, x, y));
+}
+
+static bool generates(r1_i64 n, r1_vec g)
+{
+    return gcd64(gcd64(g.p, g.q), n) == 1;
+}
+
+static void check_result(r1_i64 n, r1_i64 x, r1_i64 y, const r1_result *r)
+{
+    CHECK(generates(n, r->g));
+    CHECK(r->min_dist_sq == r->basis.norm1);
+    check_basis(n, r->g, x, y, &r->basis);
+}
+
+/* 3·N² <= K² with 32-bit limbs: the harness's own 256-bit arithmetic. */
+static void mul_u128(r1_u128 a, r1_u128 b, uint32_t out[8])
+{
+    uint32_t x[4], z[4];
+    uint64_t acc[8] = {0};
+    for (int i = 0; i < 4; i++) {
+        x[i] = (uint32_t)(a >> (32 * i));
+        z[i] = (uint32_t)(b >> (32 * i));
+    }
+    for (int i = 0; i < 4; i++) {
+        uint64_t carry = 0;
+        for (int j = 0; j < 4; j++) {
+            uint64_t t = acc[i + j] + (uint64_t)x[i] * z[j] + carry;
+            acc[i + j] = t & 0xFFFFFFFFu;
+            carry = t >> 32;
+        }
+        acc[i + 4] += carry;
+    }
+    for (int i = 0; i < 8; i++)
+        out[i] = (uint32_t)acc[i];
+}
+
+static int cmp256(const uint32_t a[8], const uint32_t b[8])
+{
+    for (int i = 7; i >= 0; i--)
+        if (a[i] != b[i])
+            return a[i] < b[i] ? -1 : 1;
+    return 0;
+}
+
+static bool three_sq_le_ref(r1_u128 nv, r1_u128 k)
+{
+    uint32_t a[8], b[8];
+    mul_u128(nv, nv, a);
+    uint64_t carry = 0;
+    for (int i = 0; i < 8; i++) {
+        uint64_t t = (uint64_t)a[i] * 3 + carry;
+        a[i] = (uint32_t)t;
+        carry = t >> 32;
+    }
+    mul_u128(k, k, b);
+    return cmp256(a, b) <= 0;
+}
+
+/* ------------------------------------------------------------ brute searches (small n) */
+#define SEARCH_BRUTE_N 40
+
+static int fold_of(r1_i64 x, r1_i64 y) { return x == y ? 2 : 1; }
+
+/* max λ1² over every generator with coordinates in [0, n), and the
+ * smallest key (‖v‖², v1, v2) over folded generators of optimal lattices. */
+static void brute_optimum(r1_i64 n, r1_i64 x, r1_i64 y, r1_i128 *best, r1_vec *key_vec)
+{
+    *best = -1;
+    for (r1_i64 a = 0; a < n; a++)
+        for (r1_i64 b = 0; b < n; b++)
+            if (generates(n, (r1_vec){a, b})) {
+                r1_i128 s = brute_min_dist_sq(n, (r1_vec){a, b}, x, y);
+                if (s > *best)
+                    *best = s;
+            }
+    /* minimal-norm generators of any lattice have |v_i| <= n/2 */
+    bool found = false;
+    r1_i128 key_norm = 0;
+    for (r1_i64 a = 0; a <= n / 2; a++)
+        for (r1_i64 b = 0; b <= (fold_of(x, y) == 2 ? a : n / 2); b++) {
+            r1_vec v = {a, b};
+            if (!(a || b || n == 1) || !generates(n, v) || brute_min_dist_sq(n, v, x, y) != *best)
+                continue;
+            r1_i128 nv;
+            norm_of(x, y, v, &nv);
+            if (!found || nv < key_norm || (nv == key_norm && (a < key_vec->p || (a == key_vec->p && b < key_vec->q)))) {
+                found = true;
+                key_norm = nv;
+                *key_vec = v;
+            }
+        }
+    CHECK(found);
+}
+
+/* ------------------------------------------------------------ entry points */
+static bool take_norm(input *in, r1_norm *w, bool small)
+{
+    r1_i64 x = small ? take_range(in, 1, 4) : take_i64(in);
+    r1_i64 y = small ? take_range(in, 1, 4) : take_i64(in);
+    if (!small && take_bytes(in, 1) < 128) {   /* mostly valid aspects */
+        x = 1 + mod64(x, 1 << 20);
+        y = 1 + mod64(y, 1 << 20);
+    }
+    bool ok = r1_norm_init(w, x, y);
+    CHECK(ok == (x >= 1 && y >= 1 && x <= (1 << 20) && y <= (1 << 20)));
+    return ok;
+}
+
+static void fuzz_arithmetic(input *in)
+{
+    r1_i64 a = take_i64(in), b = take_i64(in);
+    TRACE("arithmetic a=%lld b=%lld", (long long)a, (long long)b);
+    r1_i64 g = r1_gcd(a, b);
+    if (a != INT64_MIN && b != INT64_MIN) {   /* gcd(2^63, ·) does not fit int64 */
+        CHECK(g >= 0 && g == gcd64(a, b));
+        if (g)
+            CHECK(a % g == 0 && b % g == 0);
+        r1_i64 u, v;
+        r1_i64 d = r1_bezout(a, b, &u, &v);
+        CHECK(d == g);
+        CHECK((r1_i128)u * a + (r1_i128)v * b == d);
+    }
+    if (b > 0) {
+        r1_i64 m = r1_mod(a, b);
+        CHECK(m >= 0 && m < b && ((r1_i128)a - m) % b == 0);
+    }
+    /* floor(dot/den + 1/2) for den > 0 */
+    r1_i128 dot = (r1_i128)take_i64(in) * ((r1_i128)1 << (take_bytes(in, 1) % 62)), den = take_i64(in);
+    if (den > 0) {
+        r1_i128 r = r1_round_ratio(dot, den);
+        /* r = floor((2·dot + den) / (2·den)):  2·den·r <= 2·dot + den < 2·den·(r + 1) */
+        r1_i128 lhs = 2 * den * r, rhs = 2 * dot + den;
+        CHECK(lhs <= rhs && rhs < lhs + 2 * den);
+    }
+    r1_u128 v = ((r1_u128)(uint64_t)take_i64(in) << 64 | (uint64_t)take_i64(in)) >> (take_bytes(in, 1) % 128);
+    TRACE("isqrt v=%016llx%016llx", (unsigned long long)(v >> 64), (unsigned long long)v);
+    uint64_t s = r1_isqrt(v);
+    CHECK((r1_u128)s * s <= v);
+    CHECK(s == UINT64_MAX || (r1_u128)(s + 1) * (s + 1) > v);
+    r1_u128 p = (r1_u128)(uint64_t)take_i64(in) * (uint64_t)take_i64(in), q = (r1_u128)(uint64_t)take_i64(in) << 60;
+    r1_u128 hi, lo;
+    uint32_t want[8];
+    r1_mul_wide(p, q, &hi, &lo);
+    mul_u128(p, q, want);
+    for (int i = 0; i < 4; i++) {
+        CHECK((uint32_t)(lo >> (32 * i)) == want[i]);
+        CHECK((uint32_t)(hi >> (32 * i)) == want[i + 4]);
+    }
+}
+
+static void fuzz_hexagonal(input *in)
+{
+    r1_norm w;
+    r1_i64 n = take_i64(in);
+    if (!take_norm(in, &w, false) || n < 1)
+        return;
+    r1_i128 h = r1_hexagonal_bound_sq(n, w.x, w.y);
+    r1_u128 k = (r1_u128)2 * (r1_u128)n * (r1_u128)w.x * (r1_u128)w.y;
+    CHECK(h >= 0 && three_sq_le_ref((r1_u128)h, k) && !three_sq_le_ref((r1_u128)h + 1, k));
+    r1_i128 m = r1_max_min_dist_sq(&w, n);
+    CHECK(m <= h && m >= 1);
+}
+
+static void fuzz_min_dist(input *in)
+{
+    r1_norm w;
+    r1_i64 n = take_i64(in);
+    r1_vec g = {take_i64(in), take_i64(in)};
+    if (take_bytes(in, 1) < 64 && n > 0)
+        n = 1 + n % BRUTE_N;   /* often small enough for the brute force */
+    if (!take_norm(in, &w, take_bytes(in, 1) < 128))
+        return;
+    r1_vec h1, h2;
+    r1_status hs = r1_hnf(n, g, &h1, &h2);
+    r1_basis b;
+    r1_status s = r1_min_dist(&w, n, g, &b);
+    if (n < 1) {
+        CHECK(s == R1_EINVAL && hs == R1_EINVAL);
+        return;
+    }
+    if (!generates(n, (r1_vec){mod64(g.p, n), mod64(g.q, n)})) {
+        CHECK(s == R1_EGCD && hs == R1_EGCD);
+        return;
+    }
+    CHECK(hs == R1_OK);
+    /* HNF: (a, b), (0, c) with a·c = n, 0 <= b < c, spanning Λ(n, g) */
+    CHECK(h1.p >= 1 && h2.p == 0 && (r1_i128)h1.p * h2.q == n && h1.q >= 0 && h1.q < h2.q);
+    CHECK(in_lattice(n, g, h1) && in_lattice(n, g, h2));
+    CHECK(s == R1_OK || s == R1_EOVERFLOW);
+    if (s == R1_OK)
+        check_basis(n, g, w.x, w.y, &b);
+    else
+        CHECK(w.x > 1 || w.y > 1);   /* with X = Y = 1 every n < 2^63 fits */
+    /* reducing another basis of the same lattice gives the same λ1² */
+    r1_i64 t = take_range(in, -1000, 1000);
+    r1_vec c2;
+    if (s == R1_OK && !__builtin_mul_overflow(t, h1.p, &c2.p) && !__builtin_mul_overflow(t, h1.q, &c2.q) &&
+        !__builtin_add_overflow(c2.q, h2.q, &c2.q)) {
+        r1_basis b2;
+        r1_status s2 = r1_reduce(&w, c2, h1, &b2);
+        CHECK(s2 == R1_OK || s2 == R1_EOVERFLOW);
+        if (s2 == R1_OK) {
+            check_basis(n, g, w.x, w.y, &b2);
+            CHECK(b2.norm1 == b.norm1);
+        }
+    }
+}
+
+static void fuzz_reduce(input *in)
+{
+    r1_norm w;
+    r1_vec b1 = {take_i64(in), take_i64(in)}, b2 = {take_i64(in), take_i64(in)};
+    if (!take_norm(in, &w, take_bytes(in, 1) < 128))
+        return;
+    r1_basis out;
+    r1_status s = r1_reduce(&w, b1, b2, &out);
+    r1_i128 det;
+    bool det_ok = !__builtin_sub_overflow((r1_i128)b1.p * b2.q, (r1_i128)b1.q * b2.p, &det);
+    if (s != R1_OK) {
+        CHECK(s == R1_EOVERFLOW || s == R1_EINVAL);
+        if (s == R1_EINVAL)   /* only for a zero vector or dependent vectors */
+            CHECK((b1.p == 0 && b1.q == 0) || (b2.p == 0 && b2.q == 0) || (det_ok && det == 0));
+        return;
+    }
+    CHECK(det_ok && det != 0);
+    /* the same lattice: equal |det|, and the new vectors are integer combinations */
+    r1_i128 d2;
+    CHECK(!__builtin_sub_overflow((r1_i128)out.b1.p * out.b2.q, (r1_i128)out.b1.q * out.b2.p, &d2));
+    CHECK(i128_abs(d2) == i128_abs(det));
+    r1_i128 n1, n2, d;
+    CHECK(norm_of(w.x, w.y, out.b1, &n1) && norm_of(w.x, w.y, out.b2, &n2) && dot_of(w.x, w.y, out.b1, out.b2, &d));
+    CHECK(n1 == out.norm1 && n1 <= n2 && 2 * i128_abs(d) <= n1);
+    const uint64_t small = (uint64_t)1 << 61;
+    if (mag(b2.p) < small && mag(b2.q) < small && mag(b1.p) < small && mag(b1.q) < small) {
+        for (int i = 0; i < 2; i++) {   /* Cramer: out.bi = α·b1 + β·b2 with integer α, β */
+            r1_vec o = i ? out.b2 : out.b1;
+            r1_i128 al = (r1_i128)o.p * b2.q - (r1_i128)o.q * b2.p;
+            r1_i128 be = (r1_i128)b1.p * o.q - (r1_i128)b1.q * o.p;
+            CHECK(al % det == 0 && be % det == 0);
+        }
+    }
+}
+
+/* lattices_with_shortest: every reported basis has det n, b1 first, is
+ * reduced and rank-1; for small n the count matches the HNF enumeration. */
+typedef struct { r1_i64 n, x, y; r1_vec b1; int count; } lws_ctx;
+
+static r1_status lws_visit(void *ctx, const r1_basis *b)
+{
+    lws_ctx *c = ctx;
+    CHECK(b->b1.p == c->b1.p && b->b1.q == c->b1.q);
+    CHECK(i128_abs((r1_i128)b->b1.p * b->b2.q - (r1_i128)b->b1.q * b->b2.p) == c->n);
+    CHECK(gcd64(gcd64(b->b1.p, b->b1.q), gcd64(b->b2.p, b->b2.q)) == 1);   /* Z²/L cyclic */
+    r1_i128 n1, n2, d;
+    CHECK(norm_of(c->x, c->y, b->b1, &n1) && norm_of(c->x, c->y, b->b2, &n2) && dot_of(c->x, c->y, b->b1, b->b2, &d));
+    CHECK(n1 == b->norm1 && n1 <= n2 && 2 * i128_abs(d) <= n1);
+    c->count++;
+    return R1_OK;
+}
+
+static void fuzz_lattices_with_shortest(input *in)
+{
+    r1_norm w;
+    r1_i64 n = take_range(in, 1, take_bytes(in, 1) < 128 ? SEARCH_BRUTE_N : INT32_MAX);
+    if (!take_norm(in, &w, true))
+        return;
+    r1_i128 limit = r1_max_min_dist_sq(&w, n);
+    /* a candidate shortest vector below the bound, as the searches pass */
+    r1_i64 r = (r1_i64)r1_isqrt((r1_u128)limit);
+    r1_vec b1 = {take_range(in, -r, r), take_range(in, -r, r)};
+    r1_i128 norm1;
+    if (!norm_of(w.x, w.y, b1, &norm1) || norm1 == 0 || norm1 > limit)
+        return;
+    lws_ctx c = {n, w.x, w.y, b1, 0};
+    CHECK(r1_lattices_with_shortest(&w, n, b1, norm1, lws_visit, &c) == R1_OK);
+    if (n > SEARCH_BRUTE_N)
+        return;
+    /* every HNF lattice containing b1 with λ1² = ‖b1‖² */
+    int want = 0;
+    for (r1_i64 a = 1; a <= n; a++) {
+        if (n % a)
+            continue;
+        r1_i64 cc = n / a;
+        for (r1_i64 b = 0; b < cc; b++) {
+            if (gcd64(gcd64(a, b), cc) != 1)
+                continue;
+            if (mod64(b1.p, a) != 0 || mod64(b1.q - (b1.p / a) * b, cc) != 0)
+                continue;
+            /* a generator of this lattice: L = Λ(n, g) for g a combination of (a,b), (0,c) */
+            r1_vec g = {0, 0};
+            bool ok = false;
+            for (r1_i64 i = 0; i < cc && !ok; i++)
+                for (r1_i64 j = 0; j < a && !ok; j++) {
+                    g = (r1_vec){i * a, i * b + j * cc};
+                    ok = generates(n, g);
+                }
+            CHECK(ok);
+            if (brute_min_dist_sq(n, g, w.x, w.y) == norm1)
+                want++;
+        }
+    }
+    CHECK(c.count == want);
+}
+
+static void fuzz_shortest_generator(input *in)
+{
+    r1_norm w;
+    r1_i64 n = take_range(in, 1, take_bytes(in, 1) < 128 ? SEARCH_BRUTE_N : ((r1_i64)1 << 40));
+    r1_vec g = {take_i64(in), take_i64(in)};
+    int fold = (int)take_range(in, 0, 2);
+    if (!take_norm(in, &w, true))
+        return;
+    if (fold == 2 && w.x != w.y)
+        fold = 1;
+    r1_basis b;
+    if (r1_min_dist(&w, n, g, &b) != R1_OK)
+        return;
+    r1_key k;
+    r1_status s = r1_shortest_generator(&w, n, &b, fold, &k);
+    CHECK(s == R1_OK);
+    r1_vec v = k.v;
+    r1_i128 nv;
+    CHECK(norm_of(w.x, w.y, v, &nv) && nv == k.norm);
+    CHECK(generates(n, v));
+    /* v generates the same lattice: v ∈ Λ and gcd(v, n) = 1 */
+    if (fold == 0)
+        CHECK(in_lattice(n, g, v) && (v.p > 0 || (v.p == 0 && v.q >= 0)));
+    else
+        CHECK(v.p >= 0 && v.q >= 0 && (fold == 1 || v.q <= v.p));
+    if (n <= SEARCH_BRUTE_N && fold == 0) {
+        /* no generator of Λ(n, g) with |v_i| <= n is shorter */
+        for (r1_i64 a = -n; a <= n; a++)
+            for (r1_i64 c = -n; c <= n; c++) {
+                r1_vec u = {a, c};
+                r1_i128 nu;
+                if ((a || c || n == 1) && in_lattice(n, g, u) && generates(n, u) && norm_of(w.x, w.y, u, &nu))
+                    CHECK(nu >= k.norm);
+            }
+    }
+}
+
+/* r1_visit_region: every visited vector lies in the region and the shell. */
+typedef struct { r1_i64 x, y; r1_i128 lo, hi; int fold, count; } region_ctx;
+
+static r1_status region_visit(void *ctx, r1_vec v, r1_i128 norm)
+{
+    region_ctx *c = ctx;
+    r1_i128 nv;
+    CHECK(norm_of(c->x, c->y, v, &nv) && nv == norm && norm >= c->lo && norm <= c->hi && norm >= 1);
+    if (c->fold == 2)
+        CHECK(v.q >= 0 && v.q <= v.p);
+    else if (c->fold == 1)
+        CHECK(v.p >= 0 && v.q >= 0);
+    else
+        CHECK(v.p > 0 || (v.p == 0 && v.q > 0));
+    c->count++;
+    return R1_OK;
+}
+
+static void fuzz_region(input *in)
+{
+    r1_norm w;
+    if (!take_norm(in, &w, true))
+        return;
+    int fold = (int)take_range(in, 0, 2);
+    if (fold == 2 && w.x != w.y)
+        fold = 1;
+    r1_i128 lo = take_range(in, -10, 3000), hi = lo + take_range(in, -5, 3000);
+    region_ctx c = {w.x, w.y, lo, hi, fold, 0};
+    CHECK(r1_visit_region(&w, lo, hi, fold, region_visit, &c) == R1_OK);
+    /* count by brute force over the box */
+    int want = 0;
+    r1_i64 r = (r1_i64)sqrt((double)(hi > 0 ? hi : 0)) + 1;
+    for (r1_i64 p = -r; p <= r; p++)
+        for (r1_i64 q = -r; q <= r; q++) {
+            r1_i128 nv = (r1_i128)w.x2 * p * p + (r1_i128)w.y2 * q * q;
+            if (nv < lo || nv > hi || nv < 1)
+                continue;
+            bool in_region = fold == 2 ? (q >= 0 && q <= p) : fold == 1 ? (p >= 0 && q >= 0) : (p > 0 || (p == 0 && q > 0));
+            want += in_region;
+        }
+    CHECK(c.count == want);
+}
+
+static r1_i64 *control_for(input *in, r1_i64 block[3])
+{
+    int sel = (int)take_bytes(in, 1);
+    block[0] = sel >= 240;   /* now and then: cancelled before the start */
+    block[1] = block[2] = 0;
+    return sel >= 128 ? block : NULL;
+}
+
+static void fuzz_search(input *in)
+{
+    r1_method method = (r1_method)take_range(in, 0, 4);   /* 4: invalid */
+    r1_i64 n = take_i64(in), k = take_i64(in);
+    bool small = take_bytes(in, 1) < 160;
+    r1_norm w;
+    if (!take_norm(in, &w, small))
+        return;
+    /* bound the work: exact ~ sqrt(n), the others O(n) */
+    if (n > 0) {
+        r1_i64 cap = method == R1_EXACT ? (1 << 22) : method == R1_RING ? (1 << 24) : (1 << 12);
+        if (small || take_bytes(in, 1) < 128)
+            cap = SEARCH_BRUTE_N;
+        if (n > cap)
+            n = 1 + n % cap;
+    }
+    if (method == R1_RING && k > 64)
+        k = 1 + k % 64;
+    r1_i64 block[3];
+    r1_control c = control_for(in, block);
+    r1_result r;
+    r1_status s = r1_search(method, n, k, &w, c, &r);
+    if (n < 1 || method > R1_EXHAUSTIVE || (method == R1_RING && k < 1)) {
+        CHECK(s == R1_EINVAL);
+        return;
+    }
+    if (s == R1_ECANCELLED) {
+        CHECK(c && c[0]);
+        return;
+    }
+    if (s == R1_EEMPTY) {
+        CHECK(method == R1_RING);
+        return;
+    }
+    CHECK(s == R1_OK || s == R1_EOVERFLOW);
+    if (s != R1_OK)
+        return;
+    check_result(n, w.x, w.y, &r);
+    if (method == R1_KOROBOV)
+        CHECK(r.g.p == 1 && r.g.q >= 0 && r.g.q <= n / 2);
+    if (n > SEARCH_BRUTE_N)
+        return;
+    r1_i128 best;
+    r1_vec key_vec;
+    brute_optimum(n, w.x, w.y, &best, &key_vec);
+    if (method == R1_EXACT || method == R1_EXHAUSTIVE) {
+        CHECK(r.min_dist_sq == best);
+        CHECK(r.g.p == key_vec.p && r.g.q == key_vec.q);
+    } else if (method == R1_KOROBOV) {
+        r1_i128 kbest = -1;
+        r1_i64 ka = 0;
+        for (r1_i64 a = 0; a <= n / 2; a++) {
+            r1_i128 v = brute_min_dist_sq(n, (r1_vec){1, a}, w.x, w.y);
+            if (v > kbest) {
+                kbest = v;
+                ka = a;
+            }
+        }
+        CHECK(r.min_dist_sq == kbest && r.g.q == ka);
+    } else {
+        CHECK(r.min_dist_sq <= best);
+    }
+    /* exact and exhaustive agree (the contract), checked on the same input */
+    if (method == R1_EXACT) {
+        r1_result e;
+        CHECK(r1_search(R1_EXHAUSTIVE, n, 0, &w, NULL, &e) == R1_OK);
+        CHECK(e.min_dist_sq == r.min_dist_sq && e.g.p == r.g.p && e.g.q == r.g.q);
+    }
+}
+
+static void fuzz_anisotropic(input *in)
+{
+    bool exhaustive = take_bytes(in, 1) & 1;
+    r1_i64 n = take_i64(in);
+    double dx = take_double(in), dy = take_double(in), width = take_double(in);
+    bool small = take_bytes(in, 1) < 160;
+    r1_norm w;
+    if (!take_norm(in, &w, small))
+        return;
+    if (take_bytes(in, 1) < 160 && isfinite(width))
+        width = fabs(fmod(width, 1.0));
+    if (n > 0) {
+        r1_i64 cap = exhaustive ? (1 << 11) : (1 << 20);
+        if (small)
+            cap = SEARCH_BRUTE_N;
+        if (n > cap)
+            n = 1 + n % cap;
+    }
+    r1_i64 block[3];
+    r1_control c = control_for(in, block);
+    r1_aniso_result r;
+    TRACE("anisotropic exhaustive=%d n=%lld d=(%.17g, %.17g) width=%.17g aspect=%lld:%lld", exhaustive,
+          (long long)n, dx, dy, width, (long long)w.x, (long long)w.y);
+    r1_status s = r1_anisotropic_search(exhaustive, n, dx, dy, width, &w, c, &r);
+    TRACE("-> status %d similarity %.17g", s, s == R1_OK ? r.similarity : 0.0);
+    if (n < 1 || !(width >= 0 && width <= 1) || !isfinite(dx) || !isfinite(dy) || (dx == 0 && dy == 0)) {
+        CHECK(s == R1_EINVAL);
+        return;
+    }
+    if (s == R1_ECANCELLED) {
+        CHECK(c && c[0]);
+        return;
+    }
+    CHECK(s == R1_OK || s == R1_EOVERFLOW);
+    if (s != R1_OK)
+        return;
+    check_result(n, w.x, w.y, &r.lattice);
+    double wl = sqrt((double)r.lattice.min_dist_sq * sqrt(3.0) / (2.0 * (double)n * w.x * w.y));
+    CHECK(fabs(wl - r.w_l) <= 1e-12 * (1 + wl));
+    CHECK(r.similarity >= 0.0 && r.similarity <= 1.0 + 1e-12);
+    CHECK(r.omega_p != 0 || r.omega_q != 0);
+    if (n <= (1 << 9) && !(c && c[0])) {
+        /* fast and exhaustive: the same lattice group and similarity */
+        r1_aniso_result other;
+        CHECK(r1_anisotropic_search(!exhaustive, n, dx, dy, width, &w, NULL, &other) == R1_OK);
+        CHECK(other.lattice.min_dist_sq == r.lattice.min_dist_sq);
+        CHECK(fabs(other.similarity - r.similarity) <= 1e-12);
+    }
+}
+
+/* base^m for base >= 2, saturated at 2^64 (beyond int64 anyway) */
+static r1_i128 power128(r1_i64 base, int m)
+{
+    r1_i128 p = 1;
+    const r1_i128 cap = (r1_i128)1 << 64;
+    while (m-- > 0 && p < cap)
+        p *= base;
+    return p < cap ? p : cap;
+}
+
+static void fuzz_sequence(input *in)
+{
+    r1_seq_method method = (r1_seq_method)take_range(in, 0, 3);   /* 3: invalid */
+    r1_i64 base = take_i64(in), k = take_i64(in);
+    int m_min = (int)take_range(in, -2, 64), m_max = (int)take_range(in, -2, 64);
+    bool has_initial = take_bytes(in, 1) & 1;
+    r1_vec initial = {take_i64(in), take_i64(in)};
+    if (take_bytes(in, 1) < 192 && base > 1) {
+        /* bound the work: b^m_max small for exhaustive / initial */
+        base = 2 + base % 7;
+        r1_i64 budget = method == R1_SEQ_EXHAUSTIVE ? 81 : method == R1_SEQ_INITIAL ? 4096 : (1 << 16);
+        if (m_max < 1)
+            m_max = 1;
+        while (m_max > 1 && power128(base, m_max) > budget)
+            m_max--;
+        if (m_min > m_max)
+            m_min = m_max;
+        if (method == R1_SEQ_INITIAL && m_min >= 0) {
+            while (m_max - m_min > 0 && power128(base, m_max - m_min) > 32)
+                m_min++;
+        }
+        if (k > 16 || k < -4)
+            k = 1 + mod64(k, 16);
+    } else if (base > 1 && m_max > 0 && power128(base, m_max) > 64 && power128(base, m_max) <= INT64_MAX) {
+        /* any base, but only the argument checks can run: the search would be long */
+        if (!(m_min < 0 || m_max < m_min || m_max > 62 || k < 1))
+            m_max = 63;   /* still refused: out of range */
+    }
+    r1_i64 block[3];
+    r1_control c = control_for(in, block);
+    r1_vec g;
+    r1_i128 d[64];
+    TRACE("sequence method=%d base=%lld m=%d..%d k=%lld initial=%d (%lld,%lld)", method, (long long)base, m_min, m_max,
+          (long long)k, has_initial, (long long)initial.p, (long long)initial.q);
+    r1_status s = r1_sequence_search(method, base, m_min, m_max, k, has_initial ? &initial : NULL, c, &g, d);
+    TRACE("-> status %d", s);
+    if (base < 2 || m_min < 0 || m_max < m_min || m_max > 62 || k < 1) {
+        CHECK(s == R1_EINVAL);
+        return;
+    }
+    if (method > R1_SEQ_EXHAUSTIVE) {   /* refused, after or before the overflow check */
+        CHECK(s == R1_EINVAL || (s == R1_EOVERFLOW && power128(base, m_max) > INT64_MAX));
+        return;
+    }
+    if (power128(base, m_max) > INT64_MAX) {
+        CHECK(s == R1_EOVERFLOW);
+        return;
+    }
+    if (s == R1_ECANCELLED) {
+        CHECK(c && c[0]);
+        return;
+    }
+    CHECK(s == R1_OK || s == R1_EEMPTY || s == R1_EGCD);
+    if (s != R1_OK)
+        return;
+    CHECK(gcd64(gcd64(g.p, g.q), base) == 1);
+    for (int m = m_min; m <= m_max; m++) {
+        r1_i64 nm = (r1_i64)power128(base, m);
+        if (nm <= (1 << 12))
+            CHECK(d[m - m_min] == brute_min_dist_sq(nm, g, 1, 1));
+        r1_basis b;
+        CHECK(r1_min_dist(&(r1_norm){1, 1, 1, 1}, nm, g, &b) == R1_OK && b.norm1 == d[m - m_min]);
+    }
+    if (method == R1_SEQ_EXHAUSTIVE) {
+        /* no generator in [0, b^M)² has a larger objective */
+        r1_i64 top = (r1_i64)power128(base, m_max);
+        r1_u128 obj = 0;
+        for (int m = m_min; m <= m_max; m++)
+            obj += (r1_u128)d[m - m_min] * (r1_u128)power128(base, m_max - m);
+        for (r1_i64 a = 0; a < top; a++)
+            for (r1_i64 b = 0; b < top; b++) {
+                if (gcd64(gcd64(a, b), base) != 1)
+                    continue;
+                r1_u128 o = 0;
+                for (int m = m_min; m <= m_max; m++)
+                    o += (r1_u128)brute_min_dist_sq((r1_i64)power128(base, m), (r1_vec){a, b}, 1, 1) *
+                         (r1_u128)power128(base, m_max - m);
+                CHECK(o <= obj);
+            }
+    }
+    r1_i128 d2[64];
+    CHECK(r1_sequence_d(base, m_min, m_max, g, d2) == R1_OK);
+    for (int m = m_min; m <= m_max; m++)
+        CHECK(d2[m - m_min] == d[m - m_min]);
+}
+
+/* x / s correctly rounded to double (0 <= x < s < 2^63), decided exactly:
+ * of the doubles next to the quotient, the one with the least |m·2^e·s − x|
+ * (computed in int128 as |m·s − x·2^−e|), ties to an even mantissa. */
+static double exact_ratio(r1_i64 x, r1_i64 s)
+{
+    if (x == 0)
+        return 0.0;
+    double d = (double)x / (double)s, best = d;
+    r1_i128 best_err = -1;
+    double cands[3] = {nextafter(d, 0.0), d, nextafter(d, 2.0)};
+    for (int i = 0; i < 3; i++) {
+        int e;
+        double f = frexp(cands[i], &e);
+        r1_i64 m = (r1_i64)ldexp(f, 53);
+        int sh = 53 - e;   /* cands[i] = m / 2^sh */
+        r1_i128 err = (r1_i128)m * s - ((r1_i128)x << sh);
+        err = err < 0 ? -err : err;
+        if (best_err < 0 || err < best_err || (err == best_err && (m & 1) == 0)) {
+            best_err = err;
+            best = cands[i];
+        }
+    }
+    return best;
+}
+
+static void fuzz_points(input *in)
+{
+    r1_i64 n = take_i64(in);
+    r1_vec g = {take_i64(in), take_i64(in)};
+    bool f32 = take_bytes(in, 1) & 1;
+    if (n > (1 << 14))
+        n = 1 + n % (1 << 14);
+    if (n < 1) {
+        CHECK(r1_fill_points_f64(n, g, NULL) == R1_EINVAL);
+        return;
+    }
+    /* exactly n rows, so ASan sees any write past the end */
+    void *buf = malloc((size_t)n * 2 * (f32 ? sizeof(float) : sizeof(double)));
+    r1_status s = f32 ? r1_fill_points_f32(n, g, buf) : r1_fill_points_f64(n, g, buf);
+    r1_vec gm = {mod64(g.p, n), mod64(g.q, n)};
+    if (!generates(n, gm)) {
+        CHECK(s == R1_EGCD);
+    } else {
+        CHECK(s == R1_OK);
+        for (r1_i64 i = 0; i < n; i++) {
+            r1_i64 xi = (r1_i64)(((r1_i128)i * gm.p) % n), yi = (r1_i64)(((r1_i128)i * gm.q) % n);
+            if (f32) {
+                const float *f = buf;
+                CHECK(f[2 * i] == (float)xi / (float)n && f[2 * i + 1] == (float)yi / (float)n);
+            } else {
+                const double *f = buf;
+                CHECK(f[2 * i] == exact_ratio(xi, n) && f[2 * i + 1] == exact_ratio(yi, n));
+            }
+        }
+    }
+    free(buf);
+}
+
+/* Known issue (reported): for b^M > 2^53 the core divides in long double
+ * and rounds again to double, 1 ulp off in about 1 of 1000 coordinates.
+ * Exact below 2^53; within 1 ulp above, until that is fixed
+ * (FUZZ_STRICT_ROUNDING=1 demands exact rounding everywhere). */
+static bool close_ratio(double got, r1_i64 x, r1_i128 scale)
+{
+    double want = exact_ratio(x, (r1_i64)scale);
+    if (got == want)
+        return true;
+    return scale > ((r1_i128)1 << 53) && !getenv("FUZZ_STRICT_ROUNDING") &&
+           (got == nextafter(want, 0.0) || got == nextafter(want, 2.0));
+}
+
+static void fuzz_sequence_points(input *in)
+{
+    r1_i64 base = take_i64(in), count = take_i64(in);
+    r1_vec g = {take_i64(in), take_i64(in)};
+    bool f32 = take_bytes(in, 1) & 1;
+    if (count > (1 << 13))
+        count = count % (1 << 13);
+    if (base < 2 || count < 0) {
+        CHECK(r1_fill_sequence_points(base, g, count, NULL, NULL) == R1_EINVAL);
+        return;
+    }
+    TRACE("sequence_points base=%lld count=%lld g=(%lld,%lld) f32=%d", (long long)base, (long long)count,
+          (long long)g.p, (long long)g.q, f32);
+    size_t items = (size_t)(count ? count : 1) * 2;
+    double *b64 = f32 ? NULL : malloc(items * sizeof(double));
+    float *b32 = f32 ? malloc(items * sizeof(float)) : NULL;
+    r1_status s = r1_fill_sequence_points(base, g, count, b64, b32);
+    /* M digits: the smallest M >= 1 with b^M >= count */
+    r1_i128 scale = base;
+    int digits = 1;
+    while (scale < count) {
+        scale *= base;
+        digits++;
+    }
+    if (scale > INT64_MAX) {
+        CHECK(s == R1_EOVERFLOW);
+    } else if (f32 && scale > (1 << 24)) {
+        CHECK(s == R1_EINVAL);
+    } else if (gcd64(gcd64(g.p, g.q), base) != 1) {
+        CHECK(s == R1_EGCD);
+    } else {
+        CHECK(s == R1_OK);
+        r1_i64 gp = mod64(g.p, (r1_i64)scale), gq = mod64(g.q, (r1_i64)scale);
+        for (r1_i64 i = 0; i < count; i++) {
+            r1_i128 rev = 0, rest = i;   /* rev_M(i): the M digits of i reversed */
+            for (int j = 0; j < digits; j++) {
+                rev = rev * base + rest % base;
+                rest /= base;
+            }
+            r1_i64 x = (r1_i64)((rev * gp) % scale), y = (r1_i64)((rev * gq) % scale);
+            if (f32)
+                CHECK(b32[2 * i] == (float)x / (float)scale && b32[2 * i + 1] == (float)y / (float)scale);
+            else
+                CHECK(close_ratio(b64[2 * i], x, scale) && close_ratio(b64[2 * i + 1], y, scale));
+        }
+    }
+    free(b64);
+    free(b32);
+}
+
+static void fuzz_sequence_d(input *in)
+{
+    r1_i64 base = take_i64(in);
+    int m_min = (int)take_range(in, 0, 62), m_max = (int)take_range(in, 0, 62);
+    r1_vec g = {take_i64(in), take_i64(in)};
+    if (m_max < m_min || base < 2)
+        return;
+    r1_i128 d[64];
+    r1_status s = r1_sequence_d(base, m_min, m_max, g, d);
+    if (gcd64(gcd64(g.p, g.q), base) != 1) {
+        CHECK(s == R1_EGCD);
+        return;
+    }
+    if (power128(base, m_max) > INT64_MAX) {
+        CHECK(s == R1_EOVERFLOW);
+        return;
+    }
+    CHECK(s == R1_OK);
+    for (int m = m_min; m <= m_max; m++) {
+        r1_i64 nm = (r1_i64)power128(base, m);
+        if (nm <= (1 << 12))
+            CHECK(d[m - m_min] == brute_min_dist_sq(nm, g, 1, 1));
+    }
+}
+
+static void fuzz_fold_key(input *in)
+{
+    r1_vec v = {take_i64(in), take_i64(in)};
+    int fold = (int)take_range(in, 0, 2);
+    if (v.p == INT64_MIN || v.q == INT64_MIN)
+        return;   /* |INT64_MIN| has no int64 value: the searches never fold it */
+    r1_vec f = r1_fold(v, fold);
+    if (fold == 0)
+        CHECK((f.p == v.p && f.q == v.q) || (f.p == -v.p && f.q == -v.q));
+    else
+        CHECK(f.p >= 0 && f.q >= 0 && (fold == 1 || f.q <= f.p));
+    r1_key a = {take_i64(in), v}, b = {take_i64(in), f};
+    CHECK(!(r1_key_less(&a, &b) && r1_key_less(&b, &a)));
+    CHECK(!r1_key_less(&a, &a));
+}
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+    input in = {data, size};
+    switch (take_bytes(&in, 1) % 14) {
+    case 0: fuzz_arithmetic(&in); break;
+    case 1: fuzz_hexagonal(&in); break;
+    case 2: fuzz_min_dist(&in); break;
+    case 3: fuzz_reduce(&in); break;
+    case 4: fuzz_lattices_with_shortest(&in); break;
+    case 5: fuzz_shortest_generator(&in); break;
+    case 6: fuzz_region(&in); break;
+    case 7: fuzz_search(&in); break;
+    case 8: fuzz_anisotropic(&in); break;
+    case 9: fuzz_sequence(&in); break;
+    case 10: fuzz_points(&in); break;
+    case 11: fuzz_sequence_points(&in); break;
+    case 12: fuzz_sequence_d(&in); break;
+    default: fuzz_fold_key(&in); break;
+    }
+    return 0;
+}

@@ -1,0 +1,60 @@
+# Reliability (issue 6): the C core under AddressSanitizer + UndefinedBehavior
+# Sanitizer (the whole core test suite against an instrumented module), and a
+# libFuzzer harness over every entry point of the C library (fuzz/fuzz_core.c).
+# `make test` runs `sanitize` and `fuzz-short`; `make fuzz` is the long run.
+CLANG ?= clang
+FUZZ_SECONDS ?= 300
+FUZZ_SHORT_SECONDS ?= 45
+FUZZ_DIR := build/fuzz
+FUZZ_BIN := $(FUZZ_DIR)/fuzz_core
+FUZZ_CORPUS := $(FUZZ_DIR)/corpus
+FUZZ_SEEDS := fuzz/seeds
+CORE_LIBRARY := $(filter-out core_c/src/module.c,$(wildcard core_c/src/*.c))
+SANITIZERS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+ASAN_SITE := build/asan-site
+# Python's own allocations at exit are not ours: leak checking stays off for
+# the interpreter (the fuzzer, pure C, keeps it on).
+SANITIZE_ENV = ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:halt_on_error=1 \
+  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 LD_PRELOAD=$$($(CLANG) -print-file-name=libclang_rt.asan-x86_64.so)
+
+.PHONY: sanitize fuzz fuzz-short clang-toolchain
+TEST_STEPS += sanitize fuzz-short
+
+# clang from Debian when it is missing (a fresh machine).
+clang-toolchain:
+	@command -v $(CLANG) >/dev/null || { apt-get update -qq && apt-get install -y -qq clang >/dev/null; }
+
+$(FUZZ_BIN): fuzz/fuzz_core.c $(CORE_LIBRARY) core_c/src/r1.h | clang-toolchain
+	mkdir -p $(FUZZ_DIR)
+	$(CLANG) -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -Wall -Wextra \
+	  -Icore_c/src fuzz/fuzz_core.c $(CORE_LIBRARY) -lm -o $@
+
+# Runs the seeds, then mutates for the given time; any crash, sanitizer report,
+# violated invariant, timeout (10 s per input) or 2 GiB of memory fails.
+define run_fuzz
+	mkdir -p $(FUZZ_CORPUS)
+	status=0; $(FUZZ_BIN) -max_total_time=$(1) -max_len=128 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+	  -artifact_prefix=$(FUZZ_DIR)/ $(FUZZ_CORPUS) $(FUZZ_SEEDS) > $(FUZZ_DIR)/last.log 2>&1 || status=$$?; \
+	grep -E '^(stat::|#[0-9]+ +DONE|==[0-9]+==|SUMMARY|fuzz_core:|Test unit written)' $(FUZZ_DIR)/last.log || true; \
+	exit $$status
+endef
+
+fuzz: $(FUZZ_BIN)
+	$(call run_fuzz,$(FUZZ_SECONDS))
+
+fuzz-short: $(FUZZ_BIN)
+	$(call run_fuzz,$(FUZZ_SHORT_SECONDS))
+
+# The module built with ASan + UBSan into its own folder (the installed wheel
+# is untouched), then the core tests run against it.
+$(ASAN_SITE)/.built: $(CORE_SOURCES) | clang-toolchain $(VENV53)/.ready
+	rm -rf $(ASAN_SITE) build/asan-build && mkdir -p $(ASAN_SITE)
+	cp -r core_c build/asan-build && rm -rf build/asan-build/build build/asan-build/src/*.egg-info
+	CC=$(CLANG) RANK1_CFLAGS="$(SANITIZERS) -g -O1" $(PY53) -m pip install -q --no-deps --no-build-isolation \
+	  --target $(ASAN_SITE) ./build/asan-build
+	touch $@
+
+sanitize: $(ASAN_SITE)/.built
+	$(SANITIZE_ENV) PYTHONPATH=$(ASAN_SITE):. $(PY53) -c "import rank1_lattice_core as c, sys; assert c.__file__.startswith('$(abspath $(ASAN_SITE))'), c.__file__"
+	$(SANITIZE_ENV) PYTHONPATH=$(ASAN_SITE):. $(PY53) -m pytest -q -p no:cacheprovider tests/test_core_*.py tests/test_threads.py 2>&1 | tee build/sanitize.log
+	! grep -E 'ERROR: AddressSanitizer|runtime error:|LeakSanitizer' build/sanitize.log
