@@ -24,12 +24,13 @@ def _cancel_later(control, seconds):
 def test_a_cancelled_search_raises_cancelled_promptly(call):
     control = r1.Control()
     timer = _cancel_later(control, 0.2)
-    start = time.perf_counter()
+    start = time.process_time()  # CPU time: a loaded machine does not inflate it
     with pytest.raises(r1.Cancelled):
         call(control)
     timer.cancel()
-    # The core polls every 65536 steps; a second or two covers a loaded machine.
-    assert time.perf_counter() - start < 3
+    # Uncancelled, each of these runs for many seconds (exact at 2^50: about 9 s
+    # of CPU); the core polls every 65536 steps, well under a second here.
+    assert time.process_time() - start < 4
     assert r1.search(56, control=r1.Control()).g == (7, 4)  # the core is usable afterwards
 
 
