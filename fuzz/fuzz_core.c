@@ -613,7 +613,13 @@ static void fuzz_search(input *in)
         }
         CHECK(r.min_dist_sq == kbest && r.g.q == ka);
     } else {
+        /* ring: at most the optimum; g is the scanned point itself, in the
+         * folded region and (with a float margin) inside the ring nl ± k/2 */
         CHECK(r.min_dist_sq <= best);
+        CHECK(r.g.p >= 0 && r.g.q >= 0 && (w.x != w.y || r.g.q <= r.g.p));
+        long double nl = sqrtl(2.0L * n * w.x * w.y / sqrtl(3.0L)), inner = nl - k / 2.0L, outer = nl + k / 2.0L;
+        long double norm = (long double)w.x2 * r.g.p * r.g.p + (long double)w.y2 * r.g.q * r.g.q;
+        CHECK(norm <= outer * outer + 1 && (inner <= 0 || norm >= inner * inner - 1));
     }
     /* exact and exhaustive agree (the contract), checked on the same input */
     if (method == R1_EXACT) {
