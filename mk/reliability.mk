@@ -56,5 +56,5 @@ $(ASAN_SITE)/.built: $(CORE_SOURCES) | clang-toolchain $(VENV53)/.ready
 
 sanitize: $(ASAN_SITE)/.built
 	$(SANITIZE_ENV) PYTHONPATH=$(ASAN_SITE):. $(PY53) -c "import rank1_lattice_core as c, sys; assert c.__file__.startswith('$(abspath $(ASAN_SITE))'), c.__file__"
-	$(SANITIZE_ENV) PYTHONPATH=$(ASAN_SITE):. $(PY53) -m pytest -q -p no:cacheprovider tests/test_core_*.py tests/test_threads.py 2>&1 | tee build/sanitize.log
+	$(SANITIZE_ENV) PYTHONPATH=$(ASAN_SITE):. $(PY53) -m pytest -q -p no:cacheprovider tests/test_core_*.py tests/test_threads.py tests/test_module_edges.py 2>&1 | tee build/sanitize.log
 	! grep -E 'ERROR: AddressSanitizer|runtime error:|LeakSanitizer' build/sanitize.log
