@@ -15,6 +15,7 @@ tests/blender_scripts/bad_input_operators.py.
 import hashlib
 import json
 import os
+import re
 import subprocess
 import sys
 
@@ -46,6 +47,7 @@ def workspace(tmp_path):
     (tmp_path / "result_folder").mkdir()
     (tmp_path / "result_folder" / "keep.txt").write_text("keep")
     (tmp_path / "bad.json").write_text("{not json")
+    (tmp_path / "bad.blend").write_bytes(b"BLENDER-v300 not a blend file")
     sys.path.insert(0, HERE)
     try:
         from checkerboard_helpers import ground_scene
@@ -177,6 +179,7 @@ def _cases():
     whole("checkerboard", ["checkerboard", "{w}/bad.json", "--out", "{w}/new_cb"], "SCENE")
     whole("checkerboard", ["checkerboard", "{w}/notes.txt", "--out", "{w}/new_cb"], "SCENE")
     whole("checkerboard", ["checkerboard", "{w}/missing.blend", "--out", "{w}/new_cb"], "SCENE")
+    whole("checkerboard", ["checkerboard", "{w}/bad.blend", "--out", "{w}/new_cb"], "SCENE")    # a Blender subprocess
     bad("checkerboard", "--out", ["{w}/notes.txt", "{w}/notes.txt/sub"])
     bad("checkerboard", "--resolution", ["0x6", "8x0", "-8x6", "8,6", "8", "axb", "nanx6", f"{(1 << 16) + 1}x6", ""])
     bad("checkerboard", "--spp", ["0", "-1", "a", "1;2", "nan", ""])
@@ -193,6 +196,7 @@ KNOWN_BUGS = {
     ("points", "/proc/x.npy"): "fileio.atomic_output: mkstemp's OSError in a folder root cannot write",
     ("reproduce", "{w}/notes.txt/sub"): "reproduce_command: os.makedirs under a file raises NotADirectoryError",
     ("checkerboard", "{w}/notes.txt/sub"): "checkerboard: os.makedirs under a file raises NotADirectoryError",
+    ("checkerboard", "{w}/bad.blend"): "bpy_process: a damaged .blend gives the Blender job's traceback lines, not SCENE",
 }
 
 
@@ -230,6 +234,7 @@ def test_bad_cli_input_is_one_clear_line_and_changes_nothing(command, args, name
     assert len(lines) == 1, (args, err)
     assert lines[0].startswith("rank1"), lines
     assert "Traceback" not in err
+    assert not re.search(r'File "|\^\^\^|~~~', lines[0]), lines[0]    # no pieces of a traceback either
     assert names in lines[0], (names, lines[0])
     # --json: the same error as a JSON object on stdout, nothing else
     records = [json.loads(line) for line in out.splitlines()]
