@@ -13,8 +13,14 @@ import sys
 
 from .errors import BudgetError, Cancelled, ParameterError
 
-# Relative module names that contribute commands, in help order.
-COMMAND_MODULES = (".cli_lattice", ".reproduce", ".texture.cli", ".checkerboard.cli")
+# Each command and the module that defines it, in help order.  Only the
+# module of the command being run is imported, so `search` needs neither
+# OpenImageIO nor matplotlib.
+COMMANDS = {
+    "search": ".cli_lattice", "mindist": ".cli_lattice", "sequence": ".cli_lattice",
+    "anisotropic": ".cli_lattice", "points": ".cli_lattice", "reproduce": ".reproduce",
+    "bake": ".texture.cli", "checkerboard": ".checkerboard.cli",
+}
 PROGRAM = "rank1"
 
 
@@ -27,12 +33,14 @@ class _Parser(argparse.ArgumentParser):
         raise ParameterError(f"{self.prog}: {message}")
 
 
-def build_parser():
+def build_parser(command=None):
+    """The parser for one command (or for all, for --help and errors)."""
     parser = _Parser(prog=PROGRAM, description="Exact 2D rank-1 lattices: search, points, textures, anti-aliasing.")
     common = _Parser(add_help=False)
     common.add_argument("--json", action="store_true", help="print one JSON object per line")
     subparsers = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    for name in COMMAND_MODULES:
+    wanted = [COMMANDS[command]] if command in COMMANDS else COMMANDS.values()
+    for name in dict.fromkeys(wanted):
         importlib.import_module(name, __package__).add_commands(subparsers, common)
     return parser
 
@@ -47,7 +55,7 @@ def main(argv=None):
     argv = list(sys.argv[1:] if argv is None else argv)
     want_json = "--json" in argv
     try:
-        args = build_parser().parse_args(argv)
+        args = build_parser(argv[0] if argv else None).parse_args(argv)
         for record in args.handler(args):
             if args.json:
                 print(json.dumps(record), flush=True)

@@ -56,6 +56,9 @@ def add_commands(subparsers, common):
     parser.set_defaults(handler=reproduce_command)
 
 
+TEXTURE_FOLDER = "textures"
+
+
 def reproduce_command(args):
     folder = args.out
     if os.path.exists(folder) and not os.path.isdir(folder):
@@ -80,7 +83,13 @@ def reproduce(folder, n_max=10000, figure4_samples=6000, overwrite=False):
     claim = restricted_equals_exhaustive()
     yield {"section": "2.2", "cases": len(claim), "equal": sum(same for *_, same in claim)}
     plots = _plots(folder, rows, figure4, overwrite)
+    from .texture import compare as texture_compare   # OpenImageIO only when reproducing
+    textures = texture_compare.reproduce(os.path.join(folder, TEXTURE_FOLDER))
+    yield {"section": "5.2", "files": textures["files"]}
     markdown = _markdown(n_max, figure4_samples, stats, figure4, table1, claim, plots)
+    markdown += (f"\n## Lattice textures (Section 5.2, Figures 13 and 14)\n\n"
+                 f"{texture_compare.claim_text(textures['paper_claim'])} "
+                 f"Tables, plots and crop sheets: [{TEXTURE_FOLDER}/texture.md]({TEXTURE_FOLDER}/texture.md).\n")
     path = os.path.join(folder, OUTPUTS["report"])
     with atomic_output(path, overwrite) as tmp:
         with open(tmp, "w", encoding="utf-8") as stream:

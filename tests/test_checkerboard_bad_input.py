@@ -67,7 +67,6 @@ def scene_json(tmp_path):
 
 
 def _main(args, monkeypatch, capsys):
-    monkeypatch.setattr(cli, "COMMAND_MODULES", (".checkerboard.cli",))
     status = cli.main(["checkerboard", *args, "--json"])
     out, err = capsys.readouterr()
     return status, out, err

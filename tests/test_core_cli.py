@@ -120,10 +120,12 @@ def test_bad_arguments_through_the_module_exit_2():
 
 
 def test_the_lattice_commands_never_import_bpy():
+    # nor OpenImageIO or matplotlib: plain Python with numpy and the core is enough
     script = ("import sys\nfrom rank1_lattice.cli import main\n"
               "assert main(['search', '--n', '56', '--json']) == 0\n"
               "assert main(['mindist', '--n', '56', '--g', '4,7', '--json']) == 0\n"
-              "assert 'bpy' not in sys.modules, 'bpy was imported'\n")
+              "heavy = {m.split('.')[0] for m in sys.modules} & {'bpy', 'OpenImageIO', 'matplotlib'}\n"
+              "assert not heavy, heavy\n")
     done = subprocess.run([sys.executable, "-c", script], cwd=ROOT, capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr
     timed = subprocess.run([sys.executable, "-X", "importtime", "-m", "rank1_lattice", "search", "--n", "56"],

@@ -20,12 +20,6 @@ REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 WOOD = os.path.join(REPO, "sample_scenes", "wood", "wood.png")
 
 
-@pytest.fixture(autouse=True)
-def only_bake(monkeypatch):
-    # the other command modules belong to other parts; main() and its error handling are the real ones
-    monkeypatch.setattr(cli, "COMMAND_MODULES", (".texture.cli",))
-
-
 def bake(capsys, *args):
     status = cli.main(["bake", *map(str, args), "--json"])
     captured = capsys.readouterr()
