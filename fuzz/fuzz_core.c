@@ -311,6 +311,27 @@ static void fuzz_arithmetic(input *in)
     }
 }
 
+/* r1_norm_sq / r1_dot (refuse exactly when int128 overflows) and the ring's
+ * squared-radius bounds. */
+static void fuzz_norms(input *in)
+{
+    r1_norm w;
+    r1_vec u = {take_i64(in), take_i64(in)}, v = {take_i64(in), take_i64(in)};
+    if (!take_norm(in, &w, false))
+        return;
+    r1_i128 got, want;
+    bool ok = r1_norm_sq(&w, u, &got);
+    CHECK(ok == norm_of(w.x, w.y, u, &want) && (!ok || got == want));
+    ok = r1_dot(&w, u, v, &got);
+    CHECK(ok == dot_of(w.x, w.y, u, v, &want) && (!ok || got == want));
+    r1_i64 n = take_range(in, 1, INT64_MAX - 1), k = take_range(in, 1, 1 << 20);
+    r1_i128 lo, hi;
+    r1_ring_bounds(&w, n, k, &lo, &hi);
+    CHECK(lo >= 0 && lo <= hi);
+    long double nl = sqrtl(2.0L * n * w.x * w.y / sqrtl(3.0L));
+    CHECK(fabsl(sqrtl((long double)hi) - (nl + k / 2.0L)) <= 1 + 1e-15L * nl);
+}
+
 static void fuzz_hexagonal(input *in)
 {
     r1_norm w;
@@ -940,7 +961,7 @@ static void fuzz_fold_key(input *in)
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     input in = {data, size};
-    switch (take_bytes(&in, 1) % 14) {
+    switch (take_bytes(&in, 1) % 15) {
     case 0: fuzz_arithmetic(&in); break;
     case 1: fuzz_hexagonal(&in); break;
     case 2: fuzz_min_dist(&in); break;
@@ -954,6 +975,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     case 10: fuzz_points(&in); break;
     case 11: fuzz_sequence_points(&in); break;
     case 12: fuzz_sequence_d(&in); break;
+    case 13: fuzz_norms(&in); break;
     default: fuzz_fold_key(&in); break;
     }
     return 0;
