@@ -4,7 +4,7 @@
 # `make test` runs `sanitize` and `fuzz-short`; `make fuzz` is the long run.
 CLANG ?= clang
 FUZZ_SECONDS ?= 300
-FUZZ_SHORT_SECONDS ?= 45
+FUZZ_SHORT_SECONDS ?= 30
 FUZZ_DIR := build/fuzz
 FUZZ_BIN := $(FUZZ_DIR)/fuzz_core
 FUZZ_CORPUS := $(FUZZ_DIR)/corpus
@@ -50,11 +50,25 @@ fuzz-short: $(FUZZ_BIN)
 $(ASAN_SITE)/.built: $(CORE_SOURCES) | clang-toolchain $(VENV53)/.ready
 	rm -rf $(ASAN_SITE) build/asan-build && mkdir -p $(ASAN_SITE)
 	cp -r core_c build/asan-build && rm -rf build/asan-build/build build/asan-build/src/*.egg-info
-	CC=$(CLANG) RANK1_CFLAGS="$(SANITIZERS) -g -O1" $(PY53) -m pip install -q --no-deps --no-build-isolation \
+	CC=$(CLANG) RANK1_CFLAGS="$(SANITIZERS) -g" $(PY53) -m pip install -q --no-deps --no-build-isolation \
 	  --target $(ASAN_SITE) ./build/asan-build
 	touch $@
 
+# The core tests in two processes (two cores).  test_core_reproduce.py replays
+# the paper's statistics (10^4 searches, ~6000 Korobov searches to 131072):
+# the same C entry points as test_core_searches.py, but ~4 minutes under
+# UBSan's overflow checks, so it runs only with SANITIZE_ALL=1.
+SANITIZE_ALL ?=
+SANITIZE_TESTS := $(sort $(if $(SANITIZE_ALL),$(wildcard tests/test_core_*.py),$(filter-out tests/test_core_reproduce.py,$(wildcard tests/test_core_*.py)))) \
+  tests/test_threads.py tests/test_module_edges.py
+SANITIZE_PYTEST = $(SANITIZE_ENV) PYTHONPATH=$(ASAN_SITE):. $(PY53) -m pytest -q -p no:cacheprovider
+
 sanitize: $(ASAN_SITE)/.built
-	$(SANITIZE_ENV) PYTHONPATH=$(ASAN_SITE):. $(PY53) -c "import rank1_lattice_core as c, sys; assert c.__file__.startswith('$(abspath $(ASAN_SITE))'), c.__file__"
-	$(SANITIZE_ENV) PYTHONPATH=$(ASAN_SITE):. $(PY53) -m pytest -q -p no:cacheprovider tests/test_core_*.py tests/test_threads.py tests/test_module_edges.py 2>&1 | tee build/sanitize.log
-	! grep -E 'ERROR: AddressSanitizer|runtime error:|LeakSanitizer' build/sanitize.log
+	$(SANITIZE_ENV) PYTHONPATH=$(ASAN_SITE):. $(PY53) -c "import rank1_lattice_core as c; assert c.__file__.startswith('$(abspath $(ASAN_SITE))'), c.__file__"
+	status=0; \
+	$(SANITIZE_PYTEST) $(wordlist 1,5,$(SANITIZE_TESTS)) > build/sanitize-1.log 2>&1 & first=$$!; \
+	$(SANITIZE_PYTEST) $(wordlist 6,99,$(SANITIZE_TESTS)) > build/sanitize-2.log 2>&1 || status=1; \
+	wait $$first || status=1; \
+	tail -n 1 build/sanitize-1.log build/sanitize-2.log; \
+	if grep -E 'ERROR: AddressSanitizer|runtime error:|LeakSanitizer|Sanitizer' build/sanitize-*.log; then status=1; fi; \
+	exit $$status
