@@ -21,6 +21,18 @@ def check_output_path(path, overwrite=False, parameter="--out"):
     return path
 
 
+def make_output_folder(path, parameter="--out"):
+    """Create the output folder `path` (and its parents) or say why not."""
+    path = os.fspath(path)
+    if os.path.exists(path) and not os.path.isdir(path):
+        raise ParameterError(f"{parameter} must be a folder, got the file {path}")
+    try:
+        os.makedirs(path, exist_ok=True)
+    except OSError as error:
+        raise ParameterError(f"{parameter}: cannot create the folder {path}: {error.strerror}") from None
+    return path
+
+
 @contextlib.contextmanager
 def atomic_output(path, overwrite=False, parameter="--out", suffix=None):
     """Yield a temporary path beside `path`; rename it into place on success.
@@ -31,7 +43,10 @@ def atomic_output(path, overwrite=False, parameter="--out", suffix=None):
     path = check_output_path(path, overwrite, parameter)
     folder = os.path.dirname(os.path.abspath(path))
     suffix = suffix if suffix is not None else os.path.splitext(path)[1]
-    fd, tmp = tempfile.mkstemp(prefix=".rank1-", suffix=suffix, dir=folder)
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=".rank1-", suffix=suffix, dir=folder)
+    except OSError as error:   # os.access says yes to root even where nobody can write
+        raise ParameterError(f"{parameter}: cannot write in {folder}: {error.strerror}") from None
     os.close(fd)
     umask = os.umask(0)
     os.umask(umask)

@@ -20,8 +20,7 @@ import random
 
 from . import core
 from .cli import positive_int
-from .errors import ParameterError
-from .fileio import atomic_output, check_output_path
+from .fileio import atomic_output, check_output_path, make_output_folder
 
 FIGURE4_END = 131072          # the paper's Figure 4 covers n in [4, 131072)
 OUTPUTS = {"report": "reproduce.md", "figure2": "figure2_nl_minus_g.png",
@@ -60,10 +59,7 @@ TEXTURE_FOLDER = "textures"
 
 
 def reproduce_command(args):
-    folder = args.out
-    if os.path.exists(folder) and not os.path.isdir(folder):
-        raise ParameterError(f"--out must be a folder, got the file {folder}")
-    os.makedirs(folder, exist_ok=True)
+    folder = make_output_folder(args.out)
     for name in OUTPUTS.values():  # refuse before the work, not after it
         check_output_path(os.path.join(folder, name), args.overwrite, "--out")
     for record in reproduce(folder, args.n_max, args.figure4_samples, args.overwrite):

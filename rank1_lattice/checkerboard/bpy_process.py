@@ -29,7 +29,7 @@ def _command(args):
     return [sys.executable, JOB, *args]
 
 
-def run_job(args, timeout=None):
+def run_job(args, timeout=None, failure="the Blender job failed"):
     # The job imports this package from its folder; our sys.path lets it find the core
     # wheel wherever Blender installed it (an extension's site-packages, say).
     env = dict(os.environ, RANK1_SYS_PATH=os.pathsep.join(p for p in sys.path if p))
@@ -39,7 +39,8 @@ def run_job(args, timeout=None):
         if any("No module named 'bpy'" in line for line in lines):
             raise ParameterError("reading a .blend file needs Blender: install the bpy module "
                                  "(pip install bpy) or run `blender --command rank1 checkerboard ...`")
-        raise ParameterError("the Blender job failed: " + " | ".join(lines))
+        # the last line of the job's traceback is the message; the rest is noise here
+        raise ParameterError(f"{failure}: {lines[-1] if lines else 'no message'}")
     return result
 
 
@@ -54,7 +55,7 @@ def export_scene(blend_path):
     blend_path = check_blend(blend_path)
     with tempfile.TemporaryDirectory(prefix="rank1-") as folder:
         out = os.path.join(folder, "scene.json")
-        run_job(["export", blend_path, out])
+        run_job(["export", blend_path, out], failure=f"SCENE: {blend_path} could not be read as a Blender scene")
         with open(out) as stream:
             return json.load(stream)
 

@@ -20,7 +20,7 @@ import time
 import numpy as np
 
 from ..errors import Cancelled, ParameterError
-from ..fileio import atomic_output
+from ..fileio import atomic_output, make_output_folder
 from ..plot import draw_text, line_plot
 from . import bpy_process, samplers
 from .images import read_exr, to_display, write_display_png, write_exr
@@ -75,7 +75,7 @@ def _prepare_out(out_dir, paths, overwrite):
     if existing and not overwrite:
         raise ParameterError(f"output folder: {existing[0]} exists (and {len(existing) - 1} more); "
                              f"pass --overwrite (in Blender: tick Overwrite) or choose another folder")
-    os.makedirs(out_dir, exist_ok=True)
+    make_output_folder(out_dir)
 
 
 def horizon_row(prepared):
