@@ -34,8 +34,8 @@ $(FUZZ_BIN): fuzz/fuzz_core.c $(CORE_LIBRARY) core_c/src/r1.h | clang-toolchain
 define run_fuzz
 	mkdir -p $(FUZZ_CORPUS)
 	status=0; $(FUZZ_BIN) -max_total_time=$(1) -max_len=128 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
-	  -artifact_prefix=$(FUZZ_DIR)/ $(FUZZ_CORPUS) $(FUZZ_SEEDS) > $(FUZZ_DIR)/last.log 2>&1 || status=$$?; \
-	grep -E '^(stat::|#[0-9]+ +DONE|==[0-9]+==|SUMMARY|fuzz_core:|Test unit written)' $(FUZZ_DIR)/last.log || true; \
+	  -artifact_prefix=$(FUZZ_DIR)/ $(FUZZ_CORPUS) $(FUZZ_SEEDS) > $(FUZZ_DIR)/fuzz-$(1)s.log 2>&1 || status=$$?; \
+	grep -aE '^(stat::|#[0-9]+ +DONE|==[0-9]+==|SUMMARY|fuzz_core:|Test unit written)' $(FUZZ_DIR)/fuzz-$(1)s.log || true; \
 	exit $$status
 endef
 
