@@ -192,12 +192,7 @@ def _cases():
 
 
 # Found by this matrix, reported to their owners: an OSError escapes as a traceback.
-KNOWN_BUGS = {
-    ("points", "/proc/x.npy"): "fileio.atomic_output: mkstemp's OSError in a folder root cannot write",
-    ("reproduce", "{w}/notes.txt/sub"): "reproduce_command: os.makedirs under a file raises NotADirectoryError",
-    ("checkerboard", "{w}/notes.txt/sub"): "checkerboard: os.makedirs under a file raises NotADirectoryError",
-    ("checkerboard", "{w}/bad.blend"): "bpy_process: a damaged .blend gives the Blender job's traceback lines, not SCENE",
-}
+KNOWN_BUGS = {}     # (command, a value in its args) -> a reported bug (a strict xfail until fixed)
 
 
 def _param(command, args, names):

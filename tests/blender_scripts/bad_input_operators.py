@@ -180,8 +180,6 @@ def case_list():
     bake("output under a file", "Output", out=f"{w}/notes.txt/x.exr")
     bake("n above the pixel count", "n must be", n=193)
     bake("texture output folder not writable", "Output", out="/proc/x.exr")     # even root cannot write there
-    KNOWN_BUGS["texture output folder not writable"] = ("fileio.atomic_output: mkstemp's OSError is reported as "
-                                                "'[Errno 2] ... /proc/.rank1-XXXX.exr', after the whole bake")
 
     def checker(name, expect, scene_change=None, **settings):
         def setup(scene):
@@ -201,10 +199,8 @@ def case_list():
     checker("threshold NaN", "hreshold", threshold=NAN)
     checker("spectrum width NaN", "idth", width=NAN)
     checker("output is a file", "must be a folder", output=f"{w}/notes.txt")
-    checker("output folder under a file", "Output", output=f"{w}/notes.txt/sub")
-    KNOWN_BUGS["output folder under a file"] = "compare._prepare_out: os.makedirs raises NotADirectoryError (a traceback)"
-    checker("comparison folder not writable", "Output", output="/proc/comparison")
-    KNOWN_BUGS["comparison folder not writable"] = "compare._prepare_out: os.makedirs raises FileNotFoundError (a traceback)"
+    checker("output folder under a file", "cannot create the folder", output=f"{w}/notes.txt/sub")
+    checker("comparison folder not writable", "cannot create the folder", output="/proc/comparison")
     checker("no camera", "camera", scene_change=lambda scene: setattr(scene, "camera", None))
 
     def huge(scene):
