@@ -7,7 +7,7 @@ from . import core
 from .cli import int_pair, positive_int, real
 from .control import run_interruptible
 from .errors import ParameterError
-from .fileio import atomic_output
+from .fileio import atomic_output, check_output_path
 
 INT64_MAX = core.INT64_MAX
 
@@ -84,6 +84,7 @@ def run_anisotropic(args):
 def run_points(args):
     if (args.n is None) == (args.base is None):
         raise ParameterError("points needs either --n N (a lattice) or --base B --count N (a sequence)")
+    check_output_path(args.out, args.overwrite, "--out")   # refuse before the work
     if args.base is not None:
         if args.count is None:
             raise ParameterError("--count is required with --base (how many sequence points)")

@@ -102,6 +102,19 @@ def _check_count(count, name):
         raise ParameterError(f"{name} must be at most {MAX_MESH_POINTS} for a mesh (32-bit index), got {count}")
 
 
+def check_mesh_budget(count, corners):
+    """Refuse, before allocating, a mesh whose arrays would exceed the budget.
+
+    Counts the float64 unit points and centres, the float32 positions, the
+    int32 index, loops, loop starts and edges: the peak of build_point_set.
+    """
+    _check_count(count, "count")
+    vertices = count * (1 + corners)
+    loops = count * corners
+    peak = count * 32 + vertices * 16 + loops * 12 + count * 4
+    check_allocation(peak, f"a mesh of {count} points" + (" with cells" if corners else ""))
+
+
 def build_point_set(unit_points, size, cell=None):
     """Arrays for a mesh from (N, 2) unit-square points and an optional cell.
 
@@ -109,11 +122,10 @@ def build_point_set(unit_points, size, cell=None):
     (from voronoi_cell); each point gets that polygon translated to it.
     """
     count = len(unit_points)
-    _check_count(count, "count")
     scale = np.array(_check_size(size), dtype=np.float64)
     corners = 0 if cell is None else len(cell)
+    check_mesh_budget(count, corners)
     vertices = count * (1 + corners)
-    check_allocation(vertices * 16 + count * corners * 16, f"a mesh of {count} points")
     centres = (np.asarray(unit_points, dtype=np.float64) - 0.5) * scale
     positions = np.zeros((vertices, 3), dtype=np.float32)
     positions[:count, :2] = centres
@@ -139,6 +151,7 @@ def lattice_point_set(n, g, size, cells=False, aspect=(1, 1)):
     n = core.check_n(n)
     _check_count(n, "n")
     _check_size(size)
+    check_mesh_budget(n, 6 if cells else 0)    # a cell has at most six corners
     lattice = core.min_dist(n, g, aspect)
     cell = voronoi_cell(lattice.basis, n, aspect) if cells else None
     return build_point_set(core.points(n, g), size, cell)
@@ -152,8 +165,8 @@ def sequence_point_set(count, base, g, size, cells=False, aspect=(1, 1)):
     a lattice and have no common cell.
     """
     _check_size(size)
+    check_mesh_budget(count, 6 if cells else 0)
     points = core.sequence_points(count, base, g)
-    _check_count(count, "count")
     cell = None
     if cells:
         power = 1

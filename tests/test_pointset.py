@@ -159,3 +159,17 @@ def test_bad_sizes_name_the_parameter(size):
 def test_bad_generator_is_refused_not_reduced():
     with pytest.raises(ParameterError, match="gcd"):
         pointset.lattice_point_set(8, (2, 4), (1.0, 1.0))
+
+
+def test_point_sets_are_refused_before_allocating_over_the_budget():
+    from rank1_lattice import limits
+    from rank1_lattice.errors import BudgetError
+    limits.set_budget(1 << 20)
+    try:
+        with pytest.raises(BudgetError, match="mesh of 100000 points"):
+            pointset.lattice_point_set(100000, (1, 433), (1.0, 1.0))
+        with pytest.raises(BudgetError, match="with cells"):
+            pointset.sequence_point_set(3 ** 9, 3, (47, 19), (1.0, 1.0), cells=True)
+        assert pointset.lattice_point_set(1000, (1, 433), (1.0, 1.0)).count == 1000
+    finally:
+        limits.set_budget(None)

@@ -84,7 +84,7 @@ class RANK1_OT_add_point_set(bpy.types.Operator, AddObjectHelper):
                       description="Base b of the radical inverse")
     aspect: IntVectorProperty(name="Aspect", size=2, min=1, max=MAX_ASPECT, default=(1, 1), options={'SKIP_SAVE'},
                               description="Aspect ratio X:Y of the domain, used for the norm and the rectangle")
-    width: FloatProperty(name="Width", subtype='DISTANCE', unit='LENGTH', min=1e-6, default=2.0,
+    width: FloatProperty(name="Width", subtype='DISTANCE', unit='LENGTH', min=1e-6, max=1e6, default=2.0,
                          description="Width of the rectangle along X; its depth along Y follows the aspect")
     cells: BoolProperty(name="Voronoi Cells", default=False,
                         description="Add the Voronoi cell of each point as a face")
