@@ -854,17 +854,10 @@ static void fuzz_points(input *in)
     free(buf);
 }
 
-/* Known issue (reported): for b^M > 2^53 the core divides in long double
- * and rounds again to double, 1 ulp off in about 1 of 1000 coordinates.
- * Exact below 2^53; within 1 ulp above, until that is fixed
- * (FUZZ_STRICT_ROUNDING=1 demands exact rounding everywhere). */
+/* Every coordinate is the correctly rounded x / b^M, above 2^53 too. */
 static bool close_ratio(double got, r1_i64 x, r1_i128 scale)
 {
-    double want = exact_ratio(x, (r1_i64)scale);
-    if (got == want)
-        return true;
-    return scale > ((r1_i128)1 << 53) && !getenv("FUZZ_STRICT_ROUNDING") &&
-           (got == nextafter(want, 0.0) || got == nextafter(want, 2.0));
+    return got == exact_ratio(x, (r1_i64)scale);
 }
 
 static void fuzz_sequence_points(input *in)

@@ -1,5 +1,6 @@
 """Point sets: exact coordinates, dtypes, and refusals that come before any allocation."""
 import tracemalloc
+from fractions import Fraction
 
 import numpy as np
 import pytest
@@ -79,3 +80,23 @@ def test_sequence_points_float32_and_refusal():
 def test_bad_sequence_point_parameters(kwargs, name):
     with pytest.raises(r1.ParameterError, match=name):
         r1.sequence_points(**kwargs)
+
+
+@pytest.mark.parametrize("base, g", [(2 ** 62 + 1, (2 ** 62, 1)), (3 ** 39, (5, 7)), (7 ** 22, (3, 1))])
+def test_sequence_points_beyond_2_53_are_correctly_rounded(base, g):
+    # b^M > 2^53: the core compares the long double quotient's neighbours exactly.
+    # The API caps base at 2^31 (so this needs millions of points there); the
+    # module itself takes any base, which keeps the test small.
+    import rank1_lattice_core
+    count = 2000
+    got = np.empty((count, 2))
+    rank1_lattice_core.fill_sequence_points(base, g[0], g[1], got)
+    digits, scale = 1, base
+    while scale < count:
+        digits, scale = digits + 1, scale * base
+    for i in range(count):
+        rev, k = 0, i
+        for _ in range(digits):
+            rev, k = rev * base + k % base, k // base
+        want = [float(Fraction(rev * gj % scale, scale)) for gj in g]
+        assert list(got[i]) == want, i

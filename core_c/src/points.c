@@ -2,7 +2,47 @@
  * incrementally, and lattice sequences x_i = (rev(i)·g mod b^M) / b^M with
  * the M-digit reversal rev updated digit by digit.  Only the final
  * division is floating point. */
+#include <math.h>
+
 #include "r1.h"
+
+/* |c·s − x| scaled by 2^-e (e <= the exponents of both candidates), exact. */
+static r1_u128 scaled_error(double c, r1_i64 x, r1_i64 s, int e)
+{
+    int exp;
+    double frac = frexp(c, &exp);                      /* c = frac·2^exp */
+    r1_u128 m = (r1_u128)(uint64_t)ldexp(frac, 53);    /* c = m·2^(exp-53) */
+    r1_u128 cs = (m * (r1_u128)s) << (exp - 53 - e);
+    r1_u128 xs = (r1_u128)x << (-e);
+    return cs > xs ? cs - xs : xs - cs;
+}
+
+/* x / s correctly rounded, 0 <= x < s.  Below 2^53 both are exact doubles
+ * and one division suffices; beyond, the long double quotient may round
+ * twice, so its neighbours are compared exactly (ties to even). */
+static double exact_ratio(r1_i64 x, r1_i64 s)
+{
+    if (s <= (1LL << 53))
+        return (double)x / (double)s;
+    double best = (double)((long double)x / s);
+    if (x == 0)
+        return 0.0;
+    double candidates[2] = {nextafter(best, 0.0), nextafter(best, 1.0)};
+    for (int i = 0; i < 2; i++) {
+        double c = candidates[i];
+        if (c <= 0.0)
+            continue;
+        int eb, ec;
+        frexp(best, &eb);
+        frexp(c, &ec);
+        int e = (eb < ec ? eb : ec) - 53;
+        r1_u128 err_c = scaled_error(c, x, s, e), err_b = scaled_error(best, x, s, e);
+        uint64_t mc = (uint64_t)ldexp(frexp(c, &ec), 53);
+        if (err_c < err_b || (err_c == err_b && (mc & 1) == 0))
+            best = c;
+    }
+    return best;
+}
 
 static r1_status prepare(r1_i64 n, r1_vec *g)
 {
@@ -84,14 +124,9 @@ r1_status r1_fill_sequence_points(r1_i64 base, r1_vec g, r1_i64 count, double *o
     for (r1_i64 i = 0; i < count; i++) {
         r1_i64 x = (r1_i64)(((r1_i128)rev * g.p) % scale);
         r1_i64 y = (r1_i64)(((r1_i128)rev * g.q) % scale);
-        if (out64 && scale <= (1LL << 53)) {
-            /* exact operands: one correctly rounded division */
-            out64[2 * i] = (double)x / (double)scale;
-            out64[2 * i + 1] = (double)y / (double)scale;
-        } else if (out64) {
-            /* beyond 2^53 only long double keeps x and b^M exact */
-            out64[2 * i] = (double)((long double)x / scale);
-            out64[2 * i + 1] = (double)((long double)y / scale);
+        if (out64) {
+            out64[2 * i] = exact_ratio(x, scale);
+            out64[2 * i + 1] = exact_ratio(y, scale);
         } else {
             out32[2 * i] = (float)x / (float)scale;
             out32[2 * i + 1] = (float)y / (float)scale;
