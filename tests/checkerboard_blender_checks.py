@@ -173,12 +173,12 @@ def _run_modal(cancel_after=None):
     import time
     import types
     from rank1_lattice.blender import checkerboard_ops
+    from rank1_lattice.blender.modal_worker import ModalWorker
     operator_class = checkerboard_ops.RANK1_OT_checkerboard_comparison
 
-    class Operator:
-        invoke, modal, _work, _finish, _prepare = (operator_class.invoke, operator_class.modal,
-                                                   operator_class._work, operator_class._finish,
-                                                   operator_class._prepare)
+    class Operator(ModalWorker):   # the real operator's methods, without bpy's Operator base
+        invoke, on_progress, on_finish, _prepare = (operator_class.invoke, operator_class.on_progress,
+                                                    operator_class.on_finish, operator_class._prepare)
 
         def __init__(self):
             self.reports = []

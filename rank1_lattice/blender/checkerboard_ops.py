@@ -10,7 +10,6 @@ only image datablocks are added for the sheet and plots.
 import os
 import shutil
 import tempfile
-import threading
 
 import bpy
 
@@ -18,6 +17,7 @@ from ..checkerboard import compare
 from ..checkerboard.from_blender import read_scene
 from ..control import Control
 from ..errors import BudgetError, Cancelled, ParameterError
+from .modal_worker import ModalWorker
 
 _active = None
 
@@ -74,7 +74,7 @@ def _message(summary):
     return f"Checkerboard comparison written to {summary['json']} (lowest errors: {parts})"
 
 
-class RANK1_OT_checkerboard_comparison(bpy.types.Operator):
+class RANK1_OT_checkerboard_comparison(ModalWorker, bpy.types.Operator):
     bl_idname = "rank1.checkerboard_comparison"
     bl_label = "Render Checkerboard Comparison"
     bl_description = ("Render the scene with every pixel sampler and sample count, compare with a converged "
@@ -119,49 +119,23 @@ class RANK1_OT_checkerboard_comparison(bpy.types.Operator):
             return {'CANCELLED'}
         work, self._temporary, self._total = job
         self._done = 0
-        self._outcome = {}
-        self._control = _active = Control()
-        self._thread = threading.Thread(target=self._work, args=(work,), daemon=True)
-        self._thread.start()
-        window_manager = context.window_manager
-        window_manager.progress_begin(0, self._total)
-        self._timer = window_manager.event_timer_add(0.2, window=context.window)
-        window_manager.modal_handler_add(self)
-        return {'RUNNING_MODAL'}
 
-    def _work(self, work):
         def report(record):
             self._done += 1
-        try:
-            self._outcome["summary"] = work(self._control, report)
-        except BaseException as error:   # handed to the main thread in modal()
-            self._outcome["error"] = error
+        _active = Control()
+        context.window_manager.progress_begin(0, self._total)
+        return self.start(context, lambda control: work(control, report), _active)
 
-    def modal(self, context, event):
-        if event.type == 'ESC' and event.value == 'PRESS':
-            self._control.cancel()
-            return {'RUNNING_MODAL'}
-        if event.type != 'TIMER':            # bpy's Event carries no timer id: any tick polls
-            return {'PASS_THROUGH'}
-        if self._thread.is_alive():
-            context.window_manager.progress_update(self._done)
-            if context.workspace is not None:
-                context.workspace.status_text_set(
-                    f"Checkerboard comparison: {self._done}/{self._total} images   Esc: cancel")
-            return {'RUNNING_MODAL'}
-        return self._finish(context)
+    def on_progress(self, context):
+        context.window_manager.progress_update(self._done)
+        return f"Checkerboard comparison: {self._done}/{self._total} images"
 
-    def _finish(self, context):
+    def on_finish(self, context, summary, error):
         global _active
         _active = None
-        window_manager = context.window_manager
-        window_manager.event_timer_remove(self._timer)
-        window_manager.progress_end()
-        if context.workspace is not None:
-            context.workspace.status_text_set(None)
+        context.window_manager.progress_end()
         if self._temporary:
             shutil.rmtree(self._temporary, ignore_errors=True)
-        error = self._outcome.get("error")
         if isinstance(error, Cancelled):
             self.report({'WARNING'}, "Checkerboard comparison cancelled; files already written are kept")
             return {'CANCELLED'}
@@ -171,7 +145,6 @@ class RANK1_OT_checkerboard_comparison(bpy.types.Operator):
         if error is not None:
             self.report({'ERROR'}, f"Checkerboard comparison failed: {error!r}")
             return {'CANCELLED'}
-        summary = self._outcome["summary"]
         open_images(summary, context)
         self.report({'INFO'}, _message(summary))
         return {'FINISHED'}
