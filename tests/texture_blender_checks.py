@@ -12,6 +12,7 @@ import numpy as np
 
 import rank1_lattice
 from rank1_lattice.blender import texture_ops
+from rank1_lattice.blender.modal_worker import ModalWorker
 
 WORK = sys.argv[1]
 
@@ -96,11 +97,11 @@ class WindowManager:
         pass
 
 
-class FakeOperator:
+class FakeOperator(ModalWorker):   # the real operator's methods, without bpy's Operator base
     invoke = texture_ops.RANK1_OT_bake_lattice_texture.invoke
-    modal = texture_ops.RANK1_OT_bake_lattice_texture.modal
-    _work = texture_ops.RANK1_OT_bake_lattice_texture._work
-    _finish = texture_ops.RANK1_OT_bake_lattice_texture._finish
+    on_progress = texture_ops.RANK1_OT_bake_lattice_texture.on_progress
+    on_finish = texture_ops.RANK1_OT_bake_lattice_texture.on_finish
+    _settings = texture_ops.RANK1_OT_bake_lattice_texture._settings
     execute = texture_ops.RANK1_OT_bake_lattice_texture.execute
     _report_results = texture_ops.RANK1_OT_bake_lattice_texture._report_results
 

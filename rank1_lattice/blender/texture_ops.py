@@ -10,16 +10,15 @@ that looks the lattice texture file up in the shader (lookup_group).  Scripts an
 background runs get execute(), which blocks.
 """
 import os
-import threading
 
 import bpy
 import numpy as np
 
-from ..control import Control
 from ..errors import BudgetError, Cancelled, ParameterError
 from ..fileio import check_output_path
 from ..limits import check_allocation
 from ..texture import image_io, lattice_texture, pipeline
+from .modal_worker import ModalWorker
 
 _active = None        # (Control, thread) of the running bake, so unregister can stop it
 
@@ -300,7 +299,7 @@ def summary(result):
 USER_ERRORS = (ParameterError, BudgetError, OverflowError, OSError)
 
 
-class RANK1_OT_bake_lattice_texture(bpy.types.Operator):
+class RANK1_OT_bake_lattice_texture(ModalWorker, bpy.types.Operator):
     bl_idname = "rank1.bake_lattice_texture"
     bl_label = "Bake Lattice Texture"
     bl_description = ("Represent the image on an anisotropic rank-1 lattice with n points, write the "
@@ -341,59 +340,37 @@ class RANK1_OT_bake_lattice_texture(bpy.types.Operator):
             self.report({'ERROR'}, str(error))
             return {'CANCELLED'}
         self._scene = context.scene
-        self._control = Control()
         self._progress = {"text": "starting", "fraction": 0.0}
-        self._outcome = {}
-        self._thread = threading.Thread(target=self._work, args=(work,), daemon=True)
-        _active = (self._control, self._thread)
-        self._thread.start()
-        window_manager = context.window_manager
-        self._timer = window_manager.event_timer_add(0.1, window=context.window)
-        window_manager.modal_handler_add(self)
-        settings.running, settings.progress, settings.status = True, 0.0, "starting"
-        return {'RUNNING_MODAL'}
 
-    def _work(self, work):
         def report(text, fraction):
             self._progress["text"], self._progress["fraction"] = text, fraction
-        try:
-            self._outcome["result"] = work(self._control, report)
-        except BaseException as error:   # handed to the main thread in modal()
-            self._outcome["error"] = error
+        status = self.start(context, lambda control: work(control, report))
+        _active = (self._control, self._thread)
+        settings.running, settings.progress, settings.status = True, 0.0, "starting"
+        return status
 
-    def modal(self, context, event):
-        if event.type == 'ESC' and event.value == 'PRESS':
-            self._control.cancel()
-            return {'RUNNING_MODAL'}
-        if event.type != 'TIMER':          # bpy's Event carries no timer id: any tick polls
-            return {'PASS_THROUGH'}
+    def _settings(self):
         try:
-            settings = self._scene.rank1_texture
+            return self._scene.rank1_texture
         except ReferenceError:             # the scene went away (file reloaded)
             self._control.cancel()
-            settings = None
-        if self._thread.is_alive():
-            if settings is not None:
-                settings.progress = self._progress["fraction"]
-                settings.status = self._progress["text"]
-            if context.workspace is not None:
-                context.workspace.status_text_set(
-                    f"Lattice texture: {self._progress['text']} ({100 * self._progress['fraction']:.0f}%)   "
-                    f"Esc: cancel")
-            _redraw(context)
-            return {'RUNNING_MODAL'}
-        return self._finish(context, settings)
+            return None
 
-    def _finish(self, context, settings):
+    def on_progress(self, context):
+        settings = self._settings()
+        if settings is not None:
+            settings.progress = self._progress["fraction"]
+            settings.status = self._progress["text"]
+        _redraw(context)
+        return f"Lattice texture: {self._progress['text']} ({100 * self._progress['fraction']:.0f}%)"
+
+    def on_finish(self, context, result, error):
         global _active
         _active = None
-        context.window_manager.event_timer_remove(self._timer)
-        if context.workspace is not None:
-            context.workspace.status_text_set(None)
+        settings = self._settings()
         if settings is not None:
             settings.running, settings.progress, settings.status = False, 0.0, ""
         _redraw(context)
-        error = self._outcome.get("error")
         if isinstance(error, Cancelled) or (settings is None and error is None):
             self.report({'WARNING'}, "Lattice texture bake cancelled; nothing was changed")
             return {'CANCELLED'}
@@ -401,7 +378,7 @@ class RANK1_OT_bake_lattice_texture(bpy.types.Operator):
             message = str(error) if isinstance(error, USER_ERRORS) else f"{type(error).__name__}: {error}"
             self.report({'ERROR'}, message)
             return {'CANCELLED'}
-        self._report_results(settings, self._outcome["result"], self._name, self._out)
+        self._report_results(settings, result, self._name, self._out)
         return {'FINISHED'}
 
 
