@@ -5,7 +5,7 @@ SHELL := /bin/bash
 .SHELLFLAGS := -eo pipefail -c
 
 PYTHON313 ?= env PYENV_VERSION=3.13.0 python3
-PYTHON311 ?= env PYENV_VERSION=3.11.7 python3
+PYTHON311 ?= python3
 VENV53 := .venv/bpy53
 VENV50 := .venv/bpy50
 PY53 := $(VENV53)/bin/python
