@@ -803,17 +803,24 @@ static double exact_ratio(r1_i64 x, r1_i64 s)
 {
     if (x == 0)
         return 0.0;
-    double d = (double)x / (double)s, best = d;
-    r1_i128 best_err = -1;
+    /* a start within one ulp: long double holds x and s exactly (doubles
+     * would round both beyond 2^53 and could start several ulps away) */
+    double d = (double)((long double)x / (long double)s), best = d;
     double cands[3] = {nextafter(d, 0.0), d, nextafter(d, 2.0)};
+    r1_i64 m[3];
+    int sh[3], top = 0;
     for (int i = 0; i < 3; i++) {
         int e;
-        double f = frexp(cands[i], &e);
-        r1_i64 m = (r1_i64)ldexp(f, 53);
-        int sh = 53 - e;   /* cands[i] = m / 2^sh */
-        r1_i128 err = (r1_i128)m * s - ((r1_i128)x << sh);
+        m[i] = (r1_i64)ldexp(frexp(cands[i], &e), 53);
+        sh[i] = 53 - e;   /* cands[i] = m / 2^sh */
+        top = sh[i] > top ? sh[i] : top;
+    }
+    r1_i128 best_err = -1;
+    for (int i = 0; i < 3; i++) {
+        /* |cands[i]·s − x|·2^top: one scale for all, across a binade edge too */
+        r1_i128 err = ((r1_i128)m[i] * s << (top - sh[i])) - ((r1_i128)x << top);
         err = err < 0 ? -err : err;
-        if (best_err < 0 || err < best_err || (err == best_err && (m & 1) == 0)) {
+        if (best_err < 0 || err < best_err || (err == best_err && (m[i] & 1) == 0)) {
             best_err = err;
             best = cands[i];
         }
