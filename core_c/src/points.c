@@ -22,11 +22,9 @@ static r1_u128 scaled_error(double c, r1_i64 x, r1_i64 s, int e)
  * twice, so its neighbours are compared exactly (ties to even). */
 static double exact_ratio(r1_i64 x, r1_i64 s)
 {
-    if (s <= (1LL << 53))
+    if (s <= (1LL << 53) || x == 0)
         return (double)x / (double)s;
     double best = (double)((long double)x / s);
-    if (x == 0)
-        return 0.0;
     double candidates[2] = {nextafter(best, 0.0), nextafter(best, 1.0)};
     for (int i = 0; i < 2; i++) {
         double c = candidates[i];
