@@ -16,7 +16,8 @@ from rank1_lattice.checkerboard import from_blender, samplers  # noqa: E402
 from rank1_lattice.checkerboard.images import read_exr  # noqa: E402
 from rank1_lattice.checkerboard.render import Prepared, render  # noqa: E402
 
-BLEND, OUT = sys.argv[1], sys.argv[2]
+ARGS = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else sys.argv[1:]   # blender --python script -- args
+BLEND, OUT = ARGS[0], ARGS[1]
 
 
 def open_scene():
@@ -226,7 +227,7 @@ def check_operator_modal():
 if __name__ == "__main__":
     import traceback
     rank1_lattice.register()
-    for name in sys.argv[3:]:
+    for name in ARGS[2:]:
         try:
             globals()["check_" + name]()
         except Exception:                    # report it and go on with the other checks

@@ -14,7 +14,8 @@ import rank1_lattice
 from rank1_lattice.blender import texture_ops
 from rank1_lattice.blender.modal_worker import ModalWorker
 
-WORK = sys.argv[1]
+ARGS = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else sys.argv[1:]   # blender --python script -- args
+WORK = ARGS[0]
 
 
 def stripes(width, height):

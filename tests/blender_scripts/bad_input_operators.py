@@ -23,7 +23,8 @@ import numpy as np
 import rank1_lattice
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-WORK = os.path.abspath(sys.argv[1])
+ARGS = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else sys.argv[1:]   # blender --python script -- args
+WORK = os.path.abspath(ARGS[0])
 INT32_MAX = (1 << 31) - 1
 NAN = float("nan")   # Inf is no case: Blender stores it as ±FLT_MAX, a finite value
 

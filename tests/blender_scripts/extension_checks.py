@@ -504,7 +504,7 @@ def main():
     group = parser.add_mutually_exclusive_group(required=True)
     group.add_argument("--source", action="store_true")
     group.add_argument("--zip")
-    args = parser.parse_args()
+    args = parser.parse_args(sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else None)
     if args.source:
         import rank1_lattice
         rank1_lattice.register()
