@@ -12,7 +12,7 @@ EXT_DEMO := $(DEMO_OUT)/extension
 .PHONY: extension test-extension demo-extension bench-pointset
 extension: $(EXT_ZIP)
 
-$(EXT_ZIP): blender_manifest.toml $(EXT_SOURCES) $(CORE_STAMP)
+$(EXT_ZIP): blender_manifest.toml $(EXT_SOURCES) $(CORE_STAMP) $(VENV53)/.ready
 	@test -f $(WHEEL_DIR)/$(EXT_WHEEL) || { echo "blender_manifest.toml lists $(EXT_WHEEL) but $(WHEEL_DIR) holds: $$(ls $(WHEEL_DIR))" >&2; exit 1; }
 	rm -rf $(EXT_STAGE) && mkdir -p $(EXT_STAGE)/wheels dist
 	tar -C rank1_lattice --exclude=__pycache__ --exclude='*.so' --exclude='*.pyc' -cf - . | tar -C $(EXT_STAGE) -xf -

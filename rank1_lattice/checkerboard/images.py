@@ -1,6 +1,6 @@
 """Image files: OpenEXR linear float for data, PNG (sRGB) for viewing."""
 import numpy as np
-import OpenImageIO as oiio
+from ..oiio import lazy as oiio
 
 from ..fileio import atomic_output
 from ..plot import write_png

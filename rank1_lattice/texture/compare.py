@@ -12,7 +12,7 @@ import os
 import time
 
 import numpy as np
-import OpenImageIO as oiio
+from ..oiio import lazy as oiio
 
 from .. import plot
 from . import baselines, choose as choose_mod, image_io

@@ -11,7 +11,7 @@ import dataclasses
 import os
 
 import numpy as np
-import OpenImageIO as oiio
+from ..oiio import lazy as oiio
 
 from ..errors import ParameterError
 from ..fileio import atomic_output
