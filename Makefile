@@ -43,6 +43,23 @@ $(VENV50)/.ready:
 	$(PY50) -m pip install -q bpy==5.0.1 $(DEV_REQUIREMENTS)
 	touch $@
 
+# Clean environments, as a user's Blender has it: bpy alone (pytest only runs
+# the test), no PyPI OpenImageIO or matplotlib.  bpy 4.2 is the manifest's
+# minimum, 4.5 the current LTS; bpy53-clean checks 5.3 without the dev extras.
+CLEAN_VENVS := .venv/bpy42 .venv/bpy45 .venv/bpy53-clean
+.venv/bpy42/.ready: BPY := bpy==4.2.23
+.venv/bpy42/.ready: VENV_PYTHON := $(PYTHON311)
+.venv/bpy45/.ready: BPY := bpy==4.5.17
+.venv/bpy45/.ready: VENV_PYTHON := $(PYTHON311)
+.venv/bpy53-clean/.ready: BPY := bpy==5.3.0
+.venv/bpy53-clean/.ready: VENV_PYTHON := $(PYTHON313)
+$(addsuffix /.ready,$(CLEAN_VENVS)):
+	rm -rf $(@D) && mkdir -p .venv
+	$(VENV_PYTHON) -m venv $(@D)
+	$(@D)/bin/python -m pip install -q --upgrade pip
+	$(@D)/bin/python -m pip install -q $(BPY) pytest
+	touch $@
+
 # One abi3 wheel (cp311-abi3) serves Python 3.11 and 3.13 alike.
 $(CORE_STAMP): $(CORE_SOURCES) $(VENV50)/.ready
 	rm -rf $(WHEEL_DIR) core_c/build core_c/*.egg-info && mkdir -p $(WHEEL_DIR)

@@ -1,0 +1,79 @@
+#!/bin/bash
+# A Debian trixie chroot with the distribution's Blender, Xvfb, Mesa's
+# llvmpipe and xdotool: the real-Blender test target (mk/realblender.mk).
+#
+# Idempotent: the finished chroot is cached outside the clone, in
+# $RANK1_CHROOT (default /var/cache/rank1-lattice/trixie).  It is built in
+# $RANK1_CHROOT.partial and renamed only when complete; a debootstrap that
+# already finished there is reused, and a finished chroot with an older
+# package list is topped up in place.  When the chroot cannot be made, this
+# prints one line saying why and exits 1.
+set -uo pipefail
+
+ROOT=${RANK1_CHROOT:-/var/cache/rank1-lattice/trixie}
+PARTIAL=$ROOT.partial
+LOG=$ROOT.log
+# python3-openimageio: Debian's blender does not pull it in, and without it
+# the image features (bake, checkerboard comparison) report OpenImageIO missing.
+PACKAGES="blender python3-openimageio xvfb xauth libgl1-mesa-dri xdotool x11-utils python3-numpy python3-pytest"
+
+fail() { echo "make_chroot: cannot make the Debian trixie chroot for the real-Blender tests: $* (log: $LOG)" >&2; exit 1; }
+complete() { [ -x "$ROOT/usr/bin/blender" ] && [ "$(sed -n 2p "$ROOT/.rank1-complete" 2>/dev/null)" = "$PACKAGES" ]; }
+mounted_under() { awk -v p="$1/" 'index($2, p) == 1' /proc/mounts | grep -q .; }
+
+complete && exit 0
+[ "$(id -u)" = 0 ] || fail "needs root (debootstrap, chroot and bind mounts)"
+command -v debootstrap >/dev/null || fail "debootstrap is not installed (apt-get install debootstrap)"
+mkdir -p "$(dirname "$ROOT")" || fail "cannot create $(dirname "$ROOT")"
+exec 9>"$ROOT.lock" && flock 9 || fail "cannot lock $ROOT.lock"
+complete && exit 0                                # made while we waited for the lock
+
+# Debian's registry as the host's apt sources name it (deb822 or one-line).
+mirror() {
+    local uri
+    uri=$(sed -n 's/^URIs:[[:space:]]*\([^[:space:]]*\/debian\)\/\?$/\1/p' /etc/apt/sources.list.d/*.sources 2>/dev/null | head -1)
+    [ -n "$uri" ] || uri=$(sed -n 's/^deb[[:space:]]\+\(\[[^]]*\][[:space:]]\+\)\?\([^[:space:]]*\/debian\)\/\?[[:space:]].*/\2/p' /etc/apt/sources.list /etc/apt/sources.list.d/*.list 2>/dev/null | head -1)
+    echo "${uri:-http://deb.debian.org/debian}"
+}
+MIRROR=$(mirror)
+
+if [ -e "$ROOT/.rank1-complete" ]; then
+    TARGET=$ROOT                                  # top up the finished chroot
+else
+    TARGET=$PARTIAL
+    # debootstrap deletes $target/debootstrap when it finishes successfully.
+    if ! { [ -x "$PARTIAL/usr/bin/apt-get" ] && [ ! -d "$PARTIAL/debootstrap" ]; }; then
+        # Never rm -rf through a bind mount of the host's folders.
+        mounted_under "$PARTIAL" && fail "$PARTIAL has mounts inside; unmount them first"
+        rm -rf "$PARTIAL"
+        echo "debootstrap --variant=minbase trixie $PARTIAL $MIRROR" >>"$LOG"
+        debootstrap --variant=minbase trixie "$PARTIAL" "$MIRROR" >>"$LOG" 2>&1 \
+            || fail "debootstrap trixie from $MIRROR failed"
+    fi
+fi
+
+ours=()
+cleanup() { local m; for m in "${ours[@]}"; do umount -l "$m"; done; ours=(); }
+trap cleanup EXIT
+for m in proc dev dev/pts; do
+    mountpoint -q "$TARGET/$m" && continue
+    if [ $m = proc ]; then mount -t proc proc "$TARGET/proc"; else mount --bind "/$m" "$TARGET/$m"; fi \
+        || fail "cannot mount /$m in the chroot"
+    ours=("$TARGET/$m" "${ours[@]}")
+done
+cp /etc/resolv.conf "$TARGET/etc/resolv.conf"
+echo "deb $MIRROR trixie main" >"$TARGET/etc/apt/sources.list"
+in_chroot() { chroot "$TARGET" env DEBIAN_FRONTEND=noninteractive LC_ALL=C "$@" >>"$LOG" 2>&1; }
+in_chroot apt-get update || fail "apt-get update in the chroot failed ($MIRROR)"
+in_chroot apt-get install -y --no-install-recommends $PACKAGES || fail "apt-get install $PACKAGES failed"
+in_chroot apt-get clean
+version=$(chroot "$TARGET" /usr/bin/blender --version 2>/dev/null | head -1)
+[ -n "$version" ] || fail "the chroot's /usr/bin/blender does not run"
+printf '%s\n%s\n' "$version" "$PACKAGES" >"$TARGET/.rank1-complete"
+cleanup
+trap - EXIT
+if [ "$TARGET" = "$PARTIAL" ]; then
+    [ -e "$ROOT" ] && fail "$ROOT exists but is not a finished chroot; remove it"
+    mv "$PARTIAL" "$ROOT" || fail "cannot rename $PARTIAL to $ROOT"
+fi
+echo "made $ROOT: $version"
