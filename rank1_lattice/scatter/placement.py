@@ -1,0 +1,158 @@
+"""Unit-square points (a lattice or the first points of a lattice sequence,
+in index order) placed on a Surface, by UV or by area.
+
+UV: the unit square, or the bounding rectangle of the UV map, holds
+repeat × repeat copies of the points; each UV point is looked up in the UV
+triangles (uv_grid.UVGrid: the lowest face wins where islands overlap) and
+put at the same barycentric position of the 3D triangle.  Points in no
+triangle are dropped.  Copy c of point i gets index i·repeat² + c, so
+rank = index / (count·repeat²) ≈ i / count and thinning by rank stays
+progressive across the copies.
+
+Area: the point's first coordinate x, scaled by the total area, is looked
+up in the cumulative table of triangle areas (in face order): the triangle
+whose interval holds it is chosen, with probability proportional to its
+area.  The position of x inside that interval, u, and the second
+coordinate y give the barycentrics through Heitz's area-preserving
+square-to-triangle map (2019): (b0, b1) = (u − y/2, y/2) if y ≤ u, else
+(u/2, y − u/2).  Every point lands on the surface, each depends only on its
+own index, so both placements are deterministic and progressive.
+
+Triangles with zero area in 3D (or, for UV, in UV) never get points.
+"""
+import dataclasses
+
+import numpy as np
+
+from ..errors import ParameterError
+from ..limits import check_allocation
+from .uv_grid import UVGrid
+
+NORMALS = ("FACE", "SMOOTH")
+DOMAINS = ("UNIT", "BOUNDS")
+MAX_REPEAT = 64
+BYTES_PER_POINT = 8 * 30        # the float64 and int64 arrays per placed point, at their peak
+
+
+@dataclasses.dataclass(frozen=True)
+class Scatter:
+    positions: np.ndarray       # (N, 3) float64, on the surface
+    normals: np.ndarray         # (N, 3) float64, unit
+    uv: np.ndarray              # (N, 2) float64: the surface UV at the point
+    face_index: np.ndarray      # (N,) int64: the source polygon
+    triangle: np.ndarray        # (N,) int64: the source triangle
+    barycentric: np.ndarray     # (N, 3) float64
+    index: np.ndarray           # (N,) int64, increasing: the lattice order (with copies, i·repeat² + c)
+    total: int                  # points before dropping (the denominator of rank)
+    placement: str
+    skipped_triangles: int      # degenerate triangles that can get no point
+
+    @property
+    def rank(self):
+        return self.index / self.total
+
+    @property
+    def count(self):
+        return len(self.index)
+
+
+def check_budget(count):
+    check_allocation(count * BYTES_PER_POINT, f"a scatter of {count} points")
+
+
+def _check_choice(value, allowed, name):
+    if value not in allowed:
+        raise ParameterError(f"{name} must be one of {', '.join(allowed)}, got {value!r}")
+    return value
+
+
+def _finish(surface, triangle, bary, index, total, uv, placement, normals, skipped):
+    corners = surface.corners[triangle]
+    positions = np.einsum("nk,nkj->nj", bary, corners)
+    face_unit, _ = surface.face_normals()
+    normal = face_unit[triangle]
+    if normals == "SMOOTH" and surface.corner_normals is not None:
+        smooth = np.einsum("nk,nkj->nj", bary, surface.corner_normals[triangle])
+        length = np.linalg.norm(smooth, axis=1, keepdims=True)
+        normal = np.where(length > 1e-12, smooth / np.where(length > 0, length, 1), normal)
+    return Scatter(positions, normal, uv, surface.triangle_face[triangle], triangle, bary,
+                   index, total, placement, skipped)
+
+
+def uv_bounds(surface):
+    """The UV rectangle of the triangles points may land on."""
+    usable = _uv_usable(surface)
+    w = surface.uv[usable]
+    return w.reshape(-1, 2).min(axis=0), w.reshape(-1, 2).max(axis=0)
+
+
+def _uv_usable(surface, parameter="uv map"):
+    if surface.uv is None:
+        raise ParameterError(f"{parameter}: the mesh has no UV map; use the Area placement")
+    usable = (surface.uv_areas() != 0) & (surface.face_normals()[1] > 0)
+    if not usable.any():
+        raise ParameterError(f"{parameter}: every face has zero area in the UV map (degenerate UVs); "
+                             f"unwrap the mesh or use the Area placement")
+    return usable
+
+
+def uv_domain(surface, domain):
+    _check_choice(domain, DOMAINS, "domain")
+    if domain == "UNIT":
+        return np.zeros(2), np.ones(2)
+    lo, hi = uv_bounds(surface)
+    if not (hi > lo).all():
+        raise ParameterError("uv map: the UV bounds have zero width or height")
+    return lo, hi
+
+
+def scatter_uv(surface, unit_points, domain="UNIT", repeat=1, normals="FACE"):
+    """Place (N, 2) unit-square points through the UV map (see the module text)."""
+    _check_choice(normals, NORMALS, "normals")
+    if not (isinstance(repeat, (int, np.integer)) and 1 <= repeat <= MAX_REPEAT):
+        raise ParameterError(f"repeat must be an integer in 1..{MAX_REPEAT}, got {repeat!r}")
+    usable = _uv_usable(surface)
+    lo, hi = uv_domain(surface, domain)
+    points = np.asarray(unit_points, dtype=np.float64)
+    copies = repeat * repeat
+    total = len(points) * copies
+    check_budget(total)
+    # Copy c = a·repeat + b of point i sits at (x + b, y + a) / repeat, index i·repeat² + c.
+    shift = np.stack(np.meshgrid(np.arange(repeat), np.arange(repeat)), -1).reshape(-1, 2)
+    unit = ((points[:, None, :] + shift[None, :, :]) / repeat).reshape(-1, 2)
+    queries = lo + unit * (hi - lo)
+    triangle, bary = UVGrid(surface.uv, usable, lo, hi).locate(queries)
+    kept = np.flatnonzero(triangle >= 0)
+    return _finish(surface, triangle[kept], bary[kept], kept, total, queries[kept], "UV", normals,
+                   int((~usable).sum()))
+
+
+def square_to_triangle(u, v):
+    """Heitz's area-preserving map of the unit square onto barycentrics (b0, b1, b2)."""
+    upper = v > u
+    b0 = np.where(upper, 0.5 * u, u - 0.5 * v)
+    b1 = np.where(upper, v - 0.5 * u, 0.5 * v)
+    return np.stack([b0, b1, 1.0 - b0 - b1], axis=1)
+
+
+def scatter_area(surface, unit_points, normals="FACE"):
+    """Place (N, 2) unit-square points uniformly by surface area (see the module text)."""
+    _check_choice(normals, NORMALS, "normals")
+    points = np.asarray(unit_points, dtype=np.float64)
+    check_budget(len(points))
+    _, area = surface.face_normals()
+    cumulative = np.cumsum(area)
+    total_area = cumulative[-1]
+    target = points[:, 0] * total_area
+    # side='right': the first triangle whose interval [C_{t-1}, C_t) holds the target; never a zero-area one.
+    last = int(np.flatnonzero(area > 0)[-1])     # rounding may put x·A at the very end
+    triangle = np.minimum(np.searchsorted(cumulative, target, side="right"), last)
+    below = np.where(triangle > 0, cumulative[triangle - 1], 0.0)
+    u = np.clip((target - below) / area[triangle], 0.0, np.nextafter(1.0, 0.0))
+    bary = square_to_triangle(u, points[:, 1])
+    if surface.uv is not None:
+        uv = np.einsum("nk,nkj->nj", bary, surface.uv[triangle])
+    else:
+        uv = points.copy()
+    return _finish(surface, triangle, bary, np.arange(len(points)), len(points), uv, "AREA", normals,
+                   int((area <= 0).sum()))
