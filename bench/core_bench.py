@@ -28,7 +28,7 @@ SLOW_LIMIT = 10**6            # exhaustive and korobov are O(n log n): up to 10^
 RING_WIDTHS = (2, 4, 6, 8, 12)
 SWEEP = range(4, 10001)
 COMPLEXITY = {
-    "exact": "O(√n log n): about √n candidates (notes §3)",
+    "exact": "O(√n log n): about √n candidates (docs/exact-search.md#cost)",
     "ring": "O(√n log n) (paper §2.1)",
     "korobov": "O(n log n)",
     "exhaustive": "O(ψ(n) log n) (paper's naive scan: O(n² log n))",
@@ -141,7 +141,7 @@ def target_rows(budget):
         seconds, _ = best_time(lambda: r1.search(n, method), budget=1.0, repeats=3)
         add(f"{method}, n = 10^6", seconds, target, "ring k=6, same n", ring, COMPLEXITY[method])
 
-    aniso = "about √n candidate shortest vectors (notes §4)"
+    aniso = "about √n candidate shortest vectors (docs/anisotropic.md#the-fast-search)"
     aniso_full = "O(ψ(n) log n) (paper: O(n² log n))"
     full_16k, _ = best_time(lambda: r1.anisotropic_search(16384, 0.3, angle=303, method="exhaustive"))
     fast_16k, _ = best_time(lambda: r1.anisotropic_search(16384, 0.3, angle=303, method="fast"))

@@ -14,7 +14,7 @@ bench-checkerboard: $(SETUP)
 	$(PY53) bench/checkerboard_bench.py --out $(BENCH_OUT)
 
 # The full comparison of paper Figure 12 (all samplers, N = 4..256, Cycles too) that
-# README quotes: bench/results/checkerboard_comparison/ (the reference is cached).
+# docs/checkerboard-results.md quotes: bench/results/checkerboard_comparison/ (the reference is cached).
 .PHONY: bench-checkerboard-comparison
 BENCH_STEPS += bench-checkerboard-comparison
 bench-checkerboard-comparison: $(SETUP)

@@ -5,7 +5,7 @@ validates parameters (naming each one and its range), times the call and
 wraps the answer in a small dataclass.  Floats appear only in derived
 outputs: min_dist, bound_ratio, w_L, similarity and point coordinates.
 
-Conventions (see README "Tie-breaking"):
+Conventions (see docs/exact-search.md#tie-breaking):
 - Everything is in the n-scaled integer lattice Λ = Z·g + n·Z².  With an
   aspect X:Y the norm is the weighted one, ‖(p, q)‖² = X²p² + Y²q².
 - exact / exhaustive report, among all optimal lattices, the generator that

@@ -263,7 +263,7 @@ def _markdown(n_max, samples, s, figure4, table1, claim, plots):
         "Dammertz, Dammertz, Keller: *Efficient search for two-dimensional rank-1 lattices with "
         "applications in graphics*. Every λ1² here is an exact integer from the core; the optimum is "
         "the exhaustive search over all ψ(n) distinct lattices. Ties are broken by the shortest "
-        "generator, then lexicographically (README: 'What is exact, and how ties are broken'); the paper does not say how it "
+        "generator, then lexicographically (docs/exact-search.md#tie-breaking); the paper does not say how it "
         "broke ties, so counts that depend on which generator is reported may differ.",
         "",
         f"## Section 2.1, n = 4..{n_max} ({total} cases)",

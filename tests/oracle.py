@@ -1,7 +1,7 @@
 """An independent pure-Python exact oracle for 2D rank-1 lattices.
 
 It never imports rank1_lattice_core: every quantity is recomputed here from
-the definitions (docs: semantics of the core, the paper, math notes), with
+the definitions (the paper and the design notes in docs/), with
 Python's unbounded integers, so it is exact for any n.  It favours being
 obviously correct over being fast; results that the tests reuse are cached.
 
@@ -153,7 +153,7 @@ def divisors(n):
 
 
 def hnf_lattices(n):
-    """Every distinct n-point rank-1 lattice exactly once (notes §2)."""
+    """Every distinct n-point rank-1 lattice exactly once (docs/lattices.md#every-distinct-lattice-once)."""
     return [(a, b) for a in divisors(n) for b in range(n // a) if math.gcd(a, b, n // a) == 1]
 
 
@@ -389,7 +389,7 @@ def similarity(direction, w):
 
 
 def width_of(n, sq, aspect=(1, 1)):
-    """w_L = λ1 / (n·l) (Eq. 8 with the dual of notes §4)."""
+    """w_L = λ1 / (n·l) (Eq. 8 with the dual of docs/anisotropic.md#the-dual-in-two-dimensions)."""
     x, y = aspect
     return math.sqrt(sq / (2.0 * n * x * y / SQRT3))
 

@@ -2,7 +2,7 @@
 
 Every lattice here is built independently of the code under test: its
 points come from x_i = i·g mod n and its basis from the Hermite normal
-form (a, u·g2 mod c), (0, c) of the notes (math-notes §1).
+form (a, u·g2 mod c), (0, c) (docs/lattices.md#hermite-normal-form).
 """
 import math
 from fractions import Fraction
@@ -128,7 +128,7 @@ def test_sequence_point_set_cells_are_those_of_the_lattice_of_its_first_points()
     base, g = 3, (47, 19)
     ps = pointset.sequence_point_set(27, base, g, (1.0, 1.0), cells=True)
     lattice = pointset.lattice_point_set(27, g, (1.0, 1.0), cells=True)
-    # The same set of 27 points (math-notes §6), in another order.
+    # The same set of 27 points (docs/sequences.md#points-of-a-sequence), in another order.
     as_set = lambda arr: {tuple(np.round(p, 5)) for p in arr}
     assert as_set(ps.positions[:27]) == as_set(lattice.positions[:27])
     assert ps.corners_per_cell == lattice.corners_per_cell

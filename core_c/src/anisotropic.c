@@ -1,6 +1,6 @@
 /* Anisotropic rank-1 lattices (Section 3): the lattice whose spectrum has
  * the width w_L closest to w and, among those, the orientation ω closest to
- * the direction d.  In 2D the dual is Λ turned by 90° (notes §4), so ω comes
+ * the direction d.  In 2D the dual is Λ turned by 90° (docs/anisotropic.md#the-dual-in-two-dimensions), so ω comes
  * from the reduced basis of Λ itself and w_L from λ1 alone: the fast search
  * scans candidate shortest vectors of norm near w²·bound only. */
 #include <math.h>

@@ -1,4 +1,4 @@
-/* Point sets in exact integers (notes §7): x_i = (i·g mod n) / n, stepped
+/* Point sets in exact integers (docs/points.md): x_i = (i·g mod n) / n, stepped
  * incrementally, and lattice sequences x_i = (rev(i)·g mod b^M) / b^M with
  * the M-digit reversal rev updated digit by digit.  Only the final
  * division is floating point. */

@@ -95,7 +95,7 @@ r1_status r1_visit_region(const r1_norm *w, r1_i128 lo, r1_i128 hi, int fold,
                           r1_point_visitor visit, void *ctx);
 r1_i128 r1_max_min_dist_sq(const r1_norm *w, r1_i64 n);   /* min(bound, X²n², Y²n²) */
 
-/* Lattices of determinant n that have b1 as a shortest vector (notes §3):
+/* Lattices of determinant n that have b1 as a shortest vector (docs/exact-search.md#lattices-with-a-given-shortest-vector):
  * calls visit(ctx, basis) with each one's reduced basis (b1 first). */
 typedef r1_status (*r1_lattice_visitor)(void *ctx, const r1_basis *basis);
 r1_status r1_lattices_with_shortest(const r1_norm *w, r1_i64 n, r1_vec b1, r1_i128 norm1,

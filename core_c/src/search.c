@@ -1,6 +1,6 @@
-/* MMD rank-1 lattice searches: exact (shortest vector first, notes §3),
+/* MMD rank-1 lattice searches: exact (docs/exact-search.md#shortest-vector-first),
  * the paper's ring rasterization (Section 2.1), Korobov, and exhaustive
- * over every distinct lattice (HNF enumeration, notes §2). */
+ * over every distinct lattice (HNF enumeration, docs/lattices.md#every-distinct-lattice-once). */
 #include <math.h>
 #include <stdlib.h>
 

@@ -1,4 +1,4 @@
-/* MMD rank-1 lattice sequences (Section 2.2, notes §6).  The objective
+/* MMD rank-1 lattice sequences (Section 2.2, docs/sequences.md).  The objective
  * Σ_m λ1²(L(b^m, g)) / b^m is compared exactly as the integer
  * Σ_m λ1²_m · b^(m_max − m); ties go to the shortest generator, then the
  * lexicographically smallest. */

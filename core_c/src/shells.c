@@ -1,5 +1,5 @@
 /* Integer vectors by norm, and the lattices that have a given vector as
- * their shortest (notes §3): the building blocks of the exact, ring,
+ * their shortest (docs/exact-search.md#lattices-with-a-given-shortest-vector): the building blocks of the exact, ring,
  * sequence and anisotropic searches. */
 #include "r1.h"
 
