@@ -28,7 +28,7 @@ from .reference import reference, rmse
 from .render import Prepared, render
 
 DEFAULT_SPP = (4, 9, 16, 25, 36, 64, 100, 144, 256)
-DEFAULT_THRESHOLD = 4.0     # scene units; see README "Checkerboard" for how it was chosen
+DEFAULT_THRESHOLD = 4.0     # scene units; see docs/checkerboard.md#the-distance-threshold-and-the-width
 MIN_REFERENCE_SPP = 4096
 CROP = (64, 32)
 MAGNIFY = 4
@@ -38,7 +38,7 @@ def default_reference_spp(spp_list):
     """A square count at least 200 times the largest N and never below 4096.  A jittered
     grid's error falls at least as N^-1/2, so 100x would put it ten times below the
     largest N's jittered error; the better samplers are up to 1.7x lower than jittered
-    on the sample scene, hence 200x (measured: README, "Checkerboard")."""
+    on the sample scene, hence 200x (docs/checkerboard.md#reference-and-error)."""
     side = math.isqrt(max(MIN_REFERENCE_SPP, 200 * max(spp_list)) - 1) + 1
     return side * side
 
