@@ -23,7 +23,8 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
-from rank1_lattice.checkerboard import bpy_process, samplers  # noqa: E402
+from rank1_lattice.blender import bpy_process  # noqa: E402
+from rank1_lattice.checkerboard import samplers  # noqa: E402
 from rank1_lattice.checkerboard.checker import checker_factor  # noqa: E402
 from rank1_lattice.checkerboard.projection import View  # noqa: E402
 from rank1_lattice.checkerboard.reference import reference  # noqa: E402

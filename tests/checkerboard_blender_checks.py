@@ -12,7 +12,8 @@ import bpy  # noqa: E402
 import numpy as np  # noqa: E402
 
 import rank1_lattice  # noqa: E402
-from rank1_lattice.checkerboard import from_blender, samplers  # noqa: E402
+from rank1_lattice.blender import from_blender  # noqa: E402
+from rank1_lattice.checkerboard import samplers  # noqa: E402
 from rank1_lattice.checkerboard.images import read_exr  # noqa: E402
 from rank1_lattice.checkerboard.render import Prepared, render  # noqa: E402
 

@@ -6,7 +6,8 @@ import sys
 import numpy as np
 import pytest
 
-from rank1_lattice.checkerboard import bpy_process, samplers
+from rank1_lattice.blender import bpy_process
+from rank1_lattice.checkerboard import samplers
 from rank1_lattice.checkerboard.images import read_exr
 from rank1_lattice.checkerboard.reference import reference, rmse
 from rank1_lattice.checkerboard.render import Prepared, render

@@ -19,6 +19,7 @@ MODULES = (
     "texture_ops",
     "checkerboard_engine",
     "checkerboard_ops",
+    "modal_worker",      # last, so that unregister stops running jobs before their classes go
 )
 
 # What register() did, undone in reverse by unregister().

@@ -4,7 +4,7 @@ Laid out like Blender's own Hydra Storm add-on: the engine, its settings
 on the Scene (scene.rank1_checkerboard) and a panel in Render Properties;
 the stock panels that make sense (format, output, camera, ...) are opened
 to this engine as well.  F12 reads the scene into the plain description
-(checkerboard/from_blender.py), warns listing any object it cannot render,
+(from_blender.py), warns listing any object it cannot render,
 renders with the chosen pixel sampler in blocks (progress, Esc cancels
 through test_break) and writes the result through foreach_set.  It never
 changes the scene.
@@ -13,7 +13,9 @@ import bpy
 import numpy as np
 
 from ..checkerboard import compare, samplers
-from ..checkerboard.from_blender import read_scene
+from . import modal_worker
+from .from_blender import read_scene
+from .properties import NOT_ANIMATED
 from ..checkerboard.render import Prepared, render
 from ..control import Control
 from ..errors import Cancelled, ParameterError
@@ -29,30 +31,35 @@ SAMPLER_ITEMS = (
 )
 
 
-class RANK1_CheckerboardSettings(bpy.types.PropertyGroup):
-    sampler: bpy.props.EnumProperty(name="Sampler", items=SAMPLER_ITEMS, default='anisotropic')
-    samples: bpy.props.IntProperty(name="Samples", description="Samples per pixel",
+class RANK1_PG_checkerboard(bpy.types.PropertyGroup):
+    sampler: bpy.props.EnumProperty(options=NOT_ANIMATED, name="Sampler", items=SAMPLER_ITEMS,
+                                    default='anisotropic')
+    samples: bpy.props.IntProperty(options=NOT_ANIMATED, name="Samples", description="Samples per pixel",
                                    default=16, min=1, max=samplers.MAX_SPP, soft_max=4096)
     threshold: bpy.props.FloatProperty(
-        name="Distance Threshold", description="Anisotropic lattices are used where the pixel centre's hit is "
+        options=NOT_ANIMATED, name="Distance Threshold",
+        description="Anisotropic lattices are used where the pixel centre's hit is "
         "farther from the camera than this (scene units); the MMD lattice nearer",
         default=compare.DEFAULT_THRESHOLD, min=0.0, soft_max=100.0, subtype='DISTANCE')
-    width: bpy.props.FloatProperty(name="Spectrum Width", default=0.0, min=0.0, max=1.0,
+    width: bpy.props.FloatProperty(options=NOT_ANIMATED, name="Spectrum Width", default=0.0, min=0.0, max=1.0,
                                    description="Width w of the anisotropic lattice search: 0 is the most "
                                                "anisotropic (the paper's choice), 1 isotropic")
-    centre: bpy.props.BoolProperty(name="Centre Lattices", default=True,
+    centre: bpy.props.BoolProperty(options=NOT_ANIMATED, name="Centre Lattices", default=True,
                                    description="Shift each lattice so its points' centroid is the pixel centre")
-    seed: bpy.props.IntProperty(name="Seed", default=0, min=0)
+    seed: bpy.props.IntProperty(options=NOT_ANIMATED, name="Seed", default=0, min=0)
     comparison_samples: bpy.props.StringProperty(
-        name="Sample Counts", description="Comma-separated samples per pixel for the comparison",
+        options=NOT_ANIMATED, name="Sample Counts",
+        description="Comma-separated samples per pixel for the comparison",
         default=",".join(str(n) for n in compare.DEFAULT_SPP))
     reference_samples: bpy.props.IntProperty(
-        name="Reference Samples", description="Jittered samples per pixel of the reference (0: 200 x the largest "
-        "count, at least 4096)", default=0, min=0, max=samplers.MAX_SPP)
-    use_cycles: bpy.props.BoolProperty(name="Compare With Cycles", default=True,
+        options=NOT_ANIMATED, name="Reference Samples",
+        description="Jittered samples per pixel of the reference (0: 200 x the largest count, at least 4096)",
+        default=0, min=0, max=samplers.MAX_SPP)
+    use_cycles: bpy.props.BoolProperty(options=NOT_ANIMATED, name="Compare With Cycles", default=True,
                                        description="Render the same scene with Cycles at each count as the peer")
-    output: bpy.props.StringProperty(name="Output Folder", subtype='DIR_PATH', default="//checkerboard_comparison")
-    overwrite: bpy.props.BoolProperty(name="Overwrite", default=False,
+    output: bpy.props.StringProperty(options=NOT_ANIMATED, name="Output Folder", subtype='DIR_PATH',
+                                     default="//checkerboard_comparison")
+    overwrite: bpy.props.BoolProperty(options=NOT_ANIMATED, name="Overwrite", default=False,
                                       description="Replace files already in the output folder")
 
 
@@ -135,10 +142,11 @@ class RANK1_PT_checkerboard_comparison(_RenderPanel, bpy.types.Panel):
         settings = context.scene.rank1_checkerboard
         for name in ("comparison_samples", "reference_samples", "use_cycles", "output", "overwrite"):
             layout.prop(settings, name)
-        layout.operator("rank1.checkerboard_comparison", icon='RENDER_STILL')
+        if not modal_worker.draw_progress(layout, "rank1.checkerboard_comparison"):
+            layout.operator("rank1.checkerboard_comparison", icon='RENDER_STILL')
 
 
-classes = (RANK1_CheckerboardSettings, RANK1_CheckerboardEngine, RANK1_PT_checkerboard,
+classes = (RANK1_PG_checkerboard, RANK1_CheckerboardEngine, RANK1_PT_checkerboard,
            RANK1_PT_checkerboard_comparison)
 
 # Stock panels shown for this engine too (as Hydra Storm and Cycles do).
@@ -157,7 +165,7 @@ def _shared_panels():
 
 
 def register():
-    bpy.types.Scene.rank1_checkerboard = bpy.props.PointerProperty(type=RANK1_CheckerboardSettings)
+    bpy.types.Scene.rank1_checkerboard = bpy.props.PointerProperty(type=RANK1_PG_checkerboard)
     for panel in _shared_panels():
         panel.COMPAT_ENGINES.add(ENGINE_ID)
 

@@ -3,9 +3,10 @@
 The scene is read into the plain description in the main thread (and, for
 the Cycles peer, saved as a copy to a temporary .blend that a background
 Blender renders); the comparison then runs in a worker thread that never
-touches bpy.  The modal timer shows progress, Esc cancels.  When it is
-done the sheet and the plots open as images.  The scene is not changed:
-only image datablocks are added for the sheet and plots.
+touches bpy.  The modal timer (ModalWorker) shows progress per phase, Esc
+cancels in every phase (it terminates the Cycles process).  When it is
+done the sheet and the plots open in an Image Editor.  The scene is not
+changed: only image datablocks are added for the sheet and plots.
 """
 import os
 import shutil
@@ -14,12 +15,11 @@ import tempfile
 import bpy
 
 from ..checkerboard import compare
-from ..checkerboard.from_blender import read_scene
-from ..control import Control
-from ..errors import BudgetError, Cancelled, ParameterError
+from ..errors import USER_ERRORS, ParameterError
+from .from_blender import read_scene
 from .modal_worker import ModalWorker
 
-_active = None
+SHEET_SPP = 16      # compare.comparison's default sheet_spp
 
 
 def _spp_list(text):
@@ -34,8 +34,25 @@ def _spp_list(text):
     return compare.check_spp_list(values, "Sample Counts")
 
 
+def check_output_folder(out_dir, spp_list, reference_spp, with_cycles, overwrite):
+    """Refuse in the panel's words before anything is saved or rendered
+    (compare.comparison checks again, in the command line's words)."""
+    if os.path.exists(out_dir) and not os.path.isdir(out_dir):
+        raise ParameterError(f"Output Folder must be a folder, got the file {out_dir}")
+    if overwrite:
+        return
+    reference_spp = reference_spp or compare.default_reference_spp(spp_list)
+    sheet_spp = SHEET_SPP if SHEET_SPP in spp_list else spp_list[0]
+    paths = compare._paths(out_dir, compare.samplers.SAMPLERS, spp_list, reference_spp, sheet_spp, with_cycles)
+    existing = [path for path in compare._all_paths(paths) if os.path.exists(path)]
+    if existing:
+        raise ParameterError(f"Output Folder: {existing[0]} exists (and {len(existing) - 1} more); "
+                             f"enable Overwrite or choose another folder")
+
+
 def comparison_job(context):
-    """Everything read from bpy now; returns (work(control, report), temporary folder or None)."""
+    """Everything read from bpy now: (work(control, report), temporary folder or None,
+    (images the samplers render, images Cycles renders)); the reference is one more image."""
     scene = context.scene
     settings = scene.rank1_checkerboard
     description = read_scene(scene, context.evaluated_depsgraph_get())
@@ -43,6 +60,7 @@ def comparison_job(context):
     out_dir = bpy.path.abspath(settings.output)
     if not os.path.isabs(out_dir):
         raise ParameterError("Output Folder is relative to an unsaved file: save the file or choose an absolute folder")
+    check_output_folder(out_dir, spp_list, settings.reference_samples, settings.use_cycles, settings.overwrite)
     temporary = blend = None
     if settings.use_cycles:
         temporary = tempfile.mkdtemp(prefix="rank1-checkerboard-")
@@ -54,17 +72,31 @@ def comparison_job(context):
 
     def work(control, report):
         return compare.comparison(**args, control=control, report=report)
-    return work, temporary, len(spp_list) * (len(compare.samplers.SAMPLERS) + (1 if blend else 0)) + 1
+    return work, temporary, (len(spp_list) * len(compare.samplers.SAMPLERS), len(spp_list) if blend else 0)
 
 
 def open_images(summary, context):
-    images = [bpy.data.images.load(summary[key], check_existing=True)
-              for key in ("sheet", "error_vs_spp", "error_vs_time")]
-    for window in context.window_manager.windows if context.window_manager else ():
-        for area in window.screen.areas:
-            if area.type == 'IMAGE_EDITOR':
-                area.spaces.active.image = images[0]
-                return images
+    """Load the sheet and plots (kept: one fake user each) and show the sheet in an Image Editor."""
+    images = []
+    for key in ("sheet", "error_vs_spp", "error_vs_time"):
+        image = bpy.data.images.load(summary[key], check_existing=True)
+        image.reload()                    # check_existing returns a stale image on a rerun
+        image.use_fake_user = True
+        images.append(image)
+    window_manager = context.window_manager
+    areas = [area for window in getattr(window_manager, "windows", ()) for area in window.screen.areas]
+    editors = [area for area in areas if area.type == 'IMAGE_EDITOR']
+    if not editors and areas and context.window is not None:
+        # None open (the Layout workspace): open the render view, as F12 does.
+        try:
+            bpy.ops.render.view_show('INVOKE_DEFAULT')
+        except RuntimeError:
+            pass
+        editors = [area for window in window_manager.windows for area in window.screen.areas
+                   if area.type == 'IMAGE_EDITOR']
+    for area in editors[:1]:
+        area.spaces.active.image = images[0]
+        area.tag_redraw()
     return images
 
 
@@ -80,15 +112,16 @@ class RANK1_OT_checkerboard_comparison(ModalWorker, bpy.types.Operator):
     bl_description = ("Render the scene with every pixel sampler and sample count, compare with a converged "
                       "reference and with Cycles, and open the sheet and error plots; Esc cancels")
     bl_options = {'REGISTER'}
+    redraw_areas = {'PROPERTIES'}
 
     @classmethod
     def poll(cls, context):
-        return context.scene is not None and _active is None
+        return context.scene is not None and not cls.is_running()
 
     def _prepare(self, context):
         try:
             return comparison_job(context)
-        except (ParameterError, BudgetError) as error:
+        except USER_ERRORS as error:
             self.report({'ERROR'}, str(error))
             return None
 
@@ -100,7 +133,7 @@ class RANK1_OT_checkerboard_comparison(ModalWorker, bpy.types.Operator):
         work, temporary, _ = job
         try:
             summary = work(None, lambda record: None)
-        except (ParameterError, BudgetError) as error:
+        except USER_ERRORS as error:
             self.report({'ERROR'}, str(error))
             return {'CANCELLED'}
         finally:
@@ -111,48 +144,43 @@ class RANK1_OT_checkerboard_comparison(ModalWorker, bpy.types.Operator):
         return {'FINISHED'}
 
     def invoke(self, context, event):
-        global _active
         if context.window is None:
             return self.execute(context)
         job = self._prepare(context)
         if job is None:
             return {'CANCELLED'}
-        work, self._temporary, self._total = job
+        work, self._temporary, (sampler_images, cycles_images) = job
+        self._samplers_end = 1 + sampler_images           # images done when Cycles starts
+        self._total = self._samplers_end + cycles_images
         self._done = 0
 
         def report(record):
-            self._done += 1
-        _active = Control()
-        context.window_manager.progress_begin(0, self._total)
-        return self.start(context, lambda control: work(control, report), _active)
+            if "warning" not in record:
+                self._done += 1
+        return self.start(context, lambda control: work(control, report))
 
     def on_progress(self, context):
-        context.window_manager.progress_update(self._done)
-        return f"Checkerboard comparison: {self._done}/{self._total} images"
+        """Images done plus the fraction of the one rendering (the reference is one of them)."""
+        done, total = self._done, self._total
+        if done == 0:
+            phase = "Reference"
+        elif done < self._samplers_end:
+            phase = f"Samplers, image {done}/{total - 1}"
+        else:
+            phase = "Cycles"
+        within = self._control.progress if done < self._samplers_end else 0.0
+        self.job.fraction = min(1.0, (done + within) / total)
+        return f"Checkerboard comparison: {phase}"
 
     def on_finish(self, context, summary, error):
-        global _active
-        _active = None
-        context.window_manager.progress_end()
         if self._temporary:
             shutil.rmtree(self._temporary, ignore_errors=True)
-        if isinstance(error, Cancelled):
-            self.report({'WARNING'}, "Checkerboard comparison cancelled; files already written are kept")
-            return {'CANCELLED'}
-        if isinstance(error, (ParameterError, BudgetError, OSError)):
-            self.report({'ERROR'}, str(error))
-            return {'CANCELLED'}
-        if error is not None:
-            self.report({'ERROR'}, f"Checkerboard comparison failed: {error!r}")
-            return {'CANCELLED'}
+        status = self.failed(error, "Checkerboard comparison", "files already written are kept")
+        if status is not None:
+            return status
         open_images(summary, context)
         self.report({'INFO'}, _message(summary))
         return {'FINISHED'}
 
 
 classes = (RANK1_OT_checkerboard_comparison,)
-
-
-def unregister():
-    if _active is not None:
-        _active.cancel()

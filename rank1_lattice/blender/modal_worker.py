@@ -1,34 +1,106 @@
-"""Run work(control) in a worker thread under a modal operator.
+"""Long operators: work(control) runs in a worker thread under a modal timer.
 
 The C core and numpy release the GIL, so a window-manager timer keeps the
-UI alive while the worker runs: each tick shows progress, Esc cancels
-through the Control, and the result or error is handed to the operator in
-the main thread.  The worker never touches bpy.
+UI alive while the worker runs.  On each tick the operator's progress goes
+to the progress bar (its panel and the window manager's), the status bar
+and a redraw; Esc cancels through the Control; when the worker ends, the
+result or the exception it raised is handed to the operator in the main
+thread.  The worker never touches bpy.
+
+Run state lives here only, in one registry of running jobs (one per
+operator), never in Scene data: poll() greys a button while its job runs,
+panels draw the job's progress, a file saved mid-run reopens with the
+normal button, and unregister() or loading a file stops every job.
 """
 import threading
+import traceback
 
 from ..control import Control
+from ..errors import USER_ERRORS, Cancelled
+
+_jobs = {}      # operator bl_idname -> the Job it runs
+
+
+class Job:
+    """What a panel shows of a running operator.  The main thread writes
+    fraction (0..1) and text; the worker only writes the Control."""
+
+    def __init__(self, idname, scene, control, thread):
+        self.idname, self.scene, self.control, self.thread = idname, scene, control, thread
+        self.fraction = 0.0
+        self.text = "Starting"
+
+
+def running(idname):
+    """The running Job of the operator `idname` ("rank1.search"), or None."""
+    return _jobs.get(idname)
+
+
+def draw_progress(layout, idname):
+    """In place of the operator's button: one row with its progress bar.
+    Returns False (drawing nothing) when the operator is not running."""
+    job = _jobs.get(idname)
+    if job is None:
+        return False
+    text = f"{job.text} {100 * job.fraction:.0f}%   Esc: cancel"
+    row = layout.row()
+    if hasattr(row, "progress"):            # Blender 4.0+
+        row.progress(factor=job.fraction, type='BAR', text=text)
+    else:
+        row.label(text=text, icon='TIME')
+    return True
+
+
+def redraw(context, area_types=None):
+    """Tag areas (of the given types, or all) for redraw: panels show progress,
+    and a button greyed while running is live again without a mouse-over."""
+    window_manager = getattr(context, "window_manager", None)
+    for window in getattr(window_manager, "windows", ()):
+        for area in window.screen.areas:
+            if area_types is None or area.type in area_types:
+                area.tag_redraw()
+
+
+def stop_all(timeout=10.0):
+    """Cancel every job and wait for its worker (unregister, file load)."""
+    jobs = list(_jobs.values())
+    _jobs.clear()
+    for job in jobs:
+        job.control.cancel()
+    for job in jobs:
+        job.thread.join(timeout)
 
 
 class ModalWorker:
     """Mixin for a bpy Operator (list it first among the bases).
 
-    The operator calls start() from invoke() and defines
+    The operator calls start(context, work) from invoke() and defines
     on_progress(context) -> status text, called on every tick while the
-    work runs, and on_finish(context, result, error) -> {'FINISHED'} or
+    work runs (it may set self.job.fraction; by default the Control's
+    progress), and on_finish(context, result, error) -> {'FINISHED'} or
     {'CANCELLED'}, called once with the work's result or the exception it
-    raised (Cancelled after Esc).
+    raised (Cancelled after Esc).  failed() turns an error into a report.
+    poll() should check `not cls.is_running()`.
     """
     timer_step = 0.1
+    redraw_areas = None          # the area types that show this operator's progress (None: all)
+
+    @classmethod
+    def is_running(cls):
+        return cls.bl_idname in _jobs
 
     def start(self, context, work, control=None):
         self._control = control or Control()
         self._outcome = {}
         self._thread = threading.Thread(target=self._run, args=(work,), daemon=True)
+        self.job = Job(self.bl_idname, context.scene, self._control, self._thread)
+        _jobs[self.bl_idname] = self.job
         self._thread.start()
         window_manager = context.window_manager
         self._timer = window_manager.event_timer_add(self.timer_step, window=context.window)
         window_manager.modal_handler_add(self)
+        window_manager.progress_begin(0.0, 1.0)
+        redraw(context, self.redraw_areas)
         return {'RUNNING_MODAL'}
 
     def _run(self, work):
@@ -37,26 +109,79 @@ class ModalWorker:
         except BaseException as error:   # handed to the main thread in modal()
             self._outcome["error"] = error
 
+    def job_scene(self):
+        """The scene the job started in, or None (and cancel) if it went away."""
+        try:
+            self.job.scene.name
+        except ReferenceError:           # the file was reloaded or the scene deleted
+            self._control.cancel()
+            return None
+        return self.job.scene
+
     def modal(self, context, event):
         if event.type == 'ESC' and event.value == 'PRESS':
             self._control.cancel()
+            self.job.text = "Cancelling"
             return {'RUNNING_MODAL'}
         if event.type != 'TIMER':       # Events carry no timer id: any tick polls the worker
             return {'PASS_THROUGH'}
         if self._thread.is_alive():
+            self.job_scene()
+            self.job.fraction = self._control.progress
             text = self.on_progress(context)
+            if not self._control.cancelled:
+                self.job.text = text
+            context.window_manager.progress_update(self.job.fraction)
             if context.workspace is not None:
-                context.workspace.status_text_set(f"{text}   Esc: cancel")
+                context.workspace.status_text_set(f"{self.job.text} {100 * self.job.fraction:.0f}%   Esc: cancel")
+            redraw(context, self.redraw_areas)
             return {'RUNNING_MODAL'}
-        context.window_manager.event_timer_remove(self._timer)
-        if context.workspace is not None:
-            context.workspace.status_text_set(None)
+        self._end(context)
         return self.on_finish(context, self._outcome.get("result"), self._outcome.get("error"))
 
+    def cancel(self, context):
+        """Blender ends the modal operator (a file is loaded, the window closes)."""
+        self._control.cancel()
+        self._end(context)
 
-def redraw(context, area_type):
-    """Tag every area of one type for redraw (progress shown in a panel)."""
-    for window in context.window_manager.windows:
-        for area in window.screen.areas:
-            if area.type == area_type:
-                area.tag_redraw()
+    def _end(self, context):
+        if _jobs.get(self.bl_idname) is self.job:
+            del _jobs[self.bl_idname]
+        window_manager = context.window_manager
+        window_manager.event_timer_remove(self._timer)
+        window_manager.progress_end()
+        if context.workspace is not None:
+            context.workspace.status_text_set(None)
+        redraw(context)
+
+    def failed(self, error, what, cancelled_note):
+        """Report an error of the work; returns {'CANCELLED'}, or None when there was none."""
+        if error is None:
+            return None
+        if isinstance(error, Cancelled):
+            self.report({'WARNING'}, f"{what} cancelled; {cancelled_note}")
+        elif isinstance(error, USER_ERRORS):
+            self.report({'ERROR'}, str(error))
+        else:
+            traceback.print_exception(error)
+            self.report({'ERROR'}, f"{what} failed: {type(error).__name__}: {error}")
+        return {'CANCELLED'}
+
+
+def register():
+    import bpy
+    bpy.app.handlers.load_pre.append(bpy.app.handlers.persistent(_stop_on_load))
+
+
+def unregister():
+    import bpy
+    if _stop_on_load in bpy.app.handlers.load_pre:
+        bpy.app.handlers.load_pre.remove(_stop_on_load)
+    stop_all()
+
+
+def _stop_on_load(*_args):
+    stop_all(timeout=0.0)   # the scene is about to go; the workers see the cancel and end
+
+
+classes = ()

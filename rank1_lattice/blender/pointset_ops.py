@@ -13,8 +13,9 @@ from bpy_extras.object_utils import AddObjectHelper, object_data_add
 
 from .. import core, pointset
 from ..core import MAX_ASPECT
-from ..errors import ParameterError
+from ..errors import USER_ERRORS, ParameterError
 from .aspect import from_settings as aspect_from_settings
+from .panels import vector_prop
 from .properties import INT32_MAX
 
 DEFAULT_MAX_COUNT = 1 << 20     # sequence points offered by default after a sequence search
@@ -60,6 +61,15 @@ def _fits(text):
     return values if all(0 <= v <= INT32_MAX for v in values) else None
 
 
+def _kind_changed(self, context):
+    """Each Type keeps its own generator in the redo panel: a lattice's g (977, 445)
+    would give a badly skewed sequence, and a sequence's g a poor lattice."""
+    if self.kind == 'SEQUENCE':
+        self.lattice_g, self.g = self.g, self.sequence_g
+    else:
+        self.sequence_g, self.g = self.g, self.lattice_g
+
+
 class RANK1_OT_add_point_set(bpy.types.Operator, AddObjectHelper):
     bl_idname = "rank1.add_point_set"
     bl_label = "Rank-1 Point Set"
@@ -68,7 +78,7 @@ class RANK1_OT_add_point_set(bpy.types.Operator, AddObjectHelper):
     bl_options = {'REGISTER', 'UNDO'}
 
     # Taken from the scene's last result on invoke, so not remembered between calls.
-    kind: EnumProperty(name="Type", default='LATTICE', options={'SKIP_SAVE'}, items=(
+    kind: EnumProperty(name="Type", default='LATTICE', options={'SKIP_SAVE'}, update=_kind_changed, items=(
         ('LATTICE', "Lattice", "The n points of the rank-1 lattice L(n, g)"),
         ('SEQUENCE', "Sequence", "The first points of the rank-1 lattice sequence with generator g")))
     generator: EnumProperty(name="Generator", default='MMD', options={'SKIP_SAVE'}, items=(
@@ -78,6 +88,9 @@ class RANK1_OT_add_point_set(bpy.types.Operator, AddObjectHelper):
                    description="Number of lattice points n")
     g: IntVectorProperty(name="Generator", size=2, min=0, default=(47, 19), options={'SKIP_SAVE'},
                          description="Generator vector g = (g1, g2); gcd(g1, g2, n) must be 1")
+    # The other Type's generator while this one is shown (see _kind_changed).
+    lattice_g: IntVectorProperty(size=2, min=0, default=(47, 19), options={'HIDDEN', 'SKIP_SAVE'})
+    sequence_g: IntVectorProperty(size=2, min=0, default=(47, 19), options={'HIDDEN', 'SKIP_SAVE'})
     count: IntProperty(name="Count", min=1, max=INT32_MAX, default=729, options={'SKIP_SAVE'},
                        description="Number of sequence points (the first count points)")
     base: IntProperty(name="Base", min=2, max=INT32_MAX, default=3, options={'SKIP_SAVE'},
@@ -97,12 +110,12 @@ class RANK1_OT_add_point_set(bpy.types.Operator, AddObjectHelper):
             layout.prop(self, "n")
             layout.prop(self, "generator")
             if self.generator == 'CUSTOM':
-                layout.prop(self, "g")
+                vector_prop(layout, self, "g", ("Generator g1", "g2"))
         else:
             layout.prop(self, "count")
             layout.prop(self, "base")
-            layout.prop(self, "g")
-        layout.prop(self, "aspect")
+            vector_prop(layout, self, "g", ("Generator g1", "g2"))
+        vector_prop(layout, self, "aspect", ("Aspect X", "Y"))
         layout.prop(self, "width")
         layout.prop(self, "cells")
         layout.separator()
@@ -126,11 +139,14 @@ class RANK1_OT_add_point_set(bpy.types.Operator, AddObjectHelper):
             base, count = settings.result_base, 1
             while count * base <= min(int(settings.result_n), DEFAULT_MAX_COUNT):
                 count *= base
-            self.kind, self.g, self.base, self.count = 'SEQUENCE', g, base, count
+            self.kind = 'SEQUENCE'
+            self.g = self.sequence_g = g
+            self.base, self.count = base, count
         elif settings.result_kind in {'LATTICE', 'ANISOTROPIC'} and g and n:
             mmd = settings.result_kind == 'LATTICE' and settings.result_method in {"exact", "exhaustive"}
             self.kind, self.n, self.aspect = 'LATTICE', n[0], tuple(settings.result_aspect)
-            self.generator, self.g = ('MMD' if mmd else 'CUSTOM'), g
+            self.generator = 'MMD' if mmd else 'CUSTOM'
+            self.g = self.lattice_g = g
         else:
             self.kind, self.n, self.generator = 'LATTICE', settings.n, 'MMD'
             try:
@@ -141,7 +157,7 @@ class RANK1_OT_add_point_set(bpy.types.Operator, AddObjectHelper):
     def execute(self, context):
         try:
             points, name = self._point_set()
-        except (ParameterError, OverflowError) as error:
+        except USER_ERRORS as error:
             self.report({'ERROR'}, str(error))
             return {'CANCELLED'}
         try:

@@ -1,15 +1,18 @@
 """Scene settings (scene.rank1): what to search, and the last result.
 
+Nothing about a running search is stored here (see modal_worker).
+
 Results are stored as exact decimal text where they may exceed Blender's
 32-bit integer properties (generators of sequences, squared distances).
 """
 import bpy
-from bpy.props import (BoolProperty, EnumProperty, FloatProperty, IntProperty,
+from bpy.props import (EnumProperty, FloatProperty, IntProperty,
                        IntVectorProperty, PointerProperty, StringProperty)
 
 from ..core import MAX_ASPECT
 
 INT32_MAX = (1 << 31) - 1
+NOT_ANIMATED = set()      # options for settings nobody animates: no keyframe dots
 
 SEARCH_KINDS = (
     ('LATTICE', "Max-Min-Distance", "Rank-1 lattice with the largest minimum distance for n points"),
@@ -46,62 +49,57 @@ SEQUENCE_METHODS = (
 RESULT_KINDS = (('NONE', "None", "No search run yet"),) + SEARCH_KINDS
 
 
-class Rank1Settings(bpy.types.PropertyGroup):
-    search_kind: EnumProperty(name="Search", items=SEARCH_KINDS, default='LATTICE',
+class RANK1_PG_settings(bpy.types.PropertyGroup):
+    search_kind: EnumProperty(options=NOT_ANIMATED, name="Search", items=SEARCH_KINDS, default='LATTICE',
                               description="Which kind of lattice to search")
-    n: IntProperty(name="Points", min=1, max=INT32_MAX, default=1024,
+    n: IntProperty(options=NOT_ANIMATED, name="Points", min=1, max=INT32_MAX, default=1024,
                    description="Number of lattice points n")
-    method: EnumProperty(name="Method", items=METHODS, default='PREFERENCES',
+    method: EnumProperty(options=NOT_ANIMATED, name="Method", items=METHODS, default='PREFERENCES',
                          description="Search method")
-    k: IntProperty(name="Ring Width", min=1, max=1 << 20, default=6,
+    k: IntProperty(options=NOT_ANIMATED, name="Ring Width", min=1, max=1 << 20, default=6,
                    description="Ring width k of the ring and sequence searches")
-    aspect_source: EnumProperty(name="Aspect", items=ASPECT_SOURCES, default='SQUARE',
+    aspect_source: EnumProperty(options=NOT_ANIMATED, name="Aspect", items=ASPECT_SOURCES, default='SQUARE',
                                 description="Where the domain's aspect ratio X:Y comes from")
-    aspect: IntVectorProperty(name="Aspect", size=2, min=1, max=MAX_ASPECT, default=(1, 1),
+    aspect: IntVectorProperty(options=NOT_ANIMATED, name="Aspect", size=2, min=1, max=MAX_ASPECT, default=(1, 1),
                               description="Custom aspect ratio X:Y of the domain")
-    angle: FloatProperty(name="Direction", subtype='ANGLE', default=0.0,
+    angle: FloatProperty(options=NOT_ANIMATED, name="Direction", subtype='ANGLE', default=0.0,
                          description="Main direction of the spectrum, measured from the X axis")
-    width: FloatProperty(name="Width", subtype='FACTOR', min=0.0, max=1.0, default=0.8,
+    width: FloatProperty(options=NOT_ANIMATED, name="Width", subtype='FACTOR', min=0.0, max=1.0, default=0.8,
                          description="Spectrum width w relative to the hexagonal bound (1 is isotropic MMD)")
-    anisotropic_method: EnumProperty(name="Method", items=ANISOTROPIC_METHODS, default='fast',
+    anisotropic_method: EnumProperty(options=NOT_ANIMATED, name="Method", items=ANISOTROPIC_METHODS, default='fast',
                                      description="Anisotropic search method")
-    base: IntProperty(name="Base", min=2, max=INT32_MAX, default=3,
+    base: IntProperty(options=NOT_ANIMATED, name="Base", min=2, max=INT32_MAX, default=3,
                       description="Base b of the radical inverse")
-    m_min: IntProperty(name="First m", min=0, max=62, default=1,
+    m_min: IntProperty(options=NOT_ANIMATED, name="First m", min=0, max=62, default=1,
                        description="Smallest exponent m whose b^m points count in the objective")
-    m_max: IntProperty(name="Last m", min=1, max=62, default=7,
+    m_max: IntProperty(options=NOT_ANIMATED, name="Last m", min=1, max=62, default=7,
                        description="Largest exponent m whose b^m points count in the objective")
-    sequence_method: EnumProperty(name="Approach", items=SEQUENCE_METHODS, default='restricted',
+    sequence_method: EnumProperty(options=NOT_ANIMATED, name="Approach", items=SEQUENCE_METHODS, default='restricted',
                                   description="How candidate generators are chosen")
-    initial: IntVectorProperty(name="Initial Generator", size=2, min=0, default=(1, 3),
+    initial: IntVectorProperty(options=NOT_ANIMATED, name="Initial Generator", size=2, min=0, default=(1, 3),
                                description="Generator g of the initial MMD lattice L(base^m_min, g)")
 
-    # Progress of a running search (the modal operator writes these).
-    searching: BoolProperty(name="Searching", default=False, options={'SKIP_SAVE'})
-    progress: FloatProperty(name="Progress", subtype='FACTOR', min=0.0, max=1.0, default=0.0,
-                            options={'SKIP_SAVE'})
-
     # The last result.
-    result_kind: EnumProperty(name="Result", items=RESULT_KINDS, default='NONE')
-    result_n: StringProperty(name="Points", description="Number of points of the result")
-    result_g: StringProperty(name="Generator", description="Generator vector g = (g1, g2)")
-    result_aspect: IntVectorProperty(name="Aspect", size=2, default=(1, 1))
-    result_min_dist_sq: StringProperty(name="λ1²", description="Exact squared minimum distance of the n-scaled lattice")
-    result_min_dist: FloatProperty(name="Minimum Distance", description="d_min on the X × Y torus")
-    result_bound_ratio: FloatProperty(name="Bound Ratio", subtype='FACTOR',
+    result_kind: EnumProperty(options=NOT_ANIMATED, name="Result", items=RESULT_KINDS, default='NONE')
+    result_n: StringProperty(options=NOT_ANIMATED, name="Points", description="Number of points of the result")
+    result_g: StringProperty(options=NOT_ANIMATED, name="Generator", description="Generator vector g = (g1, g2)")
+    result_aspect: IntVectorProperty(options=NOT_ANIMATED, name="Aspect", size=2, default=(1, 1))
+    result_min_dist_sq: StringProperty(options=NOT_ANIMATED, name="λ1²", description="Exact squared minimum distance of the n-scaled lattice")
+    result_min_dist: FloatProperty(options=NOT_ANIMATED, name="Minimum Distance", description="d_min on the X × Y torus")
+    result_bound_ratio: FloatProperty(options=NOT_ANIMATED, name="Bound Ratio", subtype='FACTOR',
                                       description="d_min over the hexagonal bound")
-    result_seconds: FloatProperty(name="Time", description="Seconds the search took")
-    result_detail: StringProperty(name="Detail", description="Anisotropic width and orientation, or the sequence's λ1² per m")
-    result_base: IntProperty(name="Base", default=2)
-    result_method: StringProperty(name="Method")
+    result_seconds: FloatProperty(options=NOT_ANIMATED, name="Time", description="Seconds the search took")
+    result_detail: StringProperty(options=NOT_ANIMATED, name="Detail", description="Anisotropic width and orientation, or the sequence's λ1² per m")
+    result_base: IntProperty(options=NOT_ANIMATED, name="Base", default=2)
+    result_method: StringProperty(options=NOT_ANIMATED, name="Method")
 
 
 def register():
-    bpy.types.Scene.rank1 = PointerProperty(type=Rank1Settings)
+    bpy.types.Scene.rank1 = PointerProperty(type=RANK1_PG_settings)
 
 
 def unregister():
     del bpy.types.Scene.rank1
 
 
-classes = (Rank1Settings,)
+classes = (RANK1_PG_settings,)

@@ -1,21 +1,17 @@
 """rank1.search: run the scene's search in a worker thread (ModalWorker).
 
 The sidebar and the status bar show progress from the Control, Esc
-cancels.  Scripts and background runs (no window) get execute(), which
-blocks.  The scene's last result is written only when a search succeeds.
+cancels; modal_worker holds the run state.  Scripts and background runs
+(no window) get execute(), which blocks.  The scene's last result is written only when a search succeeds.
 """
 import math
-import traceback
 
 import bpy
 
 from .. import core
-from ..control import Control
-from ..errors import Cancelled, ParameterError
+from ..errors import USER_ERRORS
 from . import aspect, preferences
-from .modal_worker import ModalWorker, redraw
-
-_active = None   # the Control of the running search, so unregister can stop it
+from .modal_worker import ModalWorker
 
 
 def search_job(settings, context):
@@ -39,32 +35,34 @@ def search_job(settings, context):
     return lambda control: core.search(n, method, k, domain, control=control)
 
 
+def _last_lattice(result):
+    """The sequence's last lattice L(b^m_max, g), whose derived values the result panel shows."""
+    n = result.base ** result.m_max
+    return core.Rank1Lattice(n=n, g=(result.g[0] % n, result.g[1] % n), min_dist_sq=result.d[-1], basis=())
+
+
 def store_result(settings, result):
     """Write a core result into scene.rank1 (exact integers as text)."""
     if isinstance(result, core.SequenceResult):
-        n = result.base ** result.m_max
-        min_dist_sq = result.d[-1]
+        lattice = _last_lattice(result)
         settings.result_kind = 'SEQUENCE'
         settings.result_base = result.base
-        settings.result_aspect = (1, 1)
-        settings.result_bound_ratio = math.sqrt(min_dist_sq * math.sqrt(3.0) / (2.0 * n))
-        settings.result_min_dist = math.sqrt(min_dist_sq) / n
         settings.result_detail = (
             f"λ1² for m = {result.m_min}..{result.m_max}: {', '.join(map(str, result.d))}; "
             f"Σ λ1²/b^m = {result.objective:.6g}")
     else:
-        n, min_dist_sq = result.n, result.min_dist_sq
+        lattice = result
         anisotropic = isinstance(result, core.AnisotropicResult)
         settings.result_kind = 'ANISOTROPIC' if anisotropic else 'LATTICE'
-        settings.result_aspect = result.aspect
-        settings.result_bound_ratio = result.bound_ratio
-        settings.result_min_dist = result.min_dist
         settings.result_detail = (
             f"w_L = {result.w_L:.4f}, ω = ({result.omega[0]}, {result.omega[1]}), "
             f"similarity {result.similarity:.4f}" if anisotropic else "")
-    settings.result_n = str(n)
+    settings.result_aspect = lattice.aspect
+    settings.result_bound_ratio = lattice.bound_ratio
+    settings.result_min_dist = lattice.min_dist
+    settings.result_n = str(lattice.n)
     settings.result_g = f"{result.g[0]}, {result.g[1]}"
-    settings.result_min_dist_sq = str(min_dist_sq)
+    settings.result_min_dist_sq = str(lattice.min_dist_sq)
     settings.result_seconds = result.seconds
     settings.result_method = result.method if result.method != "ring" else f"ring, k = {result.k}"
 
@@ -79,17 +77,18 @@ class RANK1_OT_search(ModalWorker, bpy.types.Operator):
     bl_description = ("Search the generator vector for the Rank-1 settings of the scene "
                       "and show it in the sidebar; Esc cancels a long search")
     bl_options = {'REGISTER', 'UNDO'}
+    redraw_areas = {'VIEW_3D'}
 
     @classmethod
     def poll(cls, context):
-        return context.scene is not None and _active is None
+        return context.scene is not None and not cls.is_running()
 
     def execute(self, context):
         """Blocking search, for scripts and background mode."""
         settings = context.scene.rank1
         try:
             result = search_job(settings, context)(None)
-        except (ParameterError, OverflowError) as error:
+        except USER_ERRORS as error:
             self.report({'ERROR'}, str(error))
             return {'CANCELLED'}
         store_result(settings, result)
@@ -97,64 +96,26 @@ class RANK1_OT_search(ModalWorker, bpy.types.Operator):
         return {'FINISHED'}
 
     def invoke(self, context, event):
-        global _active
         if context.window is None:
             return self.execute(context)
-        settings = context.scene.rank1
         try:
-            work = search_job(settings, context)
-        except (ParameterError, OverflowError) as error:
+            work = search_job(context.scene.rank1, context)
+        except USER_ERRORS as error:
             self.report({'ERROR'}, str(error))
             return {'CANCELLED'}
-        self._scene = context.scene
-        _active = Control()
-        settings.searching, settings.progress = True, 0.0
-        return self.start(context, work, _active)
-
-    def _settings(self):
-        """scene.rank1 of the scene the search started in, or None if it is gone."""
-        try:
-            return self._scene.rank1
-        except ReferenceError:             # the file was reloaded
-            self._control.cancel()
-            return None
+        return self.start(context, work)
 
     def on_progress(self, context):
-        settings = self._settings()
-        if settings is not None:
-            settings.progress = self._control.progress
-        redraw(context, 'VIEW_3D')
-        return f"Rank-1 search: {100 * self._control.progress:.0f}%"
+        return "Searching"
 
     def on_finish(self, context, result, error):
-        global _active
-        _active = None
-        settings = self._settings()
-        if settings is not None:
-            settings.searching, settings.progress = False, 0.0
-        redraw(context, 'VIEW_3D')
-        if isinstance(error, Cancelled):
-            self.report({'WARNING'}, "Rank-1 search cancelled; the last result is kept")
-            return {'CANCELLED'}
-        if isinstance(error, (ParameterError, OverflowError)):
-            self.report({'ERROR'}, str(error))
-            return {'CANCELLED'}
-        if error is not None:
-            traceback.print_exception(error)
-            self.report({'ERROR'}, f"Rank-1 search failed: {type(error).__name__}: {error}")
-            return {'CANCELLED'}
-        if settings is None:
-            return {'CANCELLED'}
-        store_result(settings, result)
+        scene = self.job_scene()
+        status = self.failed(error, "Rank-1 search", "the last result is kept")
+        if status is not None or scene is None:
+            return status or {'CANCELLED'}
+        store_result(scene.rank1, result)
         self.report({'INFO'}, f"Rank-1 search: {summary(result)}")
         return {'FINISHED'}
-
-
-def unregister():
-    global _active
-    if _active is not None:
-        _active.cancel()
-        _active = None
 
 
 classes = (RANK1_OT_search,)

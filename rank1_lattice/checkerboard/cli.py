@@ -1,7 +1,7 @@
 """`rank1 checkerboard SCENE --out DIR`: the anti-aliasing comparison headless.
 
 SCENE is a .blend file or a scene description .json (Scene.to_json).  A
-.blend is read by a separate Blender process (bpy_process.py), so this
+.blend is read by a separate Blender process (blender/bpy_process.py), so this
 command never imports bpy; with a .blend, Cycles renders the peer images
 in that process too (--no-cycles skips them).
 """
@@ -12,7 +12,8 @@ import os
 from ..cli import int_pair, positive_int, real
 from ..control import run_interruptible
 from ..errors import ParameterError
-from . import bpy_process, compare, samplers
+from ..blender import bpy_process
+from . import compare, samplers
 from .scene import check_resolution, scene_from_dict
 
 

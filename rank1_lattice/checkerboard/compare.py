@@ -22,7 +22,8 @@ import numpy as np
 from ..errors import Cancelled, ParameterError
 from ..fileio import atomic_output, make_output_folder
 from ..plot import draw_text, line_plot
-from . import bpy_process, samplers
+from ..blender import bpy_process
+from . import samplers
 from .images import read_exr, to_display, write_display_png, write_exr
 from .reference import reference, rmse
 from .render import Prepared, render
@@ -162,7 +163,7 @@ def comparison(scene, out_dir, spp_list=DEFAULT_SPP, names=samplers.SAMPLERS, th
     cycles_info = None
     if blend_path is not None:
         check_cancel()
-        cycles_info = _cycles(blend_path, prepared, spp_list, paths, ref_image, overwrite)
+        cycles_info = _cycles(blend_path, prepared, spp_list, paths, ref_image, overwrite, control)
         results["cycles"] = cycles_info.pop("results")
         for record in results["cycles"]:
             report(record)
@@ -228,9 +229,9 @@ def _write_index(summary, path, overwrite):
             stream.write("\n".join(lines) + "\n")
 
 
-def _cycles(blend_path, prepared, spp_list, paths, ref_image, overwrite):
+def _cycles(blend_path, prepared, spp_list, paths, ref_image, overwrite, control=None):
     with tempfile.TemporaryDirectory(prefix=".rank1-cycles-", dir=os.path.dirname(paths["json"])) as folder:
-        answer = bpy_process.render_cycles(blend_path, folder, prepared.scene.resolution, spp_list)
+        answer = bpy_process.render_cycles(blend_path, folder, prepared.scene.resolution, spp_list, control)
         results = []
         for item in answer["results"]:
             target = paths["images"]["cycles"][item["spp"]]

@@ -2,7 +2,7 @@
 
 A Scene holds the camera, the checker planes (each infinite, as in the
 paper), the world colour and the output resolution.  It is built either
-from Blender (from_blender.py) or from JSON, so the renderer and its tests
+from Blender (blender/from_blender.py) or from JSON, so the renderer and its tests
 never need bpy.  validate() refuses what cannot be rendered correctly, with
 a message that says what is wrong and how to fix it.
 """

@@ -1,4 +1,4 @@
-"""Read a Blender scene into the plain description (scene.py).
+"""Read a Blender scene into the plain description (checkerboard/scene.py).
 
 This module never imports bpy: it is handed Blender's objects (a scene and
 an evaluated depsgraph) and only reads their attributes, so the engine,
@@ -20,7 +20,7 @@ import warnings
 
 import numpy as np
 
-from .scene import Camera, CheckerPlane, Scene
+from ..checkerboard.scene import Camera, CheckerPlane, Scene
 
 FLAT_TOLERANCE = 1e-6
 

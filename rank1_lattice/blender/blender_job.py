@@ -8,7 +8,7 @@
 configured as the comparison needs (box pixel filter of width 1, no
 denoising, no adaptive sampling, fixed seed, 'Standard' view transform),
 writes cycles_N.exr (linear float) and the render times.  The .blend file
-on disk is never saved.  Run by subprocess.py with the Python that has the
+on disk is never saved.  Run by bpy_process.py with the Python that has the
 bpy module, or with `blender -b --python`.
 """
 import json
@@ -30,7 +30,7 @@ def _reader():
     package = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     extra = [p for p in os.environ.get("RANK1_SYS_PATH", "").split(os.pathsep) if p and p not in sys.path]
     sys.path[:0] = [os.path.dirname(package)] + extra
-    return importlib.import_module(os.path.basename(package) + ".checkerboard.from_blender").read_scene
+    return importlib.import_module(os.path.basename(package) + ".blender.from_blender").read_scene
 
 
 def export(blend, out):
