@@ -2,6 +2,7 @@
 import json
 import math
 import os
+import re
 import subprocess
 import sys
 
@@ -34,13 +35,15 @@ def write(path, pixels, fmt="float"):
     out.close()
 
 
-def test_bake_writes_the_texture_and_reports_all_three_errors(tmp_path, capsys):
+def test_bake_writes_the_texture_and_reports_every_error_and_ratio(tmp_path, capsys):
     out, recon = tmp_path / "wood.exr", tmp_path / "wood_recon.exr"
-    status, (record,), _ = bake(capsys, WOOD, "--n", 4096, "--mode", "tensor", "--out", out,
-                                "--reconstruct", recon)
+    status, (record,), _ = bake(capsys, WOOD, "--n", 4096, "--mode", "tensor", "--method", "nearest",
+                                "--out", out, "--reconstruct", recon)
     assert status == 0
-    assert set(record) >= {"g", "d", "w", "mode", "mse", "seconds"}
-    assert set(record["mse"]) == {"regular", "mmd", "anisotropic"} and record["mode"] == "tensor"
+    assert set(record) >= {"g", "d", "w", "mode", "mse", "seconds", "vs_plain", "vs_same", "chosen"}
+    assert set(record["mse"]) == {"lattice", "plain", "regular", "mmd"} and record["mode"] == "tensor"
+    assert record["vs_plain"] == pytest.approx(record["mse"]["lattice"] / record["mse"]["plain"])
+    assert record["vs_same"] == pytest.approx(record["mse"]["lattice"] / record["mse"]["regular"])
     texture = lattice_texture.load(out)
     n, g = texture.geometry.n, texture.geometry.g
     assert n == 4096 and list(g) == record["g"]
@@ -50,7 +53,7 @@ def test_bake_writes_the_texture_and_reports_all_three_errors(tmp_path, capsys):
     source = image_io.read_image(WOOD)
     pixels, channels, _ = image_io.read_exr(recon)
     assert pixels.shape == source.pixels.shape and channels == source.channels
-    assert np.mean((pixels.astype(np.float64) - source.pixels) ** 2) == pytest.approx(record["mse"]["anisotropic"])
+    assert np.mean((pixels.astype(np.float64) - source.pixels) ** 2) == pytest.approx(record["mse"]["lattice"])
     # reading the texture back reconstructs the same image, bit for bit
     again = reconstruct(texture.geometry, texture.samples, source.width, source.height, "nearest")
     assert again.tobytes() == pixels.tobytes()
@@ -104,7 +107,7 @@ def test_each_bad_input_is_a_clear_error_and_writes_nothing(tmp_path, capsys):
         out = tmp_path / "out.exr"
         status, lines, err = bake(capsys, *args, "--out", out)
         assert status == 2, args
-        assert len(err.strip().splitlines()) == 1 and pytest.importorskip("re").search(message, err), (args, err)
+        assert len(err.strip().splitlines()) == 1 and re.search(message, err), (args, err)
         assert "error" in lines[0] and not out.exists()
         assert not [f for f in os.listdir(tmp_path) if f.startswith(".rank1-")]   # no temporary left
 
@@ -122,7 +125,7 @@ def test_flat_image_falls_back_to_the_mmd_lattice(tmp_path, capsys):
         status, (record,), _ = bake(capsys, flat, "--n", 256, "--mode", mode, "--out", tmp_path / f"{mode}.exr")
         assert status == 0 and record["w"] == 1.0
         assert record["g"] == list(core.search(256, "exact").g)
-        assert record["mse"]["anisotropic"] == pytest.approx(0.0, abs=1e-12)
+        assert record["mse"]["lattice"] == pytest.approx(0.0, abs=1e-12)
 
 
 def test_direction_is_in_y_up_domain_coordinates():
@@ -141,16 +144,27 @@ def test_direction_is_in_y_up_domain_coordinates():
 def test_fit_never_loses_to_mmd_and_wins_on_stripes():
     image = image_io.Image(stripes(128, 128, 25.0, period=6), ("R", "G", "B"), "s")
     result = pipeline.bake_image(image, 1024, "fit")
-    assert result.mse["anisotropic"] <= result.mse["mmd"]
-    assert result.mse["anisotropic"] < 0.7 * min(result.mse["mmd"], result.mse["regular"])
+    assert result.chosen == "anisotropic"
+    assert result.mse["lattice"] <= result.mse["mmd"]
+    assert result.mse["lattice"] < 0.7 * min(result.mse["mmd"], result.mse["regular"], result.mse["plain"])
 
 
 def test_linear_reconstruction_beats_nearest_on_smooth_stripes():
     image = image_io.Image(stripes(96, 96, 10.0, period=24), ("R", "G", "B"), "s")
     near = pipeline.bake_image(image, 1024, "tensor", "nearest")
-    lin = pipeline.bake_image(image, 1024, "tensor", "linear")
-    assert lin.mse["anisotropic"] < near.mse["anisotropic"]
-    assert lin.mse["regular"] < near.mse["regular"]      # bilinear against pixel replication
+    lin = pipeline.bake_image(image, 1024, "tensor", "linear", "average")
+    fitted = pipeline.bake_image(image, 1024, "tensor", "linear", "fit")
+    assert fitted.mse["lattice"] < lin.mse["lattice"] < near.mse["lattice"]
+    assert fitted.mse["regular"] < lin.mse["regular"] < near.mse["regular"]   # bilinear against replication
+
+
+def test_defaults_are_fit_linear_least_squares(tmp_path, capsys):
+    out = tmp_path / "d.exr"
+    status, (record,), _ = bake(capsys, WOOD, "--n", 1024, "--out", out)
+    assert status == 0 and (record["mode"], record["method"], record["prefilter"]) == ("fit", "linear", "fit")
+    texture = lattice_texture.load(out)
+    assert (texture.method, texture.prefilter) == ("linear", "fit")
+    assert record["chosen"] in ("anisotropic", "mmd", "grid") and record["vs_plain"] < 1.0
 
 
 def test_python_dash_m_runs_the_command(tmp_path):

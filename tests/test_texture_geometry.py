@@ -10,6 +10,7 @@ import oracle
 from texture_helpers import brute_nearest
 
 from rank1_lattice.errors import ParameterError
+from rank1_lattice.texture import kernels
 from rank1_lattice.texture.geometry import CellCoordinates, LatticeGeometry, aspect_of, cell_map
 
 CASES = [  # n, g, aspect, W, H (W:H matches the aspect)
@@ -82,7 +83,9 @@ def test_bad_bases_are_refused():
 def test_triangles_interpolate_the_pixel_position(n, g, aspect, width, height):
     geo = geometry(n, g, aspect)
     cells = CellCoordinates(geo, width, height, 0, height)
-    indices, weights = cells.triangle()
+    corners = [(np.broadcast_to(cells.corner(k1, k2), cells.frac_s.shape), np.broadcast_to(w, cells.frac_s.shape))
+               for k1, k2, w in kernels.taps(cells, "linear")]
+    indices, weights = np.stack([c for c, _ in corners]), np.stack([w for _, w in corners])
     assert np.all(weights >= -1e-12) and np.allclose(weights.sum(axis=0), 1.0)
     pts = geo.points_int() / n
     u = ((np.arange(width) + 0.5) / width)[None, :]

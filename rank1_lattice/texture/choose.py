@@ -26,11 +26,11 @@ tensor  d = dominant eigenvector of the mean structure tensor J (mean of
         its inverse square root.  w is kept >= W_MIN, and the lattice is the
         best-oriented one with width within WIDTH_SLACK of w
         (oriented_geometry); paper mode uses the paper's search as it is.
-fit     measures the error of candidate lattices (w from 0.2 to 1 in steps
-        of 0.04 at the tensor direction, tensor mode's lattice, then angles
-        around the direction for the best few) and keeps the best; the isotropic MMD lattice (w = 1) is a
-        candidate, so fit is never worse than MMD on the image it scored
-        (see fit_parameters for the scoring resolution).
+fit     (the default) measures the actual reconstruction error, with the
+        bake's own prefilter and kernel, of anisotropic candidates (both
+        structure-tensor directions, w from 0.08 to 1), the isotropic MMD
+        lattice and the regular grid as a rank-1 lattice, and keeps the
+        smallest (fit_parameters); Choice.details["chosen"] says which kind won.
 A flat image (no gradient) falls back to the isotropic MMD lattice (w = 1).
 
 All three look at the source box-filtered by 2 or 4 while that keeps at
@@ -46,20 +46,23 @@ import numpy as np
 from .. import core
 from ..errors import ParameterError
 from . import structure_tensor as st
-from .baselines import box_down, geometry_of, mmd_geometry
+from .baselines import box_down, geometry_of, grid_geometry, mmd_geometry
 from .geometry import cell_map
-from .image_io import Image
-from .lattice_texture import bake
+from .fit import NormalEquations, least_squares
+from .kernels import DEFAULT_METHOD
+from .lattice_texture import DEFAULT_PREFILTER, bake_samples
 from .reconstruct import reconstruct
 
 MODES = ("paper", "tensor", "fit")
+DEFAULT_MODE = "fit"
 DEFAULT_A_MAX = 343.0     # fitted on the bundled textures: bench/results/texture.md (A_max fitted ...)
 RATIO_CAP = 1000.0
 FLAT = 1e-9
-FIT_WIDTHS = tuple(round(0.2 + 0.04 * k, 2) for k in range(21))     # 0.20, 0.24, ..., 1.00
-FIT_ANGLES = (-10.0, -5.0, 5.0, 10.0)
-FIT_KEEP = 3
+FIT_WIDTHS = tuple(round(0.08 + 0.04 * k, 2) for k in range(24))    # 0.08, 0.12, ..., 1.00
+FIT_ANGLES = (-8.0, -4.0, 4.0, 8.0)
+FIT_KEEP = 4
 SCORE_PIXELS_PER_POINT = 16
+RANK_PIXELS_PER_POINT = 4     # fit's first stage ranks candidates this coarsely
 W_MIN = 0.2               # tensor mode: narrower spectra give nearly degenerate (line-like) lattices
 WIDTH_SLACK = 0.05        # tensor mode: widths w +- this are searched for the best orientation
 WIDTH_SLACK_STEPS = 5
@@ -178,79 +181,109 @@ def scoring_pixels(pixels, n):
     return box_down(pixels, max(1, width // factor), max(1, height // factor))
 
 
-def fit_parameters(score, n, aspect, sigma, method, control=None):
-    """(d, w, geometry, details): the candidate with the smallest measured error.
-
-    Candidates: w = FIT_WIDTHS at the tensor direction, each by the paper's
-    search and by oriented_geometry, and tensor mode's own lattice; then
-    FIT_ANGLES around the direction for the FIT_KEEP best distinct lattices.  Lattices are scored
-    on scoring_pixels (the same X:Y rectangle, fewer pixels) by the nearest
-    (Voronoi-average) error, or by the linear reconstruction's error when
-    method is linear.  Each generator is scored once.  `score` is the
-    image the lattice is chosen on (scoring_pixels of the source).
-    """
-    height, width, _ = score.shape
-
-    fast_error = NearestError(score)
-
-    def measured(geometry):
-        if method == "nearest":
-            return fast_error(geometry, control)
-        samples = bake(Image(score, (), ""), geometry, control)
+def measure(score, geometry, method, prefilter, control=None):
+    """MSE on `score` of the lattice's samples (the prefilter's) under the method's reconstruction."""
+    if method == "nearest" or prefilter == "average":
+        height, width, _ = score.shape
+        samples = bake_samples(score, geometry, method, prefilter, control)
         recon = reconstruct(geometry, samples, width, height, method, control)
         return float(np.mean((recon - score) ** 2, dtype=np.float64))
+    equations = NormalEquations(geometry, score, method, control)
+    return equations.error(least_squares(equations, equations.weighted_means(), control))
 
-    d0, tensor_w, tensor_details = tensor_parameters(score, sigma)
-    base = 0.0 if d0 is None else math.atan2(d0[1], d0[0])
-    errors, tried = {}, []
 
-    def evaluate(angle, w, oriented=False):
+def coarse_pixels(pixels, n):
+    """The source box-filtered by 2 while it keeps >= RANK_PIXELS_PER_POINT pixels per point."""
+    height, width, _ = pixels.shape
+    while (width // 2) * (height // 2) >= RANK_PIXELS_PER_POINT * n:
+        width, height = width // 2, height // 2
+    return pixels if width == pixels.shape[1] else box_down(pixels, width, height)
+
+
+def fit_parameters(score, n, aspect, sigma, rho, method, prefilter, control=None, report=None):
+    """(d, w, geometry, details): the candidate lattice with the smallest measured error.
+
+    Stage 1 ranks anisotropic lattices at the structure tensor's directions
+    (the mean tensor's and the paper's per-pixel mean) over FIT_WIDTHS, each
+    by the paper's search and by oriented_geometry, plus tensor mode's own
+    lattice, by their Voronoi-average error (exact and cheap) on `score`
+    box-filtered to about RANK_PIXELS_PER_POINT pixels per point.  Stage 2
+    measures the FIT_KEEP best of them, the isotropic MMD lattice and the
+    regular grid as a rank-1 lattice (baselines.grid_geometry) with the
+    bake's own prefilter and reconstruction, then FIT_ANGLES around the best
+    anisotropic one, and keeps the smallest error.  All on `score`
+    (scoring_pixels of the source: the same X:Y rectangle, fewer pixels).
+    """
+    height, width, _ = score.shape
+    d_tensor, tensor_w, tensor_details = tensor_parameters(score, sigma)
+    directions = []
+    if d_tensor is not None:
+        directions.append(math.atan2(d_tensor[1], d_tensor[0]))
+        d_paper = paper_parameters(score, sigma, rho, DEFAULT_A_MAX)[0]
+        if d_paper is not None:
+            angle = math.atan2(d_paper[1], d_paper[0])
+            turn = abs((angle - directions[0] + math.pi / 2) % math.pi - math.pi / 2)
+            if turn > math.radians(2.0):
+                directions.append(angle)
+    pool = {}
+
+    def add(kind, angle, w, geometry):
+        if geometry.g not in pool:
+            pool[geometry.g] = {"kind": kind, "angle": math.degrees(angle), "w": w, "geometry": geometry}
+        return pool[geometry.g]
+
+    for angle in directions:
         d = (math.cos(angle), math.sin(angle))
-        if d0 is None or w >= 1.0:
-            geometry = mmd_geometry(n, aspect, control)
-        elif oriented:
-            geometry = oriented_geometry(n, d, w, aspect, control)[0]
-        else:
-            geometry = anisotropic_geometry(n, d, w, aspect, control)
-        if geometry.g not in errors:
-            errors[geometry.g] = measured(geometry)
-            tried.append({"angle": math.degrees(angle), "w": w, "oriented": oriented,
-                          "g": list(geometry.g), "error": errors[geometry.g]})
-        return errors[geometry.g], w, angle, geometry
+        for w in FIT_WIDTHS:
+            add("anisotropic", angle, w, anisotropic_geometry(n, d, w, aspect, control))
+            add("anisotropic", angle, w, oriented_geometry(n, d, w, aspect, control)[0])
+        add("anisotropic", angle, tensor_w, oriented_geometry(n, d, max(W_MIN, tensor_w), aspect, control)[0])
+    nearest = NearestError(coarse_pixels(score, n))
+    anisotropic = [c for c in pool.values() if c["kind"] == "anisotropic"]
+    for c in anisotropic:
+        c["voronoi_error"] = nearest(c["geometry"], control)
+    anisotropic.sort(key=lambda c: c["voronoi_error"])
+    finalists = anisotropic[:FIT_KEEP]
+    finalists.append(add("mmd", 0.0, 1.0, mmd_geometry(n, aspect, control)))
+    grid = grid_geometry(n, width, height)
+    if grid is not None:
+        finalists.append(add("grid", 0.0, 1.0, grid))
 
-    if d0 is None:
-        scored = [evaluate(base, 1.0)]
-    else:
-        scored = [evaluate(base, w, oriented) for w in FIT_WIDTHS for oriented in (False, True)]
-        scored.append(evaluate(base, max(W_MIN, tensor_w), True))        # tensor mode's own lattice
-    scored.sort(key=lambda t: t[0])
-    best = scored[0]
-    if d0 is not None:
-        seen = []
-        for candidate in scored:
-            if candidate[1] >= 1.0 or candidate[3].g in seen:
-                continue
-            seen.append(candidate[3].g)
-            for step in FIT_ANGLES:
-                best = min(best, evaluate(base + math.radians(step), candidate[1], True), key=lambda t: t[0])
-            if len(seen) == FIT_KEEP:
-                break
-    error, w, angle, geometry = best
-    d = (1.0, 0.0) if d0 is None else (math.cos(angle), math.sin(angle))
-    return d, w, geometry, {"fit_error": error, "scored_on": [width, height],
-                            "candidates": len(tried), "tried": tried, "tensor": tensor_details}
+    def scored(candidate, done, total):
+        if "error" not in candidate:
+            if report is not None:
+                report(f"measuring candidate lattices ({done + 1}/{total})", done / total)
+            candidate["error"] = measure(score, candidate["geometry"], method, prefilter, control)
+        return candidate
+
+    total = len(finalists) + len(FIT_ANGLES)
+    best = min((scored(c, k, total) for k, c in enumerate(finalists)), key=lambda c: c["error"])
+    leader = min((c for c in finalists if c["kind"] == "anisotropic"), key=lambda c: c["error"], default=None)
+    if leader is not None:
+        for k, step in enumerate(FIT_ANGLES):
+            angle = math.radians(leader["angle"] + step)
+            geometry = oriented_geometry(n, (math.cos(angle), math.sin(angle)), leader["w"], aspect, control)[0]
+            candidate = scored(add("anisotropic", angle, leader["w"], geometry), len(finalists) + k, total)
+            best = min(best, candidate, key=lambda c: c["error"])
+    angle = math.radians(best["angle"])
+    d = (math.cos(angle), math.sin(angle)) if best["kind"] == "anisotropic" else (1.0, 0.0)
+    tried = [{key: (list(value.g) if key == "geometry" else value) for key, value in c.items()}
+             for c in pool.values() if "error" in c]
+    return d, best["w"], best["geometry"], {
+        "chosen": best["kind"], "fit_error": best["error"], "scored_on": [width, height],
+        "candidates": len(pool), "measured": sorted(tried, key=lambda c: c["error"]), "tensor": tensor_details}
 
 
-def choose(pixels, n, aspect, mode="tensor", sigma=st.DEFAULT_SIGMA, rho=st.DEFAULT_RHO,
-           a_max=DEFAULT_A_MAX, method="nearest", control=None):
-    """The anisotropic lattice for (H, W, C) linear pixels, as a Choice."""
+def choose(pixels, n, aspect, mode=DEFAULT_MODE, sigma=st.DEFAULT_SIGMA, rho=st.DEFAULT_RHO,
+           a_max=DEFAULT_A_MAX, method=DEFAULT_METHOD, prefilter=DEFAULT_PREFILTER, control=None, report=None):
+    """The lattice for (H, W, C) linear pixels, as a Choice (details["chosen"]: which kind won in fit mode)."""
     if mode not in MODES:
         raise ParameterError(f"mode must be one of {', '.join(MODES)}, got {mode!r}")
     if not (math.isfinite(a_max) and a_max >= 1.0):
         raise ParameterError(f"a_max must be a number >= 1, got {a_max!r}")
     score = scoring_pixels(pixels, n)
     if mode == "fit":
-        d, w, geometry, details = fit_parameters(score, n, aspect, sigma, method, control)
+        d, w, geometry, details = fit_parameters(score, n, aspect, sigma, rho, method, prefilter, control, report)
         return Choice(mode, d, w, geometry, details)
     if mode == "paper":
         d, w, details = paper_parameters(score, sigma, rho, a_max)

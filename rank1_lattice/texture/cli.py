@@ -1,4 +1,4 @@
-"""`rank1 bake IMAGE --n N --mode paper|tensor|fit --out FILE.exr`."""
+"""`rank1 bake IMAGE --n N [--mode fit|tensor|paper] [--method linear|nearest] [--prefilter fit|average] --out FILE.exr`."""
 import os
 
 from ..cli import positive_int, real
@@ -6,23 +6,30 @@ from ..control import run_interruptible
 from ..errors import ParameterError
 from ..fileio import check_output_path
 from . import choose, image_io, lattice_texture, pipeline, structure_tensor
-from .reconstruct import METHODS
+from .kernels import DEFAULT_METHOD, METHODS
 
 
 def add_commands(subparsers, common):
     parser = subparsers.add_parser(
         "bake", parents=[common],
         help="represent an image on an anisotropic rank-1 lattice (paper Section 5.2)",
-        description="Bake IMAGE into a lattice texture of n Voronoi-cell averages (OpenEXR with the "
-                    "lattice in its metadata) and report the MSE against the source for the regular "
-                    "grid, the MMD lattice and the anisotropic lattice at the same pixel count.")
+        description="Bake IMAGE into a lattice texture of n samples (OpenEXR with the lattice in its "
+                    "metadata) and report the MSE against the source, and its ratio to the plain texture "
+                    "a user would make at the same texel count (vs_plain: box or Lanczos-3 downscale, "
+                    "bilinear) and to the regular grid with the same prefilter and reconstruction (vs_same).")
     parser.add_argument("image", metavar="IMAGE", help="source image (any format OpenImageIO reads)")
     parser.add_argument("--n", type=positive_int("--n", pipeline.MIN_N), required=True,
                         help="number of lattice points (4 .. the source's pixel count)")
-    parser.add_argument("--mode", choices=choose.MODES, default="tensor",
-                        help="how the lattice is chosen (default tensor)")
-    parser.add_argument("--method", choices=METHODS, default="nearest",
-                        help="reconstruction for the MSE and --reconstruct (default nearest)")
+    parser.add_argument("--mode", choices=choose.MODES, default=choose.DEFAULT_MODE,
+                        help="how the lattice is chosen: fit measures candidates, incl. the MMD lattice and "
+                             "the regular grid (default %(default)s)")
+    parser.add_argument("--method", choices=METHODS, default=DEFAULT_METHOD,
+                        help="reconstruction the samples are made for, also of --reconstruct: linear "
+                             "(barycentric over the lattice's triangles) or nearest (Voronoi cells) "
+                             "(default %(default)s)")
+    parser.add_argument("--prefilter", choices=lattice_texture.PREFILTERS, default=lattice_texture.DEFAULT_PREFILTER,
+                        help="samples: fit (least squares for the reconstruction) or average (Voronoi-cell "
+                             "means) (default %(default)s)")
     parser.add_argument("--out", required=True, help="the lattice texture, an .exr file")
     parser.add_argument("--reconstruct", metavar="FILE.exr",
                         help="also write the reconstruction at the source's resolution")
@@ -50,7 +57,7 @@ def bake_command(args):
         if os.path.abspath(args.reconstruct) == os.path.abspath(args.out):
             raise ParameterError("--reconstruct must differ from --out")
     image = image_io.read_image(args.image)
-    result = run_interruptible(pipeline.bake_image, image, args.n, args.mode, args.method,
+    result = run_interruptible(pipeline.bake_image, image, args.n, args.mode, args.method, args.prefilter,
                                args.sigma, args.rho, args.a_max)
     lattice_texture.save(result.texture, args.out, args.overwrite, "--out")
     record = result.record()

@@ -143,11 +143,10 @@ class CellCoordinates:
         return (self.col_index[None, :] + self.row_index[:, None]
                 + (self.carry_s + k1) * self.i1 + (self.carry_t + k2) * self.i2) % self.n
 
-    def nearest(self):
-        """Index of the nearest lattice point (its Voronoi cell) for every pixel.
+    def nearest_corner(self):
+        """(k1, k2): which corner k1 b1 + k2 b2, k in {0, 1}, of each pixel's cell is nearest.
 
-        The nearest point is a corner k1 b1 + k2 b2, k in {0, 1}, of the cell:
-        minimise k1 (g11 - 2a) + k2 (g22 - 2b) + 2 k1 k2 g12 with
+        Minimise k1 (g11 - 2a) + k2 (g22 - 2b) + 2 k1 k2 g12 with
         a = <P, b1>, b = <P, b2> for the pixel P relative to corner 0.
         """
         g11, g12, g22 = self.gram
@@ -157,17 +156,11 @@ class CellCoordinates:
         v = u + 2.0 * g12                                  # cost of k2 = 1 when k1 = 1
         k1 = cost1 + np.minimum(v, 0.0) < np.minimum(u, 0.0)
         k2 = np.where(k1, v < 0.0, u < 0.0)
-        return self.corner(k1, k2)
+        return k1.astype(np.int64), k2.astype(np.int64)
 
-    def triangle(self):
-        """(indices (3, ...), weights (3, ...)): the Delaunay triangle and barycentric weights."""
-        s, t = self.frac_s, self.frac_t
-        upper = s + t >= 1.0
-        indices = np.stack([self.corner(upper, upper), self.corner(1, 0), self.corner(0, 1)])
-        weights = np.stack([np.where(upper, s + t - 1.0, 1.0 - s - t),
-                            np.where(upper, 1.0 - t, s),
-                            np.where(upper, 1.0 - s, t)])
-        return indices, weights
+    def nearest(self):
+        """Index of the nearest lattice point (its Voronoi cell) for every pixel."""
+        return self.corner(*self.nearest_corner())
 
 
 def row_chunks(width, height):

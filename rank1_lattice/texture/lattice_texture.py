@@ -1,4 +1,8 @@
-"""Lattice textures: n samples on a rank-1 lattice, each the mean of its Voronoi cell.
+"""Lattice textures: n samples on a rank-1 lattice, made for one reconstruction kernel.
+
+Samples come from a prefilter: "average" (each the mean of its Voronoi
+cell) or "fit" (least squares for the kernel, fit.py; for nearest the two
+are the same).
 
 File layout (OpenEXR, float32, zip-compressed, the source's channels):
 the n samples in index order, row-major, in an image of R rows and n/R
@@ -8,7 +12,9 @@ from the top.  The lattice is in string attributes (exact decimal integers:
 OpenEXR's own integer attributes are 32-bit):
   rank1:n, rank1:g "g1,g2", rank1:aspect "X,Y", rank1:basis "p1,q1,p2,q2",
   rank1:mode, rank1:d "dx,dy" and rank1:w (float repr, round-trip exact),
-  rank1:source, rank1:source_size "W,H", rank1:transfer, rank1:layout.
+  rank1:source, rank1:source_size "W,H", rank1:transfer, rank1:layout,
+  rank1:method (the kernel the samples are for) and rank1:prefilter
+  (files without them are nearest, average).
 Geometry and coordinates: see geometry.py (x right, y up, unit torus).
 """
 import dataclasses
@@ -18,8 +24,12 @@ import numpy as np
 
 from ..errors import ParameterError
 from . import image_io
+from .fit import fitted_samples
 from .geometry import LatticeGeometry, cell_map, lattice_point_pixels
+from .kernels import DEFAULT_METHOD
 
+PREFILTERS = ("average", "fit")
+DEFAULT_PREFILTER = "fit"
 LAYOUT = "row-major index order, sample i at (i mod width, i div width), row 0 at the top"
 FORMAT_VERSION = "1"
 
@@ -35,6 +45,8 @@ class LatticeTexture:
     source: str = ""
     source_size: tuple = (0, 0)
     transfer: str = "linear"
+    method: str = "nearest"        # the reconstruction kernel the samples are made for
+    prefilter: str = "average"
 
 
 def bake(image, geometry, control=None):
@@ -58,6 +70,20 @@ def bake(image, geometry, control=None):
         empty = ~filled
         samples[empty] = bilinear_torus(pixels, col[empty], row[empty])
     return samples
+
+
+def bake_samples(pixels, geometry, method=DEFAULT_METHOD, prefilter=DEFAULT_PREFILTER, control=None,
+                 report=None):
+    """(n, C) samples of (H, W, C) pixels for `method`: cell averages, least-squares fitted if asked.
+
+    report(iteration, fraction) follows the conjugate gradients of the fit.
+    """
+    if prefilter not in PREFILTERS:
+        raise ParameterError(f"prefilter must be one of {', '.join(PREFILTERS)}, got {prefilter!r}")
+    averages = bake(image_io.Image(pixels, (), ""), geometry, control)
+    if prefilter == "average" or method == "nearest":     # least squares for nearest is the average
+        return averages
+    return fitted_samples(geometry, pixels, method, averages, control, report)
 
 
 def bilinear_torus(pixels, col, row):
@@ -98,6 +124,8 @@ def metadata(texture):
         "rank1:source_size": _pair_text(texture.source_size),
         "rank1:transfer": texture.transfer,
         "rank1:layout": LAYOUT,
+        "rank1:method": texture.method,
+        "rank1:prefilter": texture.prefilter,
     }
 
 
@@ -137,4 +165,5 @@ def load(path, parameter="FILE"):
     size = _ints(meta.get("rank1:source_size", "0,0"), 2, "rank1:source_size")
     return LatticeTexture(geometry, pixels.reshape(n, -1), channels, meta.get("rank1:mode", ""),
                           direction, float(meta.get("rank1:w", "1.0")), meta.get("rank1:source", ""),
-                          size, meta.get("rank1:transfer", "linear"))
+                          size, meta.get("rank1:transfer", "linear"), meta.get("rank1:method", "nearest"),
+                          meta.get("rank1:prefilter", "average"))

@@ -1,9 +1,10 @@
 """One bake, as the CLI, the Blender operator and the comparison run it.
 
-check the input -> choose the lattice -> Voronoi averages -> reconstruction
--> MSE against the source for the regular grid, the MMD lattice and the
-anisotropic lattice, all at the same pixel count n and with the same
-reconstruction method.
+check the input -> choose the lattice -> samples (prefilter) -> reconstruction
+-> MSE against the source, and the same for the baselines at the same texel
+count: the plain texture a user would make (box or Lanczos-3 downscale,
+bilinear; vs_plain is the lattice's MSE over it), the regular grid with the
+bake's own prefilter and reconstruction (vs_same) and the MMD lattice.
 """
 import dataclasses
 import time
@@ -13,8 +14,9 @@ import numpy as np
 from ..errors import Cancelled, ParameterError
 from . import baselines, choose as choose_mod, image_io, structure_tensor as st
 from .geometry import aspect_of
-from .lattice_texture import LatticeTexture, bake
-from .reconstruct import METHODS, reconstruct
+from .kernels import DEFAULT_METHOD
+from .lattice_texture import DEFAULT_PREFILTER, PREFILTERS, LatticeTexture, bake_samples
+from .reconstruct import check_method, reconstruct
 
 MIN_N = 4
 
@@ -24,18 +26,35 @@ class BakeResult:
     texture: LatticeTexture
     choice: object                 # choose.Choice
     reconstruction: np.ndarray     # (H, W, C) at the source size, same method as mse
-    mse: dict                      # {"regular", "mmd", "anisotropic"}
-    seconds: dict                  # {"choose", "bake", "reconstruct", "baselines", "total"}
-    grid: tuple                    # (w, h) of the regular grid baseline
+    mse: dict                      # {"lattice"} and with baselines {"plain", "regular", "mmd"}
+    seconds: dict                  # {"choose", "samples", "reconstruct", "baselines", "total"}
+    grid: tuple                    # (w, h) of the regular grid baselines
     mmd_g: tuple
+    plain_prefilter: str = ""      # "average" (box) or "lanczos": the better plain texture
+
+    @property
+    def chosen(self):
+        """Which kind of lattice the bake uses: anisotropic, mmd or grid."""
+        return self.choice.details.get("chosen", "mmd" if "fallback" in self.choice.details else "anisotropic")
+
+    @property
+    def ratios(self):
+        """vs_plain, vs_same (and vs_mmd): the lattice's MSE over each baseline's."""
+        out = {}
+        for key, base in (("vs_plain", "plain"), ("vs_same", "regular"), ("vs_mmd", "mmd")):
+            if base in self.mse:
+                out[key] = self.mse["lattice"] / self.mse[base] if self.mse[base] > 0 else float("inf")
+        return out
 
     def record(self):
         geometry = self.texture.geometry
         return {
             "n": geometry.n, "g": list(geometry.g), "aspect": list(geometry.aspect),
-            "basis": [list(b) for b in geometry.basis], "mode": self.choice.mode,
+            "basis": [list(b) for b in geometry.basis], "mode": self.choice.mode, "chosen": self.chosen,
+            "method": self.texture.method, "prefilter": self.texture.prefilter,
             "d": list(self.choice.direction), "w": self.choice.width,
-            "mse": self.mse, "regular_grid": list(self.grid), "mmd_g": list(self.mmd_g),
+            "mse": self.mse, **self.ratios, "plain_prefilter": self.plain_prefilter,
+            "regular_grid": list(self.grid), "mmd_g": list(self.mmd_g),
             "seconds": self.seconds["total"], "timings": self.seconds,
         }
 
@@ -57,47 +76,59 @@ def _step(control, report, text, fraction):
         report(text, fraction)
 
 
-def bake_image(image, n, mode="tensor", method="nearest", sigma=st.DEFAULT_SIGMA, rho=st.DEFAULT_RHO,
-               a_max=choose_mod.DEFAULT_A_MAX, baselines_too=True, control=None, report=None):
+def bake_image(image, n, mode=choose_mod.DEFAULT_MODE, method=DEFAULT_METHOD, prefilter=DEFAULT_PREFILTER,
+               sigma=st.DEFAULT_SIGMA, rho=st.DEFAULT_RHO, a_max=choose_mod.DEFAULT_A_MAX, baselines_too=True,
+               control=None, report=None):
     """Bake an image_io.Image into a lattice texture; see BakeResult."""
     n = check_n(n, image)
-    if method not in METHODS:
-        raise ParameterError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
+    check_method(method)
+    if prefilter not in PREFILTERS:
+        raise ParameterError(f"prefilter must be one of {', '.join(PREFILTERS)}, got {prefilter!r}")
     image_io.check_finite(image)
     pixels = image.pixels
     height, width, _ = pixels.shape
     aspect = aspect_of(width, height)
     seconds = {}
     start = time.perf_counter()
+
+    def stage(low, high):
+        """report(text, fraction) mapped into [low, high] of the whole bake."""
+        return None if report is None else (lambda text, fraction: _step(control, report, text,
+                                                                          low + (high - low) * fraction))
+
     _step(control, report, f"choosing the lattice ({mode})", 0.0)
-    choice = choose_mod.choose(pixels, n, aspect, mode, sigma, rho, a_max, method, control)
+    choice = choose_mod.choose(pixels, n, aspect, mode, sigma, rho, a_max, method, prefilter, control,
+                               stage(0.0, 0.4))
     seconds["choose"] = time.perf_counter() - start
-    _step(control, report, "averaging Voronoi cells", 0.4)
+    _step(control, report, "samples", 0.4)
     t = time.perf_counter()
-    samples = bake(image, choice.geometry, control)
-    seconds["bake"] = time.perf_counter() - t
+    fitting = stage(0.4, 0.6)
+    samples = bake_samples(pixels, choice.geometry, method, prefilter, control,
+                           None if fitting is None else lambda i, f: fitting(f"fitting samples (step {i})", f))
+    seconds["samples"] = time.perf_counter() - t
     texture = LatticeTexture(choice.geometry, samples, image.channels, mode, tuple(choice.direction),
-                             choice.width, image.source, (width, height), image.transfer)
-    _step(control, report, f"reconstructing ({method})", 0.5)
+                             choice.width, image.source, (width, height), image.transfer, method, prefilter)
+    _step(control, report, f"reconstructing ({method})", 0.6)
     t = time.perf_counter()
     recon = reconstruct(choice.geometry, samples, width, height, method, control)
     seconds["reconstruct"] = time.perf_counter() - t
-    mse = {"anisotropic": _mse(recon, pixels)}
-    grid, mmd_g = (0, 0), (0, 0)
+    mse = {"lattice": _mse(recon, pixels)}
+    grid, mmd_g, plain_prefilter = (0, 0), (0, 0), ""
     if baselines_too:
-        _step(control, report, "regular grid baseline", 0.6)
+        _step(control, report, "baselines: plain texture", 0.65)
         t = time.perf_counter()
-        regular, grid = baselines.regular_grid(pixels, n, method)
-        mse["regular"] = _mse(regular, pixels)
-        _step(control, report, "MMD lattice baseline", 0.75)
+        mse["plain"], plain_prefilter, grid = baselines.plain_texture(pixels, n)
+        _step(control, report, "baselines: regular grid", 0.75)
+        mse["regular"] = _mse(baselines.regular_grid(pixels, n, method, prefilter)[0], pixels)
+        _step(control, report, "baselines: MMD lattice", 0.85)
         mmd = baselines.mmd_geometry(n, aspect, control)
-        mmd_samples = bake(image, mmd, control)
+        mmd_samples = bake_samples(pixels, mmd, method, prefilter, control)
         mse["mmd"] = _mse(reconstruct(mmd, mmd_samples, width, height, method, control), pixels)
         mmd_g = mmd.g
         seconds["baselines"] = time.perf_counter() - t
     seconds["total"] = time.perf_counter() - start
     _step(control, report, "done", 1.0)
-    return BakeResult(texture, choice, recon, mse, seconds, grid, mmd_g)
+    return BakeResult(texture, choice, recon, mse, seconds, grid, mmd_g, plain_prefilter)
 
 
 def _mse(a, b):

@@ -1,23 +1,24 @@
-"""Reconstruct an image of any resolution from lattice samples.
+"""Reconstruct an image of any resolution from lattice samples (kernels.py: nearest, linear, cubic).
 
-nearest: every pixel takes the sample of its Voronoi cell (the lattice pixel look).
-linear:  barycentric interpolation over the lattice's Delaunay triangles, the two
-         halves of each reduced-basis cell split along b1 - b2 (basis made acute).
-Both are periodic on the unit torus, like the lattice.
+Every kernel is periodic on the unit torus, like the lattice.
 """
 import numpy as np
 
 from ..errors import ParameterError
 from ..limits import check_allocation
 from .geometry import CellCoordinates, _check_cancel, row_chunks
+from .kernels import DEFAULT_METHOD, METHODS, taps
 
-METHODS = ("nearest", "linear")
 
-
-def reconstruct(geometry, samples, width, height, method="nearest", control=None):
-    """(H, W, C) float32 reconstruction at width x height."""
+def check_method(method):
     if method not in METHODS:
         raise ParameterError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
+    return method
+
+
+def reconstruct(geometry, samples, width, height, method=DEFAULT_METHOD, control=None):
+    """(H, W, C) float32 reconstruction at width x height."""
+    check_method(method)
     samples = np.asarray(samples, dtype=np.float32)
     if samples.ndim != 2 or samples.shape[0] != geometry.n:
         raise ParameterError(f"samples must be an (n, C) array with n={geometry.n}, got {samples.shape}")
@@ -26,11 +27,11 @@ def reconstruct(geometry, samples, width, height, method="nearest", control=None
     for r0, r1 in row_chunks(width, height):
         _check_cancel(control)
         cells = CellCoordinates(geometry, width, height, r0, r1)
-        if method == "nearest":
-            out[r0:r1] = samples[cells.nearest()]
-        else:
-            indices, weights = cells.triangle()
-            weights = weights.astype(np.float32)[..., None]
-            out[r0:r1] = (samples[indices[0]] * weights[0] + samples[indices[1]] * weights[1]
-                          + samples[indices[2]] * weights[2])
+        chunk = None
+        for k1, k2, weight in taps(cells, method):
+            value = samples[cells.corner(k1, k2)]
+            if not np.isscalar(weight):
+                value = value * weight.astype(np.float32)[..., None]
+            chunk = value if chunk is None else chunk + value
+        out[r0:r1] = chunk
     return out
