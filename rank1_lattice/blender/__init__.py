@@ -13,6 +13,7 @@ MODULES = (
     "preferences",
     "search_ops",
     "pointset_ops",
+    "scatter_ops",
     "panels",
     "menus",
     "cli_command",

@@ -1,0 +1,217 @@
+"""rank1.scatter: rank-1 lattice points on the active mesh (Object > Rank-1
+Scatter), and rank1.add_lattice_points: the live "Rank-1 Lattice Points"
+node group on a new object.
+
+scatter_object() is the Python API behind the operator and the headless
+`rank1 scatter`; the placement itself is rank1_lattice.scatter (numpy).
+Everything is checked before anything is created, so an error leaves the
+scene as it was; the new object is one undo step.
+"""
+import math
+import traceback
+
+import bpy
+from bpy.props import BoolProperty, EnumProperty, IntProperty, IntVectorProperty, StringProperty
+
+from .. import scatter
+from ..errors import USER_ERRORS, ParameterError
+from . import geometry_nodes, scatter_io
+from .properties import INT32_MAX
+
+DEFAULT_COUNT = 4096
+
+
+def scatter_object(context, source, count, placement="UV", kind="LATTICE", g=None, base=2, uv_map="",
+                   domain="UNIT", repeat=1, normals="FACE", instances=False, name=None):
+    """Scatter onto the mesh object `source`: (new object, ScatterLattice, Scatter).
+
+    count: lattice points n (LATTICE) or the first sequence points (SEQUENCE);
+    g=None searches it (exact MMD for count in the placement's aspect, or the
+    sequence search in `base`).  instances=True adds the "Rank-1 Instances"
+    modifier.  Raises a USER_ERRORS exception before creating anything.
+    """
+    scatter_io.check_mesh_object(source)
+    if placement not in scatter.PLACEMENTS:
+        raise ParameterError(f"placement must be one of {', '.join(scatter.PLACEMENTS)}, got {placement!r}")
+    scatter.check_budget(count * (repeat * repeat if placement == "UV" else 1))
+    depsgraph = context.evaluated_depsgraph_get()
+    surface, uv_name = scatter_io.read_surface(source, depsgraph, uv_map or None, placement == "UV",
+                                               normals == "SMOOTH")
+    lattice, points = scatter.scatter(surface, count, placement, kind, g, base, domain, repeat, normals)
+    if points.count == 0:
+        raise ParameterError(f"uv map: no point of the {points.total} falls inside a UV triangle of "
+                             f"{uv_name!r}; use domain BOUNDS or the Area placement")
+    _, areas = surface.face_normals()
+    radius = 0.25 * math.sqrt(float(areas.sum()) / max(points.count, 1))
+    label = name or f"{source.name} Rank-1 Scatter"
+    data = scatter_io.new_points_data(label, points, radius)
+    obj = scatter_io.add_points_object(context, source, data, label)
+    obj["rank1_scatter"] = str(lattice.as_dict())
+    if instances:
+        geometry_nodes.add_instances_modifier(obj, source)
+    return obj, lattice, points
+
+
+def _int_pair(text):
+    try:
+        values = tuple(int(part) for part in text.split(","))
+    except ValueError:
+        return None
+    return values if len(values) == 2 and all(0 <= v <= INT32_MAX for v in values) else None
+
+
+class RANK1_OT_scatter(bpy.types.Operator):
+    bl_idname = "rank1.scatter"
+    bl_label = "Rank-1 Scatter"
+    bl_description = ("Scatter the points of a rank-1 lattice or lattice sequence on the active mesh, "
+                      "through its UV map or uniformly by area, as a new point object")
+    bl_options = {'REGISTER', 'UNDO'}
+
+    placement: EnumProperty(name="Placement", default='UV', items=(
+        ('UV', "UV Map", "Lattice points in UV space, mapped onto the surface by the UV map"),
+        ('AREA', "Area", "Uniform over surface area (for meshes without a usable UV map)")))
+    uv_map: StringProperty(name="UV Map", default="", description="UV map to use (empty: the active render one)")
+    domain: EnumProperty(name="Domain", default='UNIT', items=(
+        ('UNIT', "Unit Square", "The lattice fills UV [0, 1)²; it tiles across the square's edges"),
+        ('BOUNDS', "UV Bounds", "The lattice fills the bounding rectangle of the UV map")))
+    repeat: IntProperty(name="Repeat", min=1, max=scatter.placement.MAX_REPEAT, default=1,
+                        description="Tile repeat × repeat copies of the lattice over the domain")
+    kind: EnumProperty(name="Type", default='LATTICE', options={'SKIP_SAVE'}, items=(
+        ('LATTICE', "Lattice", "The n points of a rank-1 lattice"),
+        ('SEQUENCE', "Sequence", "The first points of a rank-1 lattice sequence (progressive)")))
+    generator: EnumProperty(name="Generator", default='MMD', options={'SKIP_SAVE'}, items=(
+        ('MMD', "Max-Min-Distance", "Searched: exact MMD lattice for the count and the placement's aspect, "
+                                    "or the sequence search in the base"),
+        ('CUSTOM', "Custom", "The generator typed below")))
+    count: IntProperty(name="Count", min=1, max=INT32_MAX, default=DEFAULT_COUNT, options={'SKIP_SAVE'},
+                       description="Lattice points n, or the first sequence points")
+    g: IntVectorProperty(name="g", size=2, min=0, default=(1, 1), options={'SKIP_SAVE'},
+                         description="Generator vector g = (g1, g2)")
+    base: IntProperty(name="Base", min=2, max=INT32_MAX, default=2, options={'SKIP_SAVE'},
+                      description="Base b of the lattice sequence")
+    normals: EnumProperty(name="Normals", default='FACE', items=(
+        ('FACE', "Face", "The normal of the triangle a point lies on"),
+        ('SMOOTH', "Smooth", "The mesh's corner normals interpolated at the point")))
+    instances: BoolProperty(name="Instances Modifier", default=False,
+                            description="Add the Rank-1 Instances node group to the new object")
+
+    @classmethod
+    def poll(cls, context):
+        obj = context.active_object
+        return obj is not None and obj.type == 'MESH' and context.mode == 'OBJECT'
+
+    def draw(self, context):
+        layout = self.layout
+        layout.use_property_split = True
+        layout.prop(self, "placement")
+        if self.placement == 'UV':
+            obj = context.active_object
+            if obj is not None and obj.type == 'MESH':
+                layout.prop_search(self, "uv_map", obj.data, "uv_layers")
+            layout.prop(self, "domain")
+            layout.prop(self, "repeat")
+        layout.prop(self, "kind")
+        layout.prop(self, "count")
+        if self.kind == 'SEQUENCE':
+            layout.prop(self, "base")
+        layout.prop(self, "generator")
+        if self.generator == 'CUSTOM':
+            layout.prop(self, "g")
+        layout.prop(self, "normals")
+        layout.prop(self, "instances")
+
+    def invoke(self, context, event):
+        self._defaults_from_scene(context)
+        return self.execute(context)
+
+    def _defaults_from_scene(self, context):
+        """A sequence's or lattice's last search result, unless set."""
+        settings = getattr(context.scene, "rank1", None)
+        if settings is None or any(self.properties.is_property_set(p) for p in ("kind", "count", "g")):
+            return
+        g = _int_pair(settings.result_g)
+        if settings.result_kind == 'SEQUENCE' and g:
+            self.kind, self.base, self.g, self.generator = 'SEQUENCE', settings.result_base, g, 'CUSTOM'
+        elif settings.result_kind in {'LATTICE', 'ANISOTROPIC'} and g and settings.result_n.isdigit():
+            self.kind, self.count, self.g, self.generator = 'LATTICE', int(settings.result_n), g, 'CUSTOM'
+
+    def execute(self, context):
+        g = tuple(self.g) if self.generator == 'CUSTOM' else None
+        try:
+            obj, lattice, points = scatter_object(
+                context, context.active_object, self.count, self.placement, self.kind, g, self.base,
+                self.uv_map, self.domain, self.repeat, self.normals, self.instances)
+        except USER_ERRORS as error:
+            self.report({'ERROR'}, str(error))
+            return {'CANCELLED'}
+        except Exception as error:     # never a traceback into the UI
+            traceback.print_exc()
+            self.report({'ERROR'}, f"Rank-1 Scatter failed: {type(error).__name__}: {error}")
+            return {'CANCELLED'}
+        self.g = lattice.g             # shown when the user switches to Custom
+        for selected in context.selected_objects:
+            selected.select_set(False)
+        obj.select_set(True)
+        context.view_layer.objects.active = obj
+        self.report({'INFO'}, f"{obj.name}: {points.count} of {points.total} points, g = {lattice.g}")
+        return {'FINISHED'}
+
+
+class RANK1_OT_add_lattice_points(bpy.types.Operator):
+    bl_idname = "rank1.add_lattice_points"
+    bl_label = "Rank-1 Lattice Points (Nodes)"
+    bl_description = ("Add an object whose Geometry Nodes compute the lattice points live from n, g1, g2 "
+                      "(keyframable); filled from the last search")
+    bl_options = {'REGISTER', 'UNDO'}
+
+    n: IntProperty(name="n", min=1, max=geometry_nodes.MAX_NODE_N, default=1024, options={'SKIP_SAVE'},
+                   description=f"Number of points (exact in float32 nodes up to {geometry_nodes.MAX_NODE_N})")
+    g: IntVectorProperty(name="g", size=2, min=0, max=geometry_nodes.MAX_NODE_G, default=(47, 19),
+                         options={'SKIP_SAVE'}, description="Generator (g1, g2)")
+
+    def invoke(self, context, event):
+        settings = getattr(context.scene, "rank1", None)
+        if settings is not None and settings.result_kind in {'LATTICE', 'ANISOTROPIC'}:
+            g = _int_pair(settings.result_g)
+            n = int(settings.result_n) if settings.result_n.isdigit() else 0
+            if g and not self.properties.is_property_set("n"):
+                try:
+                    geometry_nodes.check_node_lattice(n, g)
+                    self.n, self.g = n, g
+                except ParameterError as error:
+                    self.report({'WARNING'}, str(error))
+        return self.execute(context)
+
+    def execute(self, context):
+        try:
+            obj = geometry_nodes.add_lattice_points_object(context, self.n, tuple(self.g))
+        except USER_ERRORS as error:
+            self.report({'ERROR'}, str(error))
+            return {'CANCELLED'}
+        for selected in context.selected_objects:
+            selected.select_set(False)
+        obj.select_set(True)
+        context.view_layer.objects.active = obj
+        return {'FINISHED'}
+
+
+def draw_object_menu(self, context):
+    self.layout.separator()
+    self.layout.operator(RANK1_OT_scatter.bl_idname, icon='OUTLINER_OB_POINTCLOUD')
+
+
+def draw_add_mesh(self, context):
+    self.layout.operator(RANK1_OT_add_lattice_points.bl_idname, icon='NODETREE')
+
+
+def register():
+    bpy.types.VIEW3D_MT_object.append(draw_object_menu)
+    bpy.types.VIEW3D_MT_mesh_add.append(draw_add_mesh)
+
+
+def unregister():
+    bpy.types.VIEW3D_MT_mesh_add.remove(draw_add_mesh)
+    bpy.types.VIEW3D_MT_object.remove(draw_object_menu)
+
+
+classes = (RANK1_OT_scatter, RANK1_OT_add_lattice_points)
