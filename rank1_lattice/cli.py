@@ -19,7 +19,7 @@ from .errors import BudgetError, Cancelled, ParameterError
 COMMANDS = {
     "search": ".cli_lattice", "mindist": ".cli_lattice", "sequence": ".cli_lattice",
     "anisotropic": ".cli_lattice", "points": ".cli_lattice", "reproduce": ".reproduce",
-    "bake": ".texture.cli", "checkerboard": ".checkerboard.cli",
+    "bake": ".texture.cli", "checkerboard": ".checkerboard.cli", "scatter": ".scatter.cli",
 }
 PROGRAM = "rank1"
 

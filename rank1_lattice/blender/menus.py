@@ -11,6 +11,8 @@ class RANK1_MT_lattice(bpy.types.Menu):
         layout = self.layout
         layout.operator("rank1.search", text="Search Rank-1 Lattice", icon='VIEWZOOM')
         layout.operator("rank1.add_point_set", text="Add Rank-1 Point Set", icon='OUTLINER_OB_POINTCLOUD')
+        layout.operator("rank1.scatter", text="Rank-1 Scatter on Active Mesh", icon='OUTLINER_OB_POINTCLOUD')
+        layout.operator("rank1.add_lattice_points", text="Add Rank-1 Lattice Points (Nodes)", icon='NODETREE')
 
 
 def draw_add_mesh(self, context):

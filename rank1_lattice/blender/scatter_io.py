@@ -24,7 +24,9 @@ def check_mesh_object(obj, parameter="object"):
     if obj is None:
         raise ParameterError(f"{parameter}: no object given; select a mesh object")
     if obj.type != 'MESH':
-        raise ParameterError(f"{parameter}: {obj.name!r} is a {obj.type.lower()} object, not a mesh")
+        kind = obj.type.lower().replace("_", " ")
+        article = "an" if kind[0] in "aeiou" else "a"
+        raise ParameterError(f"{parameter}: {obj.name!r} is {article} {kind} object, not a mesh")
     return obj
 
 

@@ -1,5 +1,5 @@
 """rank1.scatter: rank-1 lattice points on the active mesh (Object > Rank-1
-Scatter), and rank1.add_lattice_points: the live "Rank-1 Lattice Points"
+Lattice > Rank-1 Scatter), and rank1.add_lattice_points: the live "Rank-1 Lattice Points"
 node group on a new object.
 
 scatter_object() is the Python API behind the operator and the headless
@@ -193,25 +193,6 @@ class RANK1_OT_add_lattice_points(bpy.types.Operator):
         obj.select_set(True)
         context.view_layer.objects.active = obj
         return {'FINISHED'}
-
-
-def draw_object_menu(self, context):
-    self.layout.separator()
-    self.layout.operator(RANK1_OT_scatter.bl_idname, icon='OUTLINER_OB_POINTCLOUD')
-
-
-def draw_add_mesh(self, context):
-    self.layout.operator(RANK1_OT_add_lattice_points.bl_idname, icon='NODETREE')
-
-
-def register():
-    bpy.types.VIEW3D_MT_object.append(draw_object_menu)
-    bpy.types.VIEW3D_MT_mesh_add.append(draw_add_mesh)
-
-
-def unregister():
-    bpy.types.VIEW3D_MT_mesh_add.remove(draw_add_mesh)
-    bpy.types.VIEW3D_MT_object.remove(draw_object_menu)
 
 
 classes = (RANK1_OT_scatter, RANK1_OT_add_lattice_points)

@@ -1,0 +1,90 @@
+"""`rank1 scatter SCENE.blend --object NAME --count N ... --out OUT.blend`.
+
+Reading and writing .blend files needs Blender, so this command (plain
+Python, no bpy) checks its arguments, then runs blender/scatter_job.py in a
+child Blender process: this Blender's binary in background mode when
+called as `blender --command rank1 scatter`, else this Python with the bpy
+module.  The job writes a temporary .blend that is renamed onto OUT only
+when everything succeeded, never over an existing file without --overwrite.
+"""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+from .. import fileio
+from ..cli import int_pair, positive_int
+from ..errors import ParameterError
+from .placement import DOMAINS, MAX_REPEAT, NORMALS
+
+JOB = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "blender", "scatter_job.py")
+JOB_FAILED = 2     # the job's exit status for a user error (its last stderr line is the message)
+
+
+def add_commands(subparsers, common):
+    parser = subparsers.add_parser(
+        "scatter", parents=[common], help="scatter rank-1 lattice points on a mesh in a .blend file",
+        description="Place the points of the exact MMD lattice (or a lattice sequence) on a mesh object, "
+                    "through its UV map or by area, and save the scene with the new point object.")
+    parser.add_argument("scene", metavar="SCENE", help="a .blend file")
+    parser.add_argument("--object", required=True, help="name of the mesh object")
+    parser.add_argument("--count", required=True, type=positive_int("--count", 1, (1 << 31) - 1),
+                        help="lattice points n (or sequence points with --sequence)")
+    parser.add_argument("--sequence", action="store_true", help="the first COUNT points of a lattice sequence")
+    parser.add_argument("--base", type=positive_int("--base", 2, 1 << 31), default=2,
+                        help="base of the lattice sequence (default 2)")
+    parser.add_argument("--g", type=int_pair("--g", low=0), help="custom generator G1,G2 (default: searched)")
+    where = parser.add_mutually_exclusive_group()
+    where.add_argument("--uv-map", default="", help="UV map to place through (default: the active render one)")
+    where.add_argument("--area", action="store_true", help="place uniformly by surface area instead of by UV")
+    parser.add_argument("--domain", choices=DOMAINS, default="UNIT",
+                        help="UV domain: the unit square or the UV bounds (default UNIT)")
+    parser.add_argument("--repeat", type=positive_int("--repeat", 1, MAX_REPEAT), default=1,
+                        help="tile repeat x repeat copies over the UV domain")
+    parser.add_argument("--normals", choices=NORMALS, default="FACE", help="face or smooth normals")
+    parser.add_argument("--instances", action="store_true", help="add the Rank-1 Instances modifier")
+    parser.add_argument("--out", required=True, help="the .blend file to write")
+    parser.add_argument("--overwrite", action="store_true", help="replace OUT if it exists")
+    parser.set_defaults(handler=run)
+
+
+def _command(args):
+    bpy = sys.modules.get("bpy")
+    binary = getattr(getattr(bpy, "app", None), "binary_path", "") if bpy else ""
+    if binary:
+        return [binary, "-b", "--factory-startup", "--python-exit-code", "1", "--python", JOB, "--", *args]
+    return [sys.executable, JOB, *args]
+
+
+def run_job(spec):
+    """Run the scatter job on a spec dict; its JSON answer, or ParameterError with its message."""
+    with tempfile.TemporaryDirectory(prefix="rank1-") as folder:
+        answer = os.path.join(folder, "answer.json")
+        env = dict(os.environ, RANK1_SYS_PATH=os.pathsep.join(p for p in sys.path if p))
+        result = subprocess.run(_command([json.dumps(spec), answer]), capture_output=True, text=True, env=env)
+        if result.returncode != 0 or not os.path.exists(answer):
+            lines = (result.stderr or result.stdout).strip().splitlines()
+            if any("No module named 'bpy'" in line for line in lines):
+                raise ParameterError("scatter needs Blender to read SCENE: install the bpy module "
+                                     "(pip install bpy) or run `blender --command rank1 scatter ...`")
+            message = lines[-1] if lines else "no message"
+            if result.returncode != JOB_FAILED:
+                message = f"the Blender job failed: {message}"
+            raise ParameterError(message.removeprefix("rank1: "))
+        with open(answer) as stream:
+            return json.load(stream)
+
+
+def run(args):
+    if not os.path.isfile(args.scene):
+        raise ParameterError(f"SCENE: {args.scene} is not a file")
+    spec = {"scene": os.path.abspath(args.scene), "object": args.object, "count": args.count,
+            "placement": "AREA" if args.area else "UV", "kind": "SEQUENCE" if args.sequence else "LATTICE",
+            "g": list(args.g) if args.g else None, "base": args.base, "uv_map": args.uv_map,
+            "domain": args.domain, "repeat": args.repeat, "normals": args.normals, "instances": args.instances}
+    with fileio.atomic_output(args.out, args.overwrite, "--out", suffix=".blend") as temporary:
+        spec["out"] = temporary
+        answer = run_job(spec)
+    answer["out"] = os.path.abspath(args.out)
+    yield answer
