@@ -1,0 +1,223 @@
+"""Rank-1 scatter placement (numpy), checked independently of the code under test.
+
+The lattice numerators come from Python integers (i·g mod n); which UV
+triangle holds a point is decided by brute force over every triangle with
+exact rational orientation tests; positions are rebuilt from barycentrics
+solved per point with numpy.linalg.solve.
+"""
+from fractions import Fraction
+
+import numpy as np
+import pytest
+
+from rank1_lattice import core, limits, scatter
+from rank1_lattice.errors import BudgetError, ParameterError
+
+
+def grid(k, warp=0.0, seed=0):
+    """A k × k quad grid on [0, 1]², split into triangles, z warped; uv = (x, y)."""
+    xs = np.linspace(0.0, 1.0, k + 1)
+    x, y = np.meshgrid(xs, xs)
+    z = warp * np.sin(3 * x) * np.cos(2 * y)
+    vertices = np.stack([x.ravel(), y.ravel(), z.ravel()], 1)
+    idx = np.arange((k + 1) ** 2).reshape(k + 1, k + 1)
+    a, b, c, d = idx[:-1, :-1].ravel(), idx[:-1, 1:].ravel(), idx[1:, 1:].ravel(), idx[1:, :-1].ravel()
+    triangles = np.stack([np.stack([a, b, c], 1), np.stack([a, c, d], 1)], 1).reshape(-1, 3)
+    faces = np.repeat(np.arange(k * k), 2)
+    return vertices, triangles, faces
+
+
+def plane_surface(k=6, warp=0.0):
+    vertices, triangles, faces = grid(k, warp)
+    return scatter.surface_from_arrays(vertices, triangles, faces, uv=vertices[triangles][:, :, :2])
+
+
+def numerators(n, g):
+    return np.array([[(i * g[0]) % n, (i * g[1]) % n] for i in range(n)], dtype=np.int64)
+
+
+def orient(a, b, c):
+    return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+
+
+def contains(tri, q):
+    """Exact: q in the closed triangle (rational arithmetic on the float values)."""
+    t = [(Fraction(float(u)), Fraction(float(v))) for u, v in tri]
+    q = (Fraction(float(q[0])), Fraction(float(q[1])))
+    s = [orient(t[0], t[1], q), orient(t[1], t[2], q), orient(t[2], t[0], q)]
+    return all(v >= 0 for v in s) or all(v <= 0 for v in s)
+
+
+def test_uv_points_are_the_lattice_exactly():
+    n, g = 1000, (1, 233)
+    surface = plane_surface(5, warp=0.3)
+    points = scatter.scatter_uv(surface, core.points(n, g))
+    assert points.count == n                      # the grid covers the whole unit square
+    assert np.array_equal(points.index, np.arange(n))
+    scaled = points.uv * n
+    assert np.abs(scaled - np.round(scaled)).max() < 1e-9
+    assert np.array_equal(np.round(scaled).astype(np.int64), numerators(n, g))
+    assert np.allclose(points.rank, np.arange(n) / n)
+
+
+def test_uv_placement_matches_brute_force():
+    # A warped grid whose UVs are jittered and cover only part of the square: some points drop.
+    vertices, triangles, faces = grid(4, warp=0.5)
+    rng = np.random.default_rng(3)
+    uv_vertices = 0.1 + 0.8 * vertices[:, :2] + rng.uniform(-0.02, 0.02, (len(vertices), 2))
+    uv = uv_vertices[triangles]
+    surface = scatter.surface_from_arrays(vertices, triangles, faces, uv=uv)
+    n, g = 377, (1, 233)
+    unit = core.points(n, g)
+    points = scatter.scatter_uv(surface, unit)
+    placed = dict(zip(points.index.tolist(), range(points.count)))
+    for i in range(n):
+        holders = [t for t in range(len(triangles)) if contains(uv[t], unit[i])]
+        if not holders:
+            assert i not in placed
+            continue
+        j = placed[i]
+        assert points.triangle[j] == holders[0]            # the lowest triangle wins on shared edges
+        t = holders[0]
+        # Barycentrics solved independently from the UV triangle, then the 3D point from them.
+        m = np.array([[uv[t, 1, 0] - uv[t, 0, 0], uv[t, 2, 0] - uv[t, 0, 0]],
+                      [uv[t, 1, 1] - uv[t, 0, 1], uv[t, 2, 1] - uv[t, 0, 1]]])
+        b1, b2 = np.linalg.solve(m, unit[i] - uv[t, 0])
+        expected = (1 - b1 - b2) * vertices[triangles[t, 0]] + b1 * vertices[triangles[t, 1]] + b2 * vertices[triangles[t, 2]]
+        assert np.allclose(points.positions[j], expected, atol=1e-9)
+        assert points.face_index[j] == faces[t]
+    assert 0 < points.count < n
+
+
+def test_points_lie_on_their_triangle_with_unit_face_normals():
+    surface = plane_surface(7, warp=0.8)
+    for points in (scatter.scatter_uv(surface, core.points(2000, (1, 1364))),
+                   scatter.scatter_area(surface, core.points(2000, (1, 1364)))):
+        p = surface.corners[points.triangle]
+        normal = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+        normal /= np.linalg.norm(normal, axis=1, keepdims=True)
+        distance = np.einsum("nj,nj->n", points.positions - p[:, 0], normal)
+        assert np.abs(distance).max() < 1e-12               # in the triangle's plane
+        assert points.barycentric.min() >= 0 and np.allclose(points.barycentric.sum(1), 1)
+        assert np.allclose(points.normals, normal)
+
+
+def test_overlapping_islands_lowest_face_wins():
+    # Two faces with the same UV triangle, the second listed first in space.
+    vertices = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 5], [1, 0, 5], [0, 1, 5]], float)
+    triangles = np.array([[0, 1, 2], [3, 4, 5]])
+    uv = np.array([[[0, 0], [1, 0], [0, 1]]] * 2, float)
+    surface = scatter.surface_from_arrays(vertices, triangles, [7, 3], uv=uv)
+    points = scatter.scatter_uv(surface, core.points(64, (1, 19)))
+    assert set(points.triangle.tolist()) == {0} and set(points.face_index.tolist()) == {7}
+    assert np.all(points.positions[:, 2] == 0)
+
+
+def test_area_placement_counts_are_proportional_to_area():
+    # The lattice's x coordinates are exactly k/n (gcd(g1, n) = 1), so every triangle's
+    # share of the cumulative area table holds n·A_t/A points, give or take one.
+    vertices, triangles, faces = grid(3, warp=0.7)
+    surface = scatter.surface_from_arrays(vertices, triangles, faces)
+    n, g = 4096, (1, 1053)
+    points = scatter.scatter_area(surface, core.points(n, g))
+    p = surface.corners
+    area = 0.5 * np.linalg.norm(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), axis=1)
+    counts = np.bincount(points.triangle, minlength=len(area))
+    assert np.abs(counts - n * area / area.sum()).max() <= 1.0 + 1e-9
+    assert points.count == n and np.array_equal(points.index, np.arange(n))
+
+
+def test_square_to_triangle_is_area_preserving():
+    # Equal areas in the square map to equal areas: a fine grid of cells lands uniformly.
+    u, v = (a.ravel() for a in np.meshgrid((np.arange(200) + 0.5) / 200, (np.arange(200) + 0.5) / 200))
+    b = scatter.placement.square_to_triangle(u, v)
+    assert b.min() >= 0 and np.allclose(b.sum(1), 1)
+    histogram = np.histogram2d(b[:, 0], b[:, 1], bins=4, range=[[0, 1], [0, 1]])[0]
+    inside = histogram[np.add.outer(np.arange(4), np.arange(4)) < 3]   # cells wholly inside the triangle
+    assert np.allclose(inside / inside.mean(), 1, atol=0.02)
+
+
+def test_sequence_is_progressive_points_that_stay_do_not_move():
+    surface = plane_surface(6, warp=0.4)
+    base, g = 2, (1, 182667)
+    full = core.sequence_points(1024, base, g)
+    for place in (lambda pts: scatter.scatter_uv(surface, pts), lambda pts: scatter.scatter_area(surface, pts)):
+        everything, half = place(full), place(full[:512])
+        kept = everything.rank < 0.5           # density 1 -> 0.5 by comparing rank
+        assert np.array_equal(everything.index[kept], half.index)
+        assert np.array_equal(everything.positions[kept], half.positions)
+
+
+def test_repeat_tiles_the_lattice_and_keeps_rank_progressive():
+    surface = plane_surface(4)
+    n, g, r = 89, (1, 55), 3
+    points = scatter.scatter_uv(surface, core.points(n, g), repeat=r)
+    assert points.total == n * r * r and points.count == n * r * r
+    scaled = np.round(points.uv * r * n).astype(np.int64) % n     # each copy is the lattice again
+    i = points.index // (r * r)
+    assert np.array_equal(scaled, numerators(n, g)[i])
+    assert np.all((points.rank * n > i - 1e-9) & (points.rank * n < i + 1))   # rank ≈ i / n
+
+
+def test_bounds_domain_and_deterministic():
+    surface = plane_surface(4)
+    shifted = scatter.surface_from_arrays(surface.corners.reshape(-1, 3), np.arange(surface.count * 3).reshape(-1, 3),
+                                          uv=surface.uv * 2 + 3)
+    a = scatter.scatter(shifted, 500, domain="BOUNDS")[1]
+    b = scatter.scatter(shifted, 500, domain="BOUNDS")[1]
+    assert a.count == 500 and np.array_equal(a.positions, b.positions)
+    assert scatter.scatter(shifted, 500, domain="UNIT")[1].count == 0      # UVs in [3, 5]²: none in the unit square
+
+
+def test_searched_lattice_uses_the_surface_aspect():
+    vertices, triangles, faces = grid(4)
+    stretched = vertices * [4.0, 1.0, 1.0]                     # 4 wide, 1 deep, uv still the unit square
+    surface = scatter.surface_from_arrays(stretched, triangles, faces, uv=vertices[triangles][:, :, :2])
+    lattice, _ = scatter.scatter(surface, 512)
+    assert lattice.aspect == (4, 1)
+    assert lattice.g == core.search(512, "exact", aspect=(4, 1)).g
+
+
+def test_zero_area_faces_get_no_points():
+    vertices, triangles, faces = grid(2)
+    vertices = np.vstack([vertices, [[0.5, 0.5, 0], [0.5, 0.5, 0]]])
+    triangles = np.vstack([triangles, [[4, len(vertices) - 2, len(vertices) - 1]]])   # a degenerate sliver
+    surface = scatter.surface_from_arrays(vertices, triangles, uv=np.vstack([vertices[triangles[:-1]][:, :, :2], [[[0, 0], [1, 0], [0, 1]]]]))
+    for points in (scatter.scatter_uv(surface, core.points(300, (1, 121))), scatter.scatter_area(surface, core.points(300, (1, 121)))):
+        assert len(surface.corners) - 1 not in points.triangle
+        assert points.skipped_triangles == 1
+
+
+@pytest.mark.parametrize("make, message", [
+    (lambda: scatter.surface_from_arrays(np.zeros((3, 3)), np.zeros((0, 3), int)), "no faces"),
+    (lambda: scatter.surface_from_arrays(np.zeros((3, 3)), [[0, 1, 2]]), "zero area"),
+    (lambda: scatter.scatter(plane_surface(2), 10, placement="UV").__class__ and
+     scatter.scatter_uv(scatter.surface_from_arrays(*grid(2)[:2]), core.points(10, (1, 3))), "no UV map"),
+    (lambda: scatter.scatter_uv(scatter.surface_from_arrays(*grid(2)[:2], uv=np.zeros((8, 3, 2))), core.points(10, (1, 3))),
+     "zero area in the UV map"),
+    (lambda: scatter.scatter_uv(plane_surface(2), core.points(10, (1, 3)), repeat=0), "repeat must be"),
+    (lambda: scatter.scatter(plane_surface(2), 10, placement="SPHERE"), "placement must be"),
+    (lambda: scatter.scatter(plane_surface(2), 10, kind="SEQUENCE", base=1), "base must be"),
+    (lambda: scatter.scatter(plane_surface(2), 10, g=(2, 4)), "g"),
+    (lambda: scatter.surface_from_arrays([[np.nan, 0, 0], [1, 0, 0], [0, 1, 0]], [[0, 1, 2]]), "non-finite"),
+])
+def test_bad_input_is_one_clear_error(make, message):
+    with pytest.raises(ParameterError, match=message):
+        make()
+
+
+def test_count_over_the_memory_budget_is_refused_before_work():
+    limits.set_budget(1 << 20)
+    try:
+        with pytest.raises(BudgetError, match="scatter of 100000 points"):
+            scatter.scatter(plane_surface(2), 100000)
+    finally:
+        limits.set_budget(None)
+
+
+def test_non_manifold_mesh_is_scattered_face_by_face():
+    # Three triangles on one edge (non-manifold) and a loose one: every face gets its share.
+    vertices = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [5, 5, 5], [6, 5, 5], [5, 6, 5]], float)
+    triangles = np.array([[0, 1, 2], [0, 1, 3], [0, 1, 4], [5, 6, 7]])
+    points = scatter.scatter_area(scatter.surface_from_arrays(vertices, triangles), core.points(400, (1, 153)))
+    assert np.array_equal(np.bincount(points.triangle), [100, 100, 100, 100])
