@@ -15,7 +15,7 @@ PARTIAL=$ROOT.partial
 LOG=$ROOT.log
 # python3-openimageio: Debian's blender does not pull it in, and without it
 # the image features (bake, checkerboard comparison) report OpenImageIO missing.
-PACKAGES="blender python3-openimageio xvfb xauth libgl1-mesa-dri xdotool x11-utils python3-numpy python3-pytest"
+PACKAGES="blender python3-openimageio xvfb xauth libgl1-mesa-dri xdotool x11-utils x11-apps python3-numpy python3-pytest"
 
 fail() { echo "make_chroot: cannot make the Debian trixie chroot for the real-Blender tests: $* (log: $LOG)" >&2; exit 1; }
 complete() { [ -x "$ROOT/usr/bin/blender" ] && [ "$(sed -n 2p "$ROOT/.rank1-complete" 2>/dev/null)" = "$PACKAGES" ]; }
@@ -62,6 +62,7 @@ for m in proc dev dev/pts; do
     ours=("$TARGET/$m" "${ours[@]}")
 done
 cp /etc/resolv.conf "$TARGET/etc/resolv.conf"
+ln -sf /proc/self/mounts "$TARGET/etc/mtab"      # Blender lists mounted file systems
 echo "deb $MIRROR trixie main" >"$TARGET/etc/apt/sources.list"
 in_chroot() { chroot "$TARGET" env DEBIAN_FRONTEND=noninteractive LC_ALL=C "$@" >>"$LOG" 2>&1; }
 in_chroot apt-get update || fail "apt-get update in the chroot failed ($MIRROR)"

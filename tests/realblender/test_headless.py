@@ -1,0 +1,114 @@
+"""The installed extension in a real Blender, headless (`blender -b`):
+every operator, every `blender --command rank1 ...` command, every sample
+scene opening, and a scene this Blender cannot read as one clear line."""
+import json
+import os
+
+import pytest
+
+from conftest import REPO, console_problems, results
+
+IMAGE = os.path.join(REPO, "sample_scenes", "images", "grace_hopper.jpg")
+OPERATOR_CHECKS = ["extension_enabled_from_user_repository", "search_exact_n56", "search_sequence_table1",
+                   "search_anisotropic", "search_bad_input_is_one_line", "add_point_set_lattice",
+                   "add_point_set_sequence_with_cells", "bake_lattice_texture", "checkerboard_scene_opens",
+                   "checkerboard_comparison"]
+
+
+@pytest.fixture(scope="module")
+def scene(user_blender, tmp_path_factory):
+    """The checkerboard sample scene, built by this Blender from its script."""
+    path = tmp_path_factory.mktemp("scene") / "checkerboard.blend"
+    built = user_blender.run("-b", "--factory-startup", "--python-exit-code", "1", "--python",
+                             os.path.join(REPO, "sample_scenes", "build_checkerboard_scene.py"), "--", str(path))
+    assert built.returncode == 0 and path.is_file(), built.output
+    return str(path)
+
+
+@pytest.fixture(scope="module")
+def operators(user_blender, scene, tmp_path_factory):
+    out = tmp_path_factory.mktemp("operators")
+    run = user_blender.run("-b", "--python", os.path.join(REPO, "tests", "realblender", "headless_checks.py"),
+                           "--", str(out), scene, IMAGE)
+    return run
+
+
+@pytest.mark.parametrize("name", OPERATOR_CHECKS)
+def test_operator(operators, name):
+    found = results(operators.output)
+    assert name in found, f"{name} did not run:\n{operators.output[-3000:]}"
+    passed, detail = found[name]
+    assert passed, detail
+
+
+def test_operators_console_is_clean(operators):
+    assert "RANK1 DONE" in operators.output, operators.output[-3000:]
+    assert not console_problems(operators.output), console_problems(operators.output)
+
+
+def rank1(user_blender, *args, cwd=None):
+    return user_blender.run("-b", "--command", "rank1", *args, cwd=cwd)
+
+
+def json_lines(run):
+    return [json.loads(line) for line in run.stdout.splitlines() if line.startswith("{")]
+
+
+def test_command_search(user_blender):
+    run = rank1(user_blender, "search", "--n", "56", "--json")
+    assert run.returncode == 0, run.output
+    assert json_lines(run)[0]["g"] == [7, 4] and json_lines(run)[0]["min_dist_sq"] == 64
+
+
+def test_command_mindist(user_blender):
+    run = rank1(user_blender, "mindist", "--n", "56", "--g", "4,7", "--json")
+    assert run.returncode == 0 and json_lines(run)[0]["min_dist_sq"] == 64, run.output
+
+
+def test_command_sequence(user_blender):
+    run = rank1(user_blender, "sequence", "--base", "3", "--m-max", "7", "--method", "restricted", "--json")
+    assert run.returncode == 0 and json_lines(run)[0]["g"] == [47, 19], run.output
+
+
+def test_command_anisotropic(user_blender):
+    run = rank1(user_blender, "anisotropic", "--n", "56", "--angle", "303", "--width", "0.3", "--json")
+    assert run.returncode == 0 and "similarity" in json_lines(run)[0], run.output
+
+
+def test_command_points(user_blender, tmp_path):
+    run = rank1(user_blender, "points", "--n", "1024", "--g", "31,15", "--out", str(tmp_path / "p.npy"))
+    assert run.returncode == 0 and (tmp_path / "p.npy").stat().st_size >= 1024 * 16, run.output
+
+
+def test_command_bake(user_blender, tmp_path):
+    run = rank1(user_blender, "bake", IMAGE, "--n", "1024", "--mode", "tensor", "--out", str(tmp_path / "l.exr"), "--json")
+    assert run.returncode == 0 and (tmp_path / "l.exr").is_file(), run.output
+
+
+def test_command_checkerboard(user_blender, scene, tmp_path):
+    run = rank1(user_blender, "checkerboard", scene, "--out", str(tmp_path / "cmp"), "--resolution", "64x32",
+                "--spp", "4", "--reference-spp", "256", "--json")
+    assert run.returncode == 0, run.output
+    assert (tmp_path / "cmp" / "comparison.json").is_file() and (tmp_path / "cmp" / "error_vs_spp.png").is_file()
+    assert not console_problems(run.output), console_problems(run.output)
+
+
+def test_command_reproduce(user_blender, tmp_path):
+    run = rank1(user_blender, "reproduce", "--out", str(tmp_path / "paper"))
+    assert run.returncode == 0 and (tmp_path / "paper" / "reproduce.md").is_file(), run.output
+
+
+def test_command_bad_argument_is_one_line(user_blender):
+    run = rank1(user_blender, "search", "--n", "0")
+    assert run.returncode == 2, run.output
+    assert "Traceback" not in run.output and "--n" in run.stderr, run.output
+
+
+def test_scene_from_a_newer_blender_is_one_clear_line(user_blender, tmp_path):
+    """A .blend this Blender cannot read: one line naming the scene, no traceback."""
+    newer = tmp_path / "newer.blend"
+    newer.write_bytes(b"BLENDER17-01v0503" + b"\0" * 4096)      # a Blender 5.3 header, nothing readable
+    run = rank1(user_blender, "checkerboard", str(newer), "--out", str(tmp_path / "cmp"))
+    assert run.returncode == 2, run.output
+    errors = [line for line in run.stderr.splitlines() if "SCENE" in line]
+    assert len(errors) == 1 and "Traceback" not in run.output, run.output
