@@ -194,6 +194,7 @@ def set_modifier_inputs(modifier, **values):
                 getattr(holder, item.identifier).value = values[item.name]
             else:
                 modifier[item.identifier] = values[item.name]
+    modifier.id_data.update_tag()      # an ID property write alone does not re-evaluate (5.0)
 
 
 def add_lattice_points_object(context, n, g, name=None):

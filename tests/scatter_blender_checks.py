@@ -1,0 +1,189 @@
+"""Blender checks for Rank-1 Scatter and its node groups (run by test_scatter_blender.py).
+
+    python tests/scatter_blender_checks.py WORKDIR            (bpy module)
+    blender -b --factory-startup --python tests/scatter_blender_checks.py -- WORKDIR
+
+Every check reads the result back from Blender (attributes, the evaluated
+depsgraph) and compares it with an independent computation: Python-integer
+lattice numerators and point-to-triangle distances on the source mesh.
+"""
+import sys
+
+import bpy
+import numpy as np
+
+import rank1_lattice
+from rank1_lattice.blender import geometry_nodes, scatter_io, scatter_ops
+
+ARGS = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else sys.argv[1:]
+
+
+def check(condition, what):
+    if not condition:
+        raise AssertionError(what)
+    print("ok:", what)
+
+
+def attribute(data, name, width=1):
+    layer = data.attributes[name]
+    count = len(layer.data)
+    values = np.empty(count * width, dtype=np.int32 if layer.data_type == 'INT' else np.float32)
+    layer.data.foreach_get("vector" if width > 1 else "value", values)
+    return values.reshape(count, width) if width > 1 else values
+
+
+def source_triangles(obj):
+    """Corner positions (T, 3, 3) and polygon of each loop triangle of the evaluated mesh."""
+    evaluated = obj.evaluated_get(bpy.context.evaluated_depsgraph_get())
+    mesh = evaluated.to_mesh()
+    mesh.calc_loop_triangles()
+    co = np.array([v.co[:] for v in mesh.vertices])
+    tris = np.array([t.vertices[:] for t in mesh.loop_triangles])
+    faces = np.array([t.polygon_index for t in mesh.loop_triangles])
+    evaluated.to_mesh_clear()
+    return co[tris], faces
+
+
+def distance_to_triangles(points, corners):
+    """Distance of each point to the nearest of the given triangles (brute force, per point)."""
+    best = np.full(len(points), np.inf)
+    for a, b, c in corners:
+        ab, ac = b - a, c - a
+        normal = np.cross(ab, ac)
+        normal /= np.linalg.norm(normal)
+        d = points - a
+        plane = d @ normal
+        q = d - plane[:, None] * normal
+        # Barycentrics of the projection; inside -> the plane distance, else the edges.
+        m = np.array([[ab @ ab, ab @ ac], [ab @ ac, ac @ ac]])
+        uv = np.linalg.solve(m, np.stack([q @ ab, q @ ac]))
+        inside = (uv[0] >= -1e-6) & (uv[1] >= -1e-6) & (uv.sum(0) <= 1 + 1e-6)
+        best = np.where(inside, np.minimum(best, np.abs(plane)), best)
+    return best
+
+
+def check_scatter_on_sphere():
+    bpy.ops.mesh.primitive_uv_sphere_add(segments=24, ring_count=12, radius=1.5)
+    sphere = bpy.context.active_object
+    before = len(bpy.data.objects)
+    check(bpy.ops.rank1.scatter(count=2000, placement='UV', normals='SMOOTH') == {'FINISHED'}, "scatter operator runs")
+    obj = bpy.context.active_object
+    check(len(bpy.data.objects) == before + 1 and obj is not sphere, "one new object, made active")
+    data = obj.data
+    kind = 'POINTCLOUD' if scatter_io.point_clouds_available() else 'MESH'
+    check(obj.type == kind, f"output is a {kind.lower()} (point clouds sizable from Python: {kind == 'POINTCLOUD'})")
+    settings = eval(obj["rank1_scatter"])
+    n, g = settings["count"], tuple(settings["g"])
+    check(settings["searched"] and (n, g) == (2000, rank1_lattice.search(2000, aspect=tuple(settings["aspect"])).g),
+          f"the exact MMD lattice for n = 2000 in the UV map's aspect {settings['aspect']}: g = {g}")
+    position = attribute(data, "position", 3).astype(np.float64)
+    index, rank = attribute(data, "index"), attribute(data, "rank")
+    uv, normal, face = attribute(data, "uv", 2), attribute(data, "normal", 3), attribute(data, "face_index")
+    check(0 < len(index) <= n and np.all(np.diff(index) > 0), f"{len(index)} of {n} points kept, in lattice order")
+    i = index.astype(np.int64)
+    expected = np.stack([(i * g[0]) % n, (i * g[1]) % n], 1)
+    check(np.array_equal(np.round(uv.astype(np.float64) * n).astype(np.int64), expected),
+          "uv is the lattice point (i·g mod n)/n of the index, exactly (integers)")
+    check(np.allclose(rank, i / n, atol=1e-6), "rank = index / count")
+    check(np.allclose(np.linalg.norm(normal, axis=1), 1, atol=1e-5), "normals are unit")
+    corners, faces = source_triangles(sphere)
+    check(face.min() >= 0 and face.max() < len(sphere.data.polygons), "face_index names a source polygon")
+    worst = 0.0
+    for f in np.unique(face):
+        sel = face == f
+        worst = max(worst, distance_to_triangles(position[sel], corners[faces == f]).max())
+    check(worst < 1e-5, f"every point lies on its face (largest distance {worst:.2e})")
+    check(np.allclose(np.array(obj.matrix_world), np.array(sphere.matrix_world)), "the object has the source's transform")
+    return sphere, obj
+
+
+def check_area_and_errors():
+    bpy.ops.mesh.primitive_plane_add(size=2, location=(5, 0, 0))
+    plane = bpy.context.active_object
+    plane.data.uv_layers.remove(plane.data.uv_layers[0])
+    plane.data.update()
+    before = len(bpy.data.objects)
+    try:
+        bpy.ops.rank1.scatter(count=100, placement='UV')
+        failed = ""
+    except RuntimeError as error:
+        failed = str(error)
+    check("no UV map" in failed and len(bpy.data.objects) == before, f"no UV map: one clear error, nothing added ({failed.strip()})")
+    bpy.context.view_layer.objects.active = plane
+    check(bpy.ops.rank1.scatter(count=729, placement='AREA', kind='SEQUENCE', base=3) == {'FINISHED'}, "area placement of a sequence")
+    data = bpy.context.active_object.data
+    position = attribute(data, "position", 3)
+    check(len(position) == 729 and np.abs(position[:, 2]).max() < 1e-6 and np.abs(position[:, :2]).max() <= 1 + 1e-6,
+          "every sequence point on the plane")
+    counts = np.histogram2d(position[:, 0], position[:, 1], bins=3, range=[[-1, 1], [-1, 1]])[0]
+    check(counts.min() >= 0.7 * 729 / 9, f"area placement covers the plane evenly (cells {counts.min():.0f}..{counts.max():.0f})")
+    bpy.ops.object.empty_add()
+    try:
+        scatter_ops.scatter_object(bpy.context, bpy.context.active_object, 10)
+        failed = ""
+    except rank1_lattice.errors.ParameterError as error:
+        failed = str(error)
+    check("not a mesh" in failed, f"not a mesh: {failed}")
+    check('UNDO' in scatter_ops.RANK1_OT_scatter.bl_options and 'REGISTER' in scatter_ops.RANK1_OT_scatter.bl_options,
+          "scatter is one undo step with a redo panel (REGISTER, UNDO)")
+
+
+def instance_positions(obj):
+    """World positions of the instances `obj` makes, from the evaluated depsgraph."""
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    found = [tuple(i.matrix_world.translation) for i in depsgraph.object_instances
+             if i.is_instance and i.parent is not None and i.parent.original == obj]
+    return np.array(found, dtype=np.float32).reshape(-1, 3)
+
+
+def check_instances(sphere, points_obj):
+    bpy.ops.mesh.primitive_cube_add(size=0.05, location=(0, 0, 10))
+    cube = bpy.context.active_object
+    modifier = geometry_nodes.add_instances_modifier(points_obj, sphere, cube)
+    rank = attribute(points_obj.data, "rank")
+    position = attribute(points_obj.data, "position", 3)
+    seen = {}
+    for density in (1.0, 0.5, 0.25):
+        geometry_nodes.set_modifier_inputs(modifier, Density=density)
+        seen[density] = instance_positions(points_obj)
+        check(len(seen[density]) == int((rank < density).sum()), f"density {density}: instances where rank < density ({len(seen[density])})")
+    check(np.allclose(seen[0.5], position[rank < 0.5], atol=1e-6) and np.allclose(seen[0.25], position[rank < 0.25], atol=1e-6),
+          "thinning keeps the remaining instances exactly where they were")
+    # Density from a vertex group on the source: weight 1 for z > 0, 0 below.
+    group = sphere.vertex_groups.new(name="top")
+    group.add([v.index for v in sphere.data.vertices if v.co.z > 1e-6], 1.0, 'REPLACE')
+    geometry_nodes.set_modifier_inputs(modifier, Density=1.0, **{"Density Attribute": "top"})
+    kept = instance_positions(points_obj)
+    check(len(kept) > 0 and kept[:, 2].min() > -0.2 and len(kept) < len(position),
+          f"vertex-group density keeps the top ({len(kept)} of {len(position)}, lowest z {kept[:, 2].min():.2f})")
+
+
+def check_lattice_points_nodes():
+    for n, g in ((1, (0, 0)), (1000, (977, 445)), (4093, (1, 1527)), (65521, (65520, 12345)), (65536, (40503, 1))):
+        obj = geometry_nodes.add_lattice_points_object(bpy.context, n, g)
+        geometry = obj.evaluated_get(bpy.context.evaluated_depsgraph_get()).evaluated_geometry()
+        cloud = geometry.pointcloud        # valid while `geometry` lives
+        i = np.arange(n, dtype=np.int64)
+        x, y = attribute(cloud, "lattice_x"), attribute(cloud, "lattice_y")
+        exact = np.array_equal(x, (i * g[0]) % n) and np.array_equal(y, (i * g[1]) % n)
+        position = attribute(cloud, "position", 3)
+        same = np.array_equal(position[:, :2], rank1_lattice.points(n, g).astype(np.float32)) if n > 1 else True
+        check(exact and same, f"Rank-1 Lattice Points nodes n={n} g={g}: numerators exact, positions = core (float32)")
+    geometry_nodes.set_modifier_inputs(obj.modifiers[0], n=4, g1=(1 << 24) + 1)
+    geometry = obj.evaluated_get(bpy.context.evaluated_depsgraph_get()).evaluated_geometry()
+    cloud = geometry.pointcloud
+    check(cloud is None or len(cloud.points) == 0, "g beyond 2^24 gives no points (refused)")
+    try:
+        geometry_nodes.check_node_lattice(70000, (1, 3))
+        failed = ""
+    except rank1_lattice.errors.ParameterError as error:
+        failed = str(error)
+    check("1..65536" in failed, f"n beyond 2^16: {failed}")
+
+
+rank1_lattice.register()
+sphere, points_obj = check_scatter_on_sphere()
+check_area_and_errors()
+check_instances(sphere, points_obj)
+check_lattice_points_nodes()
+print("ALL SCATTER CHECKS PASSED")
