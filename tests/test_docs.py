@@ -20,6 +20,7 @@ MAX_BYTES = 2 << 20
 
 CITATION = re.compile(r"docs/([\w.-]+\.md)(?:#([\w%-]+))?(?:,? ['\"“‘]([^'\"”’\n]+)['\"”’])?")
 MARKDOWN_LINK = re.compile(r"\[[^\]\n]*\]\(([^)\s]+)\)")
+README_SECTION = re.compile(r"README(?:\.md)?[,:]? +['\"“‘]([^'\"”’\n]+)['\"”’]")
 # Spelled in pieces so that this file does not match itself.
 FORBIDDEN = ("../" + "shared", "math" + "-notes", "notes " + "§")
 
@@ -88,6 +89,15 @@ def test_anchor_follows_github():
     assert anchor("The `exact` search: λ1²") == "the-exact-search-λ1²"
 
 
+def test_citation_patterns():
+    assert CITATION.search("see docs/exact-search.md#tie-breaking.").groups() == (
+        "exact-search.md", "tie-breaking", None)
+    assert CITATION.search("see docs/lattices.md, 'Hermite normal form'").groups() == (
+        "lattices.md", None, "Hermite normal form")
+    assert README_SECTION.search('see README "Checkerboard" for how').group(1) == "Checkerboard"
+    assert README_SECTION.search("(README: 'What is exact')").group(1) == "What is exact"
+
+
 def test_headings_number_repeats_and_skip_code(tmp_path):
     page = tmp_path / "page.md"
     page.write_text("# Title\n## Cost\n```\n# not a heading\n```\n## Cost\n")
@@ -134,6 +144,14 @@ def test_every_link_in_readme_and_docs_resolves():
                 problem = check_target(full, fragment, None, f"{rel}:{line_of(text, match.start())}")
                 if problem:
                     problems.append(problem)
+    assert not problems, "\n".join(problems)
+
+
+def test_every_readme_section_citation_resolves():
+    known = {text.strip().lower() for text, _ in headings(os.path.join(ROOT, "README.md"))}
+    problems = [f"{rel}:{line_of(text, m.start())}: README has no heading {m.group(1)!r}"
+                for rel, text in text_files() if rel != os.path.join("tests", "test_docs.py")
+                for m in README_SECTION.finditer(text) if m.group(1).strip().lower() not in known]
     assert not problems, "\n".join(problems)
 
 
