@@ -1,10 +1,10 @@
-# The Blender extension: stage the add-on, the manifest and the core wheel,
-# build the zip with Blender's own tool and validate it.
+# The Blender extension: stage the add-on, the manifest, the core wheels and
+# the bundled matplotlib wheels (tools/stage_extension.py), build one zip per
+# platform with Blender's own tool and validate each.
 BLENDER_EXT := $(VENV53)/lib/python3.13/site-packages/bpy/5.3/scripts/addons_core/bl_pkg/cli/blender_ext.py
 EXT_VERSION := $(shell sed -n 's/^version = "\(.*\)"/\1/p' blender_manifest.toml)
-# The wheel the manifest lists (its file name must match what make core builds).
-EXT_WHEEL := $(notdir $(shell sed -n 's/^wheels = \["\(.*\)"\]/\1/p' blender_manifest.toml))
 EXT_STAGE := build/extension/rank1_lattice
+# The zip the tests install (linux-x64); `make extension` writes one per core wheel's platform.
 EXT_ZIP := dist/rank1_lattice-$(EXT_VERSION)-linux_x64.zip
 EXT_SOURCES := $(shell find rank1_lattice -name '*.py' -not -path '*/__pycache__/*')
 EXT_DEMO := $(DEMO_OUT)/extension
@@ -12,15 +12,12 @@ EXT_DEMO := $(DEMO_OUT)/extension
 .PHONY: extension test-extension demo-extension bench-pointset
 extension: $(EXT_ZIP)
 
-$(EXT_ZIP): blender_manifest.toml $(EXT_SOURCES) $(CORE_STAMP) $(VENV53)/.ready
-	@test -f $(WHEEL_DIR)/$(EXT_WHEEL) || { echo "blender_manifest.toml lists $(EXT_WHEEL) but $(WHEEL_DIR) holds: $$(ls $(WHEEL_DIR))" >&2; exit 1; }
-	rm -rf $(EXT_STAGE) && mkdir -p $(EXT_STAGE)/wheels dist
-	tar -C rank1_lattice --exclude=__pycache__ --exclude='*.so' --exclude='*.pyc' -cf - . | tar -C $(EXT_STAGE) -xf -
-	cp blender_manifest.toml $(EXT_STAGE)/
-	cp $(WHEEL_DIR)/$(EXT_WHEEL) $(EXT_STAGE)/wheels/
-	rm -f $@
+$(EXT_ZIP): blender_manifest.toml tools/stage_extension.py tools/extension_requirements.txt $(EXT_SOURCES) $(CORE_STAMP) $(VENV53)/.ready
+	mkdir -p dist && rm -f dist/rank1_lattice-$(EXT_VERSION)-*.zip
+	$(PY53) tools/stage_extension.py $(EXT_STAGE)
 	$(PY53) $(BLENDER_EXT) build --split-platforms --source-dir $(EXT_STAGE) --output-dir dist
-	$(PY53) $(BLENDER_EXT) validate $@
+	for zip in dist/rank1_lattice-$(EXT_VERSION)-*.zip; do $(PY53) $(BLENDER_EXT) validate $$zip; done
+	@ls -l dist/rank1_lattice-$(EXT_VERSION)-*.zip
 
 # Install the zip into a throw-away user repository, in both Blenders.
 test-extension: $(SETUP) $(EXT_ZIP)
