@@ -15,8 +15,8 @@ setup(
             sources=sources,
             define_macros=[("Py_LIMITED_API", "0x030B0000")],
             py_limited_api=True,
-            extra_compile_args=["-std=c11", "-O2", "-Wall", "-Wextra", "-Werror=implicit-function-declaration"] + extra,
-            extra_link_args=extra,
+            extra_compile_args=["-std=c11", "-O2", "-Wall", "-Wextra", "-Werror=implicit-function-declaration", "-pthread"] + extra,
+            extra_link_args=["-pthread"] + extra,   # batch calls and the exact search use threads
         )
     ],
     options={"bdist_wheel": {"py_limited_api": "cp311"}},

@@ -4,7 +4,10 @@ and `blender --command rank1`.
 Each command module offers add_commands(subparsers, common) and sets
 `handler` on its parsers: handler(args) yields JSON-ready dicts, one per
 output line.  User errors are ParameterError: exit status 2, one line on
-stderr, and {"error": ...} on stdout with --json.  No tracebacks.
+stderr, and {"error": ...} on stdout with --json.  Ctrl-C: exit status 130
+(the shell's convention for SIGINT), one line, no partial output file.  No
+tracebacks.  Long commands draw a progress line on stderr when it is a
+terminal (rank1_lattice.progress), unless --quiet.
 """
 import argparse
 import importlib
@@ -22,6 +25,8 @@ COMMANDS = {
     "bake": ".texture.cli", "checkerboard": ".checkerboard.cli", "scatter": ".scatter.cli",
 }
 PROGRAM = "rank1"
+EXIT_USAGE = 2
+EXIT_INTERRUPTED = 130      # 128 + SIGINT
 
 
 class _Parser(argparse.ArgumentParser):
@@ -38,6 +43,7 @@ def build_parser(command=None):
     parser = _Parser(prog=PROGRAM, description="Exact 2D rank-1 lattices: search, points, textures, anti-aliasing.")
     common = _Parser(add_help=False)
     common.add_argument("--json", action="store_true", help="print one JSON object per line")
+    common.add_argument("--quiet", action="store_true", help="no progress line on stderr")
     subparsers = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     wanted = [COMMANDS[command]] if command in COMMANDS else COMMANDS.values()
     for name in dict.fromkeys(wanted):
@@ -54,7 +60,10 @@ def _print_human(record, stream):
 def main(argv=None):
     argv = list(sys.argv[1:] if argv is None else argv)
     want_json = "--json" in argv
+    status = EXIT_USAGE
     try:
+        from . import progress
+        progress.configure(quiet="--quiet" in argv)
         args = build_parser(argv[0] if argv else None).parse_args(argv)
         for record in args.handler(args):
             if args.json:
@@ -64,21 +73,19 @@ def main(argv=None):
         return 0
     except (ParameterError, BudgetError, OverflowError) as error:
         message = str(error)
-    except Cancelled:
-        message = "cancelled"
-    except KeyboardInterrupt:
-        message = "interrupted"
+    except (Cancelled, KeyboardInterrupt):
+        message, status = "interrupted", EXIT_INTERRUPTED
     except SystemExit as exit_:  # --help
         return exit_.code or 0
     print(message if message.startswith(PROGRAM) else f"{PROGRAM}: {message}", file=sys.stderr)
     if want_json:
         print(json.dumps({"error": message}), flush=True)
-    return 2
+    return status
 
 
 # argparse types: ArgumentTypeError keeps our message (a ValueError would not).
-def positive_int(name, low=1, high=(1 << 63) - 1):
-    """An argparse type that names the parameter and its range."""
+def integer(name, low, high):
+    """An argparse type for an integer in low..high that names the parameter and its range."""
     def parse(text):
         try:
             value = int(text, 10)
@@ -88,6 +95,13 @@ def positive_int(name, low=1, high=(1 << 63) - 1):
             raise argparse.ArgumentTypeError(f"{name} must be an integer in {low}..{high}, got {value}")
         return value
     return parse
+
+
+def positive_int(name, low=1, high=(1 << 63) - 1):
+    """integer() for a count that must be at least 1 (low >= 1)."""
+    if low < 1:
+        raise ValueError(f"positive_int({name!r}) needs low >= 1; use integer() for {low}..{high}")
+    return integer(name, low, high)
 
 
 def int_pair(name, separator=",", low=-(1 << 63) + 1, high=(1 << 63) - 1):

@@ -3,16 +3,26 @@
 A Control is a small shared int64 array [cancel, done, total]: the C core
 reads `cancel` and writes `done`/`total` while it runs with the GIL
 released, so another thread (a Blender modal timer, a CLI waiting on
-Ctrl-C) can watch progress and cancel.
+Ctrl-C) can watch progress and cancel.  It is a stdlib array, not numpy, so
+commands that need no numpy start without it.
 """
+import array
 import threading
 
-import numpy as np
+
+class _Slots(array.array):
+    """int64 slots that also take a plain tuple in a slice assignment."""
+
+    def __setitem__(self, index, value):
+        if isinstance(index, slice) and not isinstance(value, array.array):
+            value = array.array("q", value)
+        super().__setitem__(index, value)
 
 
 class Control:
-    def __init__(self):
-        self.array = np.zeros(3, dtype=np.int64)
+    def __init__(self, what=""):
+        self.array = _Slots("q", (0, 0, 0))
+        self.what = what            # what the work is doing, for progress lines
 
     def cancel(self):
         self.array[0] = 1
@@ -21,6 +31,20 @@ class Control:
     def cancelled(self):
         return bool(self.array[0])
 
+    def report(self, done, total=None):
+        """Set the work done (and its total) from Python code."""
+        self.array[1] = done
+        if total is not None:
+            self.array[2] = total
+
+    @property
+    def done(self):
+        return int(self.array[1])
+
+    @property
+    def total(self):
+        return int(self.array[2])
+
     @property
     def progress(self):
         """Fraction done in [0, 1], or 0 when the total is not known yet."""
@@ -28,13 +52,18 @@ class Control:
         return min(1.0, done / total) if total > 0 else 0.0
 
 
-def run_interruptible(function, *args, control=None, **kwargs):
+def run_interruptible(function, *args, control=None, what=None, **kwargs):
     """Run function(*args, control=..., **kwargs) in a worker thread.
 
-    The calling thread waits; a KeyboardInterrupt there cancels the work
-    through the Control and is re-raised once the worker has stopped.
+    The calling thread waits, drawing the Control as a progress line where
+    rank1_lattice.progress is enabled (a terminal, no --quiet); a
+    KeyboardInterrupt there cancels the work through the Control and is
+    re-raised once the worker has stopped.
     """
+    from . import progress
     control = control or Control()
+    if what:
+        control.what = what
     outcome = {}
 
     def work():
@@ -44,14 +73,18 @@ def run_interruptible(function, *args, control=None, **kwargs):
             outcome["error"] = error
 
     worker = threading.Thread(target=work, daemon=True)
+    line = progress.line_for(control)
     worker.start()
     try:
         while worker.is_alive():
             worker.join(0.05)
+            line.update()
     except KeyboardInterrupt:
         control.cancel()
         worker.join()
         raise
+    finally:
+        line.close()
     if "error" in outcome:
         raise outcome["error"]
     return outcome["value"]

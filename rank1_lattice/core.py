@@ -2,7 +2,7 @@
 
 Every lattice quantity is an exact integer computed in C; Python only
 validates parameters (naming each one and its range), times the call and
-wraps the answer in a small dataclass.  Floats appear only in derived
+wraps the answer in a small frozen record (record.py).  Floats appear only in derived
 outputs: min_dist, bound_ratio, w_L, similarity and point coordinates.
 
 Conventions (see docs/exact-search.md#tie-breaking):
@@ -15,33 +15,34 @@ Conventions (see docs/exact-search.md#tie-breaking):
 - ring reports the best scanned ring point, ties by the same key.
 - korobov reports g = (1, a) with the smallest a.
 """
-import dataclasses
-import fractions
+import array
 import math
+import operator
+import os
 import time
-
-import numpy as np
 
 import rank1_lattice_core as _core
 
 from .errors import Cancelled, ParameterError
-from .limits import check_allocation
+from .limits import (FLOAT32_MAX_POINTS, INT64_MAX, MAX_ASPECT, MAX_BASE, MAX_K, MAX_M,
+                     MAX_N, MAX_THREADS, check_allocation)
+from .record import REQUIRED, Record
 
-INT64_MAX = (1 << 63) - 1
+# numpy is imported only by the functions that return arrays (points), so a
+# search from the command line starts without it.
 METHODS = ("exact", "ring", "korobov", "exhaustive")
 SEQUENCE_METHODS = ("initial", "restricted", "exhaustive")
 ANISOTROPIC_METHODS = ("fast", "exhaustive")
-MAX_ASPECT = 1 << 20
-FLOAT32_MAX_POINTS = 1 << 24
 
 
-@dataclasses.dataclass(frozen=True)
-class Rank1Lattice:
-    n: int
-    g: tuple
-    min_dist_sq: int            # exact λ1² of the n-scaled lattice (weighted by aspect)
-    basis: tuple                # reduced basis ((p1, q1), (p2, q2)) of the n-scaled lattice
-    aspect: tuple = (1, 1)
+class Rank1Lattice(Record):
+    FIELDS = (
+        ("n", REQUIRED),
+        ("g", REQUIRED),
+        ("min_dist_sq", REQUIRED),   # exact λ1² of the n-scaled lattice (weighted by aspect)
+        ("basis", REQUIRED),         # reduced basis ((p1, q1), (p2, q2)) of the n-scaled lattice
+        ("aspect", (1, 1)),
+    )
 
     @property
     def min_dist(self):
@@ -55,34 +56,33 @@ class Rank1Lattice:
         return math.sqrt(self.min_dist_sq * math.sqrt(3.0) / (2.0 * self.n * x * y))
 
 
-@dataclasses.dataclass(frozen=True)
 class SearchResult(Rank1Lattice):
-    method: str = "exact"
-    k: int = None
-    seconds: float = 0.0
+    FIELDS = (("method", "exact"), ("k", None), ("seconds", 0.0))
 
 
-@dataclasses.dataclass(frozen=True)
 class AnisotropicResult(Rank1Lattice):
-    w_L: float = 0.0            # λ1 / sqrt(2nXY/√3), the spectrum width (Eq. 8)
-    omega: tuple = (0, 0)       # integer orientation of the dual Voronoi cell (Eq. 7), domain coordinates
-    similarity: float = 0.0     # |cos| between omega and the requested direction
-    direction: tuple = (1.0, 0.0)
-    width: float = 1.0
-    method: str = "fast"
-    seconds: float = 0.0
+    FIELDS = (
+        ("w_L", 0.0),               # λ1 / sqrt(2nXY/√3), the spectrum width (Eq. 8)
+        ("omega", (0, 0)),          # integer orientation of the dual Voronoi cell (Eq. 7), domain coordinates
+        ("similarity", 0.0),        # |cos| between omega and the requested direction
+        ("direction", (1.0, 0.0)),
+        ("width", 1.0),
+        ("method", "fast"),
+        ("seconds", 0.0),
+    )
 
 
-@dataclasses.dataclass(frozen=True)
-class SequenceResult:
-    g: tuple
-    d: list                     # exact λ1²(L(b^m, g)) for m = m_min..m_max (Table 1's integers)
-    objective_fraction: fractions.Fraction   # Σ λ1²_m / b^m, exact
-    base: int
-    m_min: int
-    m_max: int
-    method: str
-    seconds: float
+class SequenceResult(Record):
+    FIELDS = (
+        ("g", REQUIRED),
+        ("d", REQUIRED),            # exact λ1²(L(b^m, g)) for m = m_min..m_max (Table 1's integers)
+        ("objective_fraction", REQUIRED),   # Σ λ1²_m / b^m, exact (a fractions.Fraction)
+        ("base", REQUIRED),
+        ("m_min", REQUIRED),
+        ("m_max", REQUIRED),
+        ("method", REQUIRED),
+        ("seconds", REQUIRED),
+    )
 
     @property
     def objective(self):
@@ -91,9 +91,13 @@ class SequenceResult:
 
 # ----------------------------------------------------------------- checks
 def _integer(value, name, low, high):
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
-        raise ParameterError(f"{name} must be an integer in {low}..{high}, got {value!r}")
-    value = int(value)
+    # operator.index takes int and numpy integers, and refuses floats
+    try:
+        if isinstance(value, bool):
+            raise TypeError
+        value = operator.index(value)
+    except TypeError:
+        raise ParameterError(f"{name} must be an integer in {low}..{high}, got {value!r}") from None
     if not low <= value <= high:
         raise ParameterError(f"{name} must be an integer in {low}..{high}, got {value}")
     return value
@@ -118,7 +122,7 @@ def _pair(value, name, low=-INT64_MAX, high=INT64_MAX):
 
 
 def check_n(n, name="n"):
-    return _integer(n, name, 1, INT64_MAX)
+    return _integer(n, name, 1, MAX_N)
 
 
 def check_aspect(aspect):
@@ -182,16 +186,104 @@ def min_dist(n, g, aspect=(1, 1)):
     return Rank1Lattice(n, g, sq, _basis(basis), (x, y))
 
 
-def search(n, method="exact", k=6, aspect=(1, 1), control=None):
-    """Search the MMD rank-1 lattice with n points."""
+def check_threads(threads):
+    """None: every CPU (at most MAX_THREADS); results never depend on it."""
+    if threads is None:
+        return max(1, min(os.cpu_count() or 1, MAX_THREADS))
+    return _integer(threads, "threads", 1, MAX_THREADS)
+
+
+def search(n, method="exact", k=6, aspect=(1, 1), control=None, threads=None, reference=False):
+    """Search the MMD rank-1 lattice with n points.
+
+    threads: the exact search splits its large shells over this many
+    threads (default: every CPU); the answer is the same for any number.
+    reference=True runs the exact search on its plain single-threaded scan,
+    the independent path the tests compare the fast one with.
+    """
     n = check_n(n)
     method = _method(method, METHODS)
-    k = _integer(k, "k", 1, 1 << 20) if method == "ring" else None
+    k = _integer(k, "k", 1, MAX_K) if method == "ring" else None
     x, y = check_aspect(aspect)
+    threads = check_threads(threads)
     start = time.perf_counter()
-    g1, g2, sq, basis = _call(_core.search, n, method, k or 0, x, y, _control(control))
+    g1, g2, sq, basis = _call(_core.search, n, method, k or 0, x, y, _control(control), threads,
+                              bool(reference))
     seconds = time.perf_counter() - start
     return SearchResult(n, (g1, g2), sq, _basis(basis), (x, y), method, k, seconds)
+
+
+def _squares(hi, lo):
+    """λ1² from its two 64-bit halves, exact Python ints."""
+    return [(h << 64) | l for h, l in zip(hi, lo)]
+
+
+def search_many(ns, method="exact", k=6, aspect=(1, 1), threads=None, control=None):
+    """search(n) for every n in ns, in one C call (the GIL released once,
+    items spread over threads).  A list of SearchResult equal to the
+    per-call results (seconds: each search's own time)."""
+    method = _method(method, METHODS)
+    k = _integer(k, "k", 1, MAX_K) if method == "ring" else None
+    x, y = check_aspect(aspect)
+    threads = check_threads(threads)
+    ns = [check_n(n, f"ns[{i}]") for i, n in enumerate(ns)]
+    count = len(ns)
+    g, hi, basis = (array.array("q", bytes(8 * size * count)) for size in (2, 1, 4))
+    lo, seconds = array.array("Q", bytes(8 * count)), array.array("d", bytes(8 * count))
+    _call(_core.search_many, array.array("q", ns), count, method, k or 0, x, y, threads,
+          g, hi, lo, basis, seconds, _control(control))
+    squares = _squares(hi, lo)
+    return [SearchResult(n, (g[2 * i], g[2 * i + 1]), squares[i], _basis(basis[4 * i:4 * i + 4]), (x, y),
+                         method, k, seconds[i]) for i, n in enumerate(ns)]
+
+
+def _int64_array(value, name):
+    import numpy as np
+    array_ = np.asarray(value)
+    if array_.dtype.kind not in "iu" and not (array_.dtype == object and all(
+            isinstance(v, int) and not isinstance(v, bool) for v in array_.ravel())):
+        raise ParameterError(f"{name} must hold integers, got dtype {array_.dtype}")
+    if array_.size and (array_.min() < -INT64_MAX or array_.max() > INT64_MAX):
+        raise ParameterError(f"{name} entries must be in {-INT64_MAX}..{INT64_MAX}")
+    return np.ascontiguousarray(array_, dtype=np.int64)
+
+
+def min_dist_many(n, g, aspect=(1, 1), threads=None, control=None):
+    """min_dist for many generators in one C call.
+
+    n: one n for all, or one per generator; g: shape (k, 2).  Returns
+    (min_dist_sq, basis): min_dist_sq is an int64 array of the exact λ1²,
+    or, where some λ1² exceeds 2^63 - 1 (weighted norms near the top of the
+    range), an object array of the same exact values as Python ints; basis
+    is int64 of shape (k, 2, 2), the reduced bases.  Equal to min_dist
+    item by item; an invalid item raises naming its index.
+    """
+    import numpy as np
+    g = _int64_array(g, "g")
+    if g.ndim != 2 or g.shape[1] != 2:
+        raise ParameterError(f"g must have shape (k, 2), got {g.shape}")
+    count = g.shape[0]
+    ns = _int64_array(n, "n").ravel()
+    if ns.size not in (1, count):
+        raise ParameterError(f"n must be one value or {count} values (one per generator), got {ns.size}")
+    if ns.size and ns.min() < 1:
+        raise ParameterError(f"n must be in 1..{MAX_N}, got {int(ns.min())}")
+    x, y = check_aspect(aspect)
+    threads = check_threads(threads)
+    check_allocation(56 * count, f"min_dist_many of {count} generators")
+    hi = np.zeros(count, dtype=np.int64)
+    lo = np.zeros(count, dtype=np.uint64)
+    basis = np.zeros((count, 2, 2), dtype=np.int64)
+    if count:
+        try:
+            _call(_core.min_dist_many, ns, ns.size, g, count, x, y, threads, hi, lo, basis, _control(control))
+        except ValueError as error:     # the core names the failing item
+            raise ParameterError(str(error)) from None
+    if not hi.any() and not (lo >> np.uint64(63)).any():
+        return lo.astype(np.int64), basis
+    squares = np.empty(count, dtype=object)
+    squares[:] = _squares(hi.tolist(), lo.tolist())
+    return squares, basis
 
 
 def direction_from_angle(angle_degrees):
@@ -231,14 +323,14 @@ def anisotropic_search(n, width, direction=None, angle=None, aspect=(1, 1),
 
 def sequence_search(base, m_max, m_min=1, method="restricted", initial=None, k=6, control=None):
     """MMD rank-1 lattice sequence in base b (Section 2.2)."""
-    base = _integer(base, "base", 2, 1 << 31)
-    m_max = _integer(m_max, "m_max", 1, 62)
+    base = _integer(base, "base", 2, MAX_BASE)
+    m_max = _integer(m_max, "m_max", 1, MAX_M)
     m_min = _integer(m_min, "m_min", 0, m_max)
     if base ** m_max > INT64_MAX:
         raise ParameterError(
             f"base**m_max must be at most 2^63-1, got {base}**{m_max} = {base ** m_max}")
     method = _method(method, SEQUENCE_METHODS)
-    k = _integer(k, "k", 1, 1 << 20)
+    k = _integer(k, "k", 1, MAX_K)
     if initial is not None:
         if method != "initial":
             raise ParameterError("initial is only used with method='initial'")
@@ -248,11 +340,13 @@ def sequence_search(base, m_max, m_min=1, method="restricted", initial=None, k=6
     r1, r2, d = _call(_core.sequence_search, base, m_min, m_max, method, k,
                       initial is not None, g1, g2, _control(control))
     seconds = time.perf_counter() - start
-    objective = sum(fractions.Fraction(dm, base ** m) for m, dm in zip(range(m_min, m_max + 1), d))
+    from fractions import Fraction   # only here: its import costs start-up time
+    objective = sum(Fraction(dm, base ** m) for m, dm in zip(range(m_min, m_max + 1), d))
     return SequenceResult((r1, r2), list(d), objective, base, m_min, m_max, method, seconds)
 
 
 def _dtype(dtype, count, name="count"):
+    import numpy as np
     dtype = np.dtype(dtype)
     if dtype not in (np.dtype(np.float64), np.dtype(np.float32)):
         raise ParameterError(f"dtype must be float64 or float32, got {dtype}")
@@ -262,8 +356,9 @@ def _dtype(dtype, count, name="count"):
     return dtype
 
 
-def points(n, g, dtype=np.float64):
+def points(n, g, dtype="float64"):
     """The n points x_i = ((i·g1 mod n)/n, (i·g2 mod n)/n) as an (n, 2) array."""
+    import numpy as np
     n = check_n(n)
     g = check_generator(n, g)
     dtype = _dtype(dtype, n, "n")
@@ -273,10 +368,11 @@ def points(n, g, dtype=np.float64):
     return out
 
 
-def sequence_points(count, base, g, dtype=np.float64):
+def sequence_points(count, base, g, dtype="float64"):
     """The first `count` points x_i = Φ_b(i)·g mod 1 of a rank-1 lattice sequence."""
+    import numpy as np
     count = _integer(count, "count", 0, INT64_MAX)
-    base = _integer(base, "base", 2, 1 << 31)
+    base = _integer(base, "base", 2, MAX_BASE)
     g = check_generator(base, g)
     scale = base
     while scale < count:

@@ -1,11 +1,29 @@
-"""Memory budget: every request that allocates is checked before allocating.
+"""Limits: the core's parameter bounds, and the memory budget.
 
-The budget defaults to 2 GiB and is set with the environment variable
-RANK1_MEMORY_BUDGET (bytes, or with a K/M/G suffix) or set_budget().
+The bounds are the C module's own constants (one source for the core, the
+Python API, the CLI's help and Blender's property ranges):
+  MAX_N        n <= 2^63 - 1 (INT64_MAX)
+  MAX_ASPECT   each side of an aspect X:Y <= 2^20
+  MAX_K        ring width k <= 2^20
+  MAX_M        sequence exponent m_max <= 62
+  MAX_BASE     sequence base <= 2^63 - 1 (and base^m_max <= 2^63 - 1)
+  FLOAT32_MAX_POINTS  float32 keeps at most 2^24 coordinates distinct
+  MAX_THREADS  threads a batch call may use
+
+Every request that allocates is checked against the memory budget before
+allocating.  The budget defaults to 2 GiB and is set with the environment
+variable RANK1_MEMORY_BUDGET (bytes, or with a K/M/G suffix) or set_budget().
 """
 import os
 
+from rank1_lattice_core import (FLOAT32_MAX_POINTS, MAX_ASPECT, MAX_BASE, MAX_K, MAX_M, MAX_N,
+                                MAX_THREADS)
+
 from .errors import BudgetError, ParameterError
+
+INT64_MAX = (1 << 63) - 1
+__all__ = ["FLOAT32_MAX_POINTS", "INT64_MAX", "MAX_ASPECT", "MAX_BASE", "MAX_K", "MAX_M", "MAX_N",
+           "MAX_THREADS", "budget", "check_allocation", "set_budget"]
 
 DEFAULT_BUDGET = 2 << 30
 _SUFFIXES = {"K": 1 << 10, "M": 1 << 20, "G": 1 << 30}

@@ -19,7 +19,7 @@ import os
 import random
 
 from . import core
-from .cli import positive_int
+from .cli import integer, positive_int
 from .fileio import atomic_output, check_output_path, make_output_folder
 
 FIGURE4_END = 131072          # the paper's Figure 4 covers n in [4, 131072)
@@ -48,7 +48,7 @@ def add_commands(subparsers, common):
     parser.add_argument("--out", required=True, metavar="DIR", help="output folder (created if missing)")
     parser.add_argument("--n-max", type=positive_int("--n-max", 4, 10**6), default=10000,
                         help="last n of the Section 2.1 statistics (default %(default)s, as in the paper)")
-    parser.add_argument("--figure4-samples", type=positive_int("--figure4-samples", 0, FIGURE4_END),
+    parser.add_argument("--figure4-samples", type=integer("--figure4-samples", 0, FIGURE4_END),
                         default=6000,
                         help="sampled n in (n_max, 131072) added to Figure 4 (default %(default)s)")
     parser.add_argument("--overwrite", action="store_true", help="replace files of an earlier run")

@@ -73,7 +73,7 @@ uint64_t r1_isqrt(r1_u128 v)
 
 bool r1_norm_init(r1_norm *w, r1_i64 x, r1_i64 y)
 {
-    if (x < 1 || y < 1 || x > (1 << 20) || y > (1 << 20))
+    if (x < 1 || y < 1 || x > R1_MAX_ASPECT || y > R1_MAX_ASPECT)
         return false;
     w->x = x;
     w->y = y;

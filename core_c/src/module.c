@@ -5,6 +5,7 @@
 #define Py_LIMITED_API 0x030B0000
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "r1.h"
@@ -61,7 +62,7 @@ static bool check_range(long long v, long long lo, long long hi, const char *nam
 
 static bool make_norm(r1_norm *w, long long x, long long y)
 {
-    if (!check_range(x, 1, 1 << 20, "aspect x") || !check_range(y, 1, 1 << 20, "aspect y"))
+    if (!check_range(x, 1, R1_MAX_ASPECT, "aspect x") || !check_range(y, 1, R1_MAX_ASPECT, "aspect y"))
         return false;
     r1_norm_init(w, x, y);
     return true;
@@ -116,7 +117,7 @@ static PyObject *py_hexagonal_bound_sq(PyObject *self, PyObject *args)
     long long n, x, y;
     (void)self;
     if (!PyArg_ParseTuple(args, "LLL", &n, &x, &y) || !check_range(n, 1, INT64_MAX, "n") ||
-        !check_range(x, 1, 1 << 20, "aspect x") || !check_range(y, 1, 1 << 20, "aspect y"))
+        !check_range(x, 1, R1_MAX_ASPECT, "aspect x") || !check_range(y, 1, R1_MAX_ASPECT, "aspect y"))
         return NULL;
     return from_i128(r1_hexagonal_bound_sq(n, x, y));
 }
@@ -174,26 +175,27 @@ static bool parse_method(const char *name, const char *const *names, int count, 
     return false;
 }
 
+static const char *const search_names[] = {"exact", "ring", "korobov", "exhaustive"};
+
 static PyObject *py_search(PyObject *self, PyObject *args)
 {
-    static const char *const names[] = {"exact", "ring", "korobov", "exhaustive"};
-    long long n, k, x, y;
+    long long n, k, x, y, threads = 1;
     const char *method_name;
     PyObject *control_obj;
-    int method;
+    int method, reference = 0;
     r1_norm w;
     r1_result result;
     control_hold hold;
     r1_control control;
     (void)self;
-    if (!PyArg_ParseTuple(args, "LsLLLO", &n, &method_name, &k, &x, &y, &control_obj) ||
-        !check_range(n, 1, INT64_MAX, "n") || !parse_method(method_name, names, 4, &method, "method") ||
-        (method == R1_RING && !check_range(k, 1, 1 << 20, "k")) || !make_norm(&w, x, y) ||
-        !get_control(control_obj, &hold, &control))
+    if (!PyArg_ParseTuple(args, "LsLLLO|Lp", &n, &method_name, &k, &x, &y, &control_obj, &threads, &reference) ||
+        !check_range(n, 1, INT64_MAX, "n") || !parse_method(method_name, search_names, 4, &method, "method") ||
+        (method == R1_RING && !check_range(k, 1, R1_MAX_K, "k")) || !make_norm(&w, x, y) ||
+        !check_range(threads, 1, R1_MAX_THREADS, "threads") || !get_control(control_obj, &hold, &control))
         return NULL;
     r1_status s;
     Py_BEGIN_ALLOW_THREADS
-    s = r1_search((r1_method)method, n, k, &w, control, &result);
+    s = r1_search_ex((r1_method)method, n, k, &w, (int)threads, reference, control, &result);
     Py_END_ALLOW_THREADS
     release_control(&hold);
     return s != R1_OK ? raise_status(s, "search") : lattice_tuple(&result);
@@ -256,8 +258,8 @@ static PyObject *py_sequence_search(PyObject *self, PyObject *args)
     (void)self;
     if (!PyArg_ParseTuple(args, "LLLsLpLLO", &base, &m_min, &m_max, &method_name, &k, &has_initial,
                           &g1, &g2, &control_obj) ||
-        !check_range(base, 2, INT64_MAX, "base") || !check_range(m_max, 1, 62, "m_max") ||
-        !check_range(m_min, 0, m_max, "m_min") || !check_range(k, 1, 1 << 20, "k") ||
+        !check_range(base, 2, INT64_MAX, "base") || !check_range(m_max, 1, R1_MAX_M, "m_max") ||
+        !check_range(m_min, 0, m_max, "m_min") || !check_range(k, 1, R1_MAX_K, "k") ||
         !parse_method(method_name, names, 3, &method, "method") ||
         !get_control(control_obj, &hold, &control))
         return NULL;
@@ -315,7 +317,7 @@ static PyObject *py_fill_points(PyObject *self, PyObject *args)
         PyBuffer_Release(&view);
         return PyErr_Format(PyExc_ValueError, "out must have n = %lld rows, got %lld", n, rows);
     }
-    if (!is_double && n > (1 << 24)) {
+    if (!is_double && n > R1_FLOAT32_MAX_POINTS) {
         PyBuffer_Release(&view);
         return PyErr_Format(PyExc_ValueError, "float32 cannot keep n = %lld coordinates distinct (n > 2^24)", n);
     }
@@ -353,6 +355,149 @@ static PyObject *py_fill_sequence_points(PyObject *self, PyObject *args)
     Py_RETURN_NONE;
 }
 
+/* A C-contiguous buffer of `count` 8-byte items of one of the formats
+ * (numpy's int64 is "l", array('q') is "q"). */
+static bool get_items(PyObject *obj, Py_buffer *view, Py_ssize_t count, bool writable,
+                      const char *formats, const char *name)
+{
+    if (PyObject_GetBuffer(obj, view, (writable ? PyBUF_WRITABLE : 0) | PyBUF_FORMAT | PyBUF_C_CONTIGUOUS) < 0)
+        return false;
+    const char *f = view->format ? view->format : "B";
+    if (*f == '<' || *f == '=' || *f == '@')
+        f++;
+    if (view->itemsize != 8 || strlen(f) != 1 || !strchr(formats, *f) || view->len != 8 * count) {
+        PyBuffer_Release(view);
+        PyErr_Format(PyExc_TypeError, "%s must be a contiguous buffer of %zd 8-byte items ('%s')",
+                     name, count, formats);
+        return false;
+    }
+    return true;
+}
+
+static PyObject *batch_error(r1_status s, size_t failed, const char *what)
+{
+    if (s == R1_ECANCELLED)
+        return raise_status(s, what);
+    char text[96];
+    snprintf(text, sizeof text, "%s: item %zu", what, failed);
+    return raise_status(s, text);
+}
+
+static PyObject *py_min_dist_many(PyObject *self, PyObject *args)
+{
+    PyObject *n_obj, *g_obj, *hi_obj, *lo_obj, *basis_obj, *control_obj;
+    Py_ssize_t n_count, count;
+    long long x, y, threads;
+    r1_norm w;
+    control_hold hold;
+    r1_control control;
+    Py_buffer nv, gv, hv, lv, bv;
+    (void)self;
+    if (!PyArg_ParseTuple(args, "OnOnLLLOOOO", &n_obj, &n_count, &g_obj, &count, &x, &y, &threads,
+                          &hi_obj, &lo_obj, &basis_obj, &control_obj) ||
+        !make_norm(&w, x, y) || !check_range(threads, 1, R1_MAX_THREADS, "threads"))
+        return NULL;
+    if (count < 0 || (n_count != 1 && n_count != count))
+        return PyErr_Format(PyExc_ValueError, "n must be one value or one per generator");
+    if (!get_items(n_obj, &nv, n_count, false, "ql", "n"))
+        return NULL;
+    int held = 1;
+    bool ok = get_items(g_obj, &gv, 2 * count, false, "ql", "g") && ++held &&
+              get_items(hi_obj, &hv, count, true, "ql", "sq_hi") && ++held &&
+              get_items(lo_obj, &lv, count, true, "QL", "sq_lo") && ++held &&
+              get_items(basis_obj, &bv, 4 * count, true, "ql", "basis") && ++held &&
+              get_control(control_obj, &hold, &control);
+    PyObject *result = NULL;
+    if (ok) {
+        const r1_i64 *ns = nv.buf;
+        for (Py_ssize_t i = 0; i < n_count && ok; i++)
+            if (ns[i] < 1) {
+                PyErr_Format(PyExc_ValueError, "n[%zd] must be in 1..%lld, got %lld", i, (long long)INT64_MAX,
+                             (long long)ns[i]);
+                ok = false;
+            }
+        if (ok) {
+            size_t failed = 0;
+            r1_status s;
+            Py_BEGIN_ALLOW_THREADS
+            s = r1_min_dist_many(&w, ns, (size_t)n_count, gv.buf, (size_t)count, (int)threads, control,
+                                 hv.buf, lv.buf, bv.buf, &failed);
+            Py_END_ALLOW_THREADS
+            if (s == R1_OK) {
+                result = Py_None;
+                Py_INCREF(result);
+            } else {
+                batch_error(s, failed, "min_dist_many");
+            }
+        }
+        release_control(&hold);
+    }
+    Py_buffer *views[] = {&nv, &gv, &hv, &lv, &bv};
+    for (int i = 0; i < held && i < 5; i++)
+        PyBuffer_Release(views[i]);
+    return result;
+}
+
+static PyObject *py_search_many(PyObject *self, PyObject *args)
+{
+    PyObject *n_obj, *g_obj, *hi_obj, *lo_obj, *basis_obj, *seconds_obj, *control_obj;
+    Py_ssize_t count;
+    long long k, x, y, threads;
+    const char *method_name;
+    int method;
+    r1_norm w;
+    control_hold hold;
+    r1_control control;
+    Py_buffer nv, gv, hv, lv, bv, sv;
+    (void)self;
+    if (!PyArg_ParseTuple(args, "OnsLLLLOOOOOO", &n_obj, &count, &method_name, &k, &x, &y, &threads,
+                          &g_obj, &hi_obj, &lo_obj, &basis_obj, &seconds_obj, &control_obj) ||
+        !parse_method(method_name, search_names, 4, &method, "method") ||
+        (method == R1_RING && !check_range(k, 1, R1_MAX_K, "k")) || !make_norm(&w, x, y) ||
+        !check_range(threads, 1, R1_MAX_THREADS, "threads"))
+        return NULL;
+    if (count < 0)
+        return PyErr_Format(PyExc_ValueError, "count must be >= 0");
+    if (!get_items(n_obj, &nv, count, false, "ql", "n"))
+        return NULL;
+    int held = 1;
+    bool ok = get_items(g_obj, &gv, 2 * count, true, "ql", "g") && ++held &&
+              get_items(hi_obj, &hv, count, true, "ql", "sq_hi") && ++held &&
+              get_items(lo_obj, &lv, count, true, "QL", "sq_lo") && ++held &&
+              get_items(basis_obj, &bv, 4 * count, true, "ql", "basis") && ++held &&
+              get_items(seconds_obj, &sv, count, true, "d", "seconds") && ++held &&
+              get_control(control_obj, &hold, &control);
+    PyObject *result = NULL;
+    if (ok) {
+        const r1_i64 *ns = nv.buf;
+        for (Py_ssize_t i = 0; i < count && ok; i++)
+            if (ns[i] < 1) {
+                PyErr_Format(PyExc_ValueError, "n[%zd] must be in 1..%lld, got %lld", i, (long long)INT64_MAX,
+                             (long long)ns[i]);
+                ok = false;
+            }
+        if (ok) {
+            size_t failed = 0;
+            r1_status s;
+            Py_BEGIN_ALLOW_THREADS
+            s = r1_search_many((r1_method)method, ns, (size_t)count, k, &w, (int)threads, control, gv.buf,
+                               hv.buf, lv.buf, bv.buf, sv.buf, &failed);
+            Py_END_ALLOW_THREADS
+            if (s == R1_OK) {
+                result = Py_None;
+                Py_INCREF(result);
+            } else {
+                batch_error(s, failed, "search_many");
+            }
+        }
+        release_control(&hold);
+    }
+    Py_buffer *views[] = {&nv, &gv, &hv, &lv, &bv, &sv};
+    for (int i = 0; i < held && i < 6; i++)
+        PyBuffer_Release(views[i]);
+    return result;
+}
+
 static PyMethodDef methods[] = {
     {"hexagonal_bound_sq", py_hexagonal_bound_sq, METH_VARARGS,
      "hexagonal_bound_sq(n, x, y) -> floor(2nxy/sqrt(3)), exactly"},
@@ -361,7 +506,11 @@ static PyMethodDef methods[] = {
     {"reduce", py_reduce, METH_VARARGS,
      "reduce(p1, q1, p2, q2, x, y) -> (lambda1_sq, Lagrange-Gauss reduced basis) of any integer basis"},
     {"search", py_search, METH_VARARGS,
-     "search(n, method, k, x, y, control) -> (g1, g2, lambda1_sq, basis)"},
+     "search(n, method, k, x, y, control[, threads[, reference]]) -> (g1, g2, lambda1_sq, basis)"},
+    {"min_dist_many", py_min_dist_many, METH_VARARGS,
+     "min_dist_many(n, n_count, g, count, x, y, threads, sq_hi, sq_lo, basis, control): fills the outputs"},
+    {"search_many", py_search_many, METH_VARARGS,
+     "search_many(n, count, method, k, x, y, threads, g, sq_hi, sq_lo, basis, seconds, control): fills the outputs"},
     {"anisotropic_search", py_anisotropic_search, METH_VARARGS,
      "anisotropic_search(n, dx, dy, width, x, y, method, control) -> (g1, g2, lambda1_sq, basis, omega, w_L, similarity)"},
     {"sequence_search", py_sequence_search, METH_VARARGS,
@@ -390,5 +539,16 @@ PyMODINIT_FUNC PyInit_rank1_lattice_core(void)
         return NULL;
     }
     Py_INCREF(Cancelled);   /* PyModule_AddObject stole one reference; keep ours */
+    /* The bounds, one source for Python, the CLI and Blender (rank1_lattice.limits). */
+    if (PyModule_AddIntConstant(m, "MAX_ASPECT", R1_MAX_ASPECT) < 0 ||
+        PyModule_AddIntConstant(m, "MAX_K", R1_MAX_K) < 0 ||
+        PyModule_AddIntConstant(m, "MAX_M", R1_MAX_M) < 0 ||
+        PyModule_AddIntConstant(m, "FLOAT32_MAX_POINTS", R1_FLOAT32_MAX_POINTS) < 0 ||
+        PyModule_AddIntConstant(m, "MAX_THREADS", R1_MAX_THREADS) < 0 ||
+        PyModule_AddObject(m, "MAX_N", PyLong_FromLongLong(INT64_MAX)) < 0 ||
+        PyModule_AddObject(m, "MAX_BASE", PyLong_FromLongLong(INT64_MAX)) < 0) {
+        Py_DECREF(m);
+        return NULL;
+    }
     return m;
 }

@@ -16,6 +16,15 @@
 #include <stddef.h>
 #include <stdint.h>
 
+/* Parameter bounds: the module exports them, and Python, the CLI and
+ * Blender's property ranges read them from there (one source per limit). */
+#define R1_MAX_ASPECT (1 << 20)         /* each side of an aspect X:Y */
+#define R1_MAX_K (1 << 20)              /* ring width */
+#define R1_MAX_M 62                     /* sequence exponent m_max */
+#define R1_FLOAT32_MAX_POINTS (1 << 24) /* float32 keeps at most 2^24 coordinates distinct */
+#define R1_MAX_THREADS 64               /* threads of one batch or exact search */
+/* n and a sequence base go up to INT64_MAX (a base also needs base^m_max <= INT64_MAX). */
+
 typedef int64_t r1_i64;
 typedef __int128 r1_i128;
 typedef unsigned __int128 r1_u128;
@@ -62,7 +71,7 @@ r1_i64 r1_bezout(r1_i64 a, r1_i64 b, r1_i64 *u, r1_i64 *v);  /* u·a + v·b = gc
 r1_i64 r1_mod(r1_i64 a, r1_i64 n);                 /* in [0, n) */
 r1_i128 r1_round_ratio(r1_i128 dot, r1_i128 den);  /* floor(dot/den + 1/2), den > 0 */
 uint64_t r1_isqrt(r1_u128 v);                      /* floor(sqrt(v)) */
-bool r1_norm_init(r1_norm *w, r1_i64 x, r1_i64 y);
+bool r1_norm_init(r1_norm *w, r1_i64 x, r1_i64 y);   /* false unless 1 <= x, y <= R1_MAX_ASPECT */
 bool r1_norm_sq(const r1_norm *w, r1_vec v, r1_i128 *out);
 bool r1_dot(const r1_norm *w, r1_vec a, r1_vec b, r1_i128 *out);
 r1_i128 r1_hexagonal_bound_sq(r1_i64 n, r1_i64 x, r1_i64 y);  /* floor(2nXY/√3) */
@@ -106,6 +115,28 @@ r1_status r1_lattices_with_shortest(const r1_norm *w, r1_i64 n, r1_vec b1, r1_i1
 void r1_ring_bounds(const r1_norm *w, r1_i64 n, r1_i64 k, r1_i128 *lo, r1_i128 *hi);
 r1_status r1_search(r1_method method, r1_i64 n, r1_i64 k, const r1_norm *w,
                     r1_control c, r1_result *out);
+/* r1_search with options: `threads` for the exact search's shells (the
+ * result does not depend on it); `reference` keeps the exact search on the
+ * plain single-threaded scan (the independent path the tests compare with). */
+r1_status r1_search_ex(r1_method method, r1_i64 n, r1_i64 k, const r1_norm *w, int threads,
+                       bool reference, r1_control c, r1_result *out);
+
+/* ---- exact_fast.c: the Euclidean exact search's shells, fast (docs/speed.md) ---- */
+bool r1_fast_exact_applies(const r1_norm *w, r1_i64 n);
+/* Best lattice (largest λ1², then smallest key) with a shortest vector of
+ * norm in [lo, hi]; the same answer as the plain scan of that shell. */
+r1_status r1_exact_shell_fast(const r1_norm *w, r1_i64 n, r1_i128 lo, r1_i128 hi, int threads,
+                              r1_control c, bool *found, r1_i128 *best, r1_key *key);
+
+/* ---- batch.c: many calls in one (the GIL released once), on threads ---- */
+/* Item i: n[i] (or n[0] when n_count == 1) and g[i]; on failure *failed is
+ * the first failing index.  sq_hi/sq_lo: λ1² as two 64-bit halves. */
+r1_status r1_min_dist_many(const r1_norm *w, const r1_i64 *n, size_t n_count, const r1_i64 *g,
+                           size_t count, int threads, r1_control c, r1_i64 *sq_hi, uint64_t *sq_lo,
+                           r1_i64 *basis, size_t *failed);
+r1_status r1_search_many(r1_method method, const r1_i64 *n, size_t count, r1_i64 k, const r1_norm *w,
+                         int threads, r1_control c, r1_i64 *g, r1_i64 *sq_hi, uint64_t *sq_lo,
+                         r1_i64 *basis, double *seconds, size_t *failed);
 
 /* ---- sequence.c ---- */
 /* d_out holds λ1²(L(base^m, g)) for m = m_min..m_max. */

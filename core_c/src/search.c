@@ -13,6 +13,8 @@ typedef struct {
     const r1_norm *w;
     r1_i64 n;
     int fold;
+    int threads;
+    bool reference;
     r1_control control;
     r1_i64 steps;
     bool found;
@@ -77,9 +79,14 @@ static r1_status search_exact(best_lattice *b)
     r1_i128 width = 2 * (r1_i128)r1_isqrt((r1_u128)hi) + 1;
     while (hi >= 1) {
         r1_i128 lo = hi - width + 1 < 1 ? 1 : hi - width + 1;
-        if (b->control)
-            b->control[2] = 0;
-        r1_status s = r1_visit_region(b->w, lo, hi, b->fold, exact_point, b);
+        r1_status s;
+        if (!b->reference && r1_fast_exact_applies(b->w, b->n)) {
+            s = r1_exact_shell_fast(b->w, b->n, lo, hi, b->threads, b->control, &b->found, &b->best, &b->key);
+        } else {
+            if (b->control)
+                b->control[2] = 0;
+            s = r1_visit_region(b->w, lo, hi, b->fold, exact_point, b);
+        }
         if (s != R1_OK || b->found)
             return s;
         hi = lo - 1;
@@ -240,9 +247,16 @@ static r1_status search_exhaustive(best_lattice *b)
 r1_status r1_search(r1_method method, r1_i64 n, r1_i64 k, const r1_norm *w,
                     r1_control c, r1_result *out)
 {
+    return r1_search_ex(method, n, k, w, 1, false, c, out);
+}
+
+r1_status r1_search_ex(r1_method method, r1_i64 n, r1_i64 k, const r1_norm *w, int threads,
+                       bool reference, r1_control c, r1_result *out)
+{
     if (n < 1 || (method == R1_RING && k < 1))
         return R1_EINVAL;
-    best_lattice b = {.w = w, .n = n, .fold = r1_fold_for(w), .control = c};
+    best_lattice b = {.w = w, .n = n, .fold = r1_fold_for(w), .threads = threads,
+                      .reference = reference, .control = c};
     r1_status s;
     switch (method) {
     case R1_EXACT: s = search_exact(&b); break;

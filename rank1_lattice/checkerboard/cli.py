@@ -9,7 +9,7 @@ import argparse
 import json
 import os
 
-from ..cli import int_pair, positive_int, real
+from ..cli import int_pair, integer, positive_int, real
 from ..control import run_interruptible
 from ..errors import ParameterError
 from ..blender import bpy_process
@@ -51,7 +51,7 @@ def add_commands(subparsers, common):
     parser.add_argument("--reference-spp", type=positive_int("--reference-spp", 2, samplers.MAX_SPP),
                         help="reference samples per pixel (default: 200 x the largest N, at least 4096)")
     parser.add_argument("--cache", help="reference cache folder (default ~/.cache/rank1-lattice/checkerboard)")
-    parser.add_argument("--seed", type=positive_int("--seed", 0, (1 << 31) - 1), default=0)
+    parser.add_argument("--seed", type=integer("--seed", 0, (1 << 31) - 1), default=0)
     parser.add_argument("--no-cycles", action="store_true", help="skip the Cycles peer")
     parser.add_argument("--no-centre", action="store_true",
                         help="use the lattices uncentred, as the paper writes them")

@@ -1,0 +1,155 @@
+/* Many min_dist or search calls in one: the caller (module.c) releases the
+ * GIL once for the whole batch, and the items are spread over threads.
+ * Items are independent and each result goes to its own slot, so the
+ * output does not depend on the number of threads. */
+#include <pthread.h>
+#include <time.h>
+
+#include "r1.h"
+
+#define CHUNK 64    /* items per work unit: progress and cancel between units */
+
+typedef struct {
+    bool search;            /* else min_dist */
+    r1_method method;
+    r1_i64 k;
+    const r1_norm *w;
+    const r1_i64 *n;
+    size_t n_count, count;
+    const r1_i64 *g_in;
+    r1_control control;
+    r1_i64 *g_out, *sq_hi, *basis;
+    uint64_t *sq_lo;
+    double *seconds;
+    size_t next;            /* atomic: the next chunk's first item */
+    r1_i64 done;            /* atomic */
+    int stop;               /* atomic */
+    pthread_mutex_t lock;
+    size_t failed;          /* under lock: the smallest failing index */
+    r1_status status;
+} batch_job;
+
+static double now(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static void put(batch_job *job, size_t i, const r1_basis *b)
+{
+    job->sq_hi[i] = (r1_i64)(b->norm1 >> 64);
+    job->sq_lo[i] = (uint64_t)b->norm1;
+    r1_i64 *row = job->basis + 4 * i;
+    row[0] = b->b1.p;
+    row[1] = b->b1.q;
+    row[2] = b->b2.p;
+    row[3] = b->b2.q;
+}
+
+static r1_status one(batch_job *job, size_t i)
+{
+    r1_i64 n = job->n[job->n_count == 1 ? 0 : i];
+    if (!job->search) {
+        r1_basis basis;
+        r1_status s = r1_min_dist(job->w, n, (r1_vec){job->g_in[2 * i], job->g_in[2 * i + 1]}, &basis);
+        if (s == R1_OK)
+            put(job, i, &basis);
+        return s;
+    }
+    r1_result result;
+    double start = now();
+    /* one thread per search (the batch's threads share the items); the
+     * search polls the batch's Control, so a cancel stops a long item too */
+    r1_status s = r1_search_ex(job->method, n, job->k, job->w, 1, false, job->control, &result);
+    if (job->control)
+        job->control[2] = (r1_i64)job->count;   /* the batch's total again */
+    job->seconds[i] = now() - start;
+    if (s == R1_OK) {
+        job->g_out[2 * i] = result.g.p;
+        job->g_out[2 * i + 1] = result.g.q;
+        put(job, i, &result.basis);
+    }
+    return s;
+}
+
+static void fail(batch_job *job, size_t i, r1_status s)
+{
+    pthread_mutex_lock(&job->lock);
+    if (job->status == R1_OK || i < job->failed) {
+        job->failed = i;
+        job->status = s;
+    }
+    pthread_mutex_unlock(&job->lock);
+    __atomic_store_n(&job->stop, 1, __ATOMIC_RELAXED);
+}
+
+static void *work(void *arg)
+{
+    batch_job *job = arg;
+    while (!__atomic_load_n(&job->stop, __ATOMIC_RELAXED)) {
+        size_t first = __atomic_fetch_add(&job->next, CHUNK, __ATOMIC_RELAXED);
+        if (first >= job->count)
+            break;
+        size_t last = first + CHUNK > job->count ? job->count : first + CHUNK;
+        for (size_t i = first; i < last; i++) {
+            r1_status s = one(job, i);
+            if (s != R1_OK) {
+                fail(job, i, s);
+                return NULL;
+            }
+        }
+        r1_i64 done = __atomic_add_fetch(&job->done, (r1_i64)(last - first), __ATOMIC_RELAXED);
+        if (r1_poll(job->control, done)) {
+            fail(job, job->count, R1_ECANCELLED);   /* index count: after any real failure */
+            return NULL;
+        }
+    }
+    return NULL;
+}
+
+static r1_status run(batch_job *job, int threads, size_t *failed)
+{
+    if (job->control)
+        job->control[2] = (r1_i64)job->count;
+    if (threads < 1)
+        threads = 1;
+    if (threads > R1_MAX_THREADS)
+        threads = R1_MAX_THREADS;
+    size_t chunks = (job->count + CHUNK - 1) / CHUNK;
+    if ((size_t)threads > chunks)
+        threads = chunks > 0 ? (int)chunks : 1;
+    pthread_mutex_init(&job->lock, NULL);
+    pthread_t ids[R1_MAX_THREADS];
+    bool started[R1_MAX_THREADS] = {false};
+    for (int i = 1; i < threads; i++)
+        started[i] = pthread_create(&ids[i], NULL, work, job) == 0;   /* if not: fewer threads */
+    work(job);
+    for (int i = 1; i < threads; i++)
+        if (started[i])
+            pthread_join(ids[i], NULL);
+    pthread_mutex_destroy(&job->lock);
+    *failed = job->failed;
+    return job->status;
+}
+
+r1_status r1_min_dist_many(const r1_norm *w, const r1_i64 *n, size_t n_count, const r1_i64 *g,
+                           size_t count, int threads, r1_control c, r1_i64 *sq_hi, uint64_t *sq_lo,
+                           r1_i64 *basis, size_t *failed)
+{
+    if (n_count != 1 && n_count != count)
+        return R1_EINVAL;
+    batch_job job = {.search = false, .w = w, .n = n, .n_count = n_count, .count = count, .g_in = g,
+                     .control = c, .sq_hi = sq_hi, .sq_lo = sq_lo, .basis = basis};
+    return run(&job, threads, failed);
+}
+
+r1_status r1_search_many(r1_method method, const r1_i64 *n, size_t count, r1_i64 k, const r1_norm *w,
+                         int threads, r1_control c, r1_i64 *g, r1_i64 *sq_hi, uint64_t *sq_lo,
+                         r1_i64 *basis, double *seconds, size_t *failed)
+{
+    batch_job job = {.search = true, .method = method, .k = k, .w = w, .n = n, .n_count = count,
+                     .count = count, .control = c, .g_out = g, .sq_hi = sq_hi, .sq_lo = sq_lo,
+                     .basis = basis, .seconds = seconds};
+    return run(&job, threads, failed);
+}
