@@ -1,22 +1,36 @@
-"""rank1.bake_lattice_texture inside Blender, in a fresh subprocess per run."""
+"""The lattice texture bake inside Blender: one script run, one pytest test per named check."""
 import os
-import subprocess
-import sys
 
 import pytest
 
+from blender_run import run_checks
+
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+SCRIPT = os.path.join(REPO, "tests", "texture_blender_checks.py")
+CHECKS = ("defaults_are_fit_linear_fitted", "settings_have_no_keyframe_dots",
+          "datablock_bake_writes_both_files_and_loads_the_image_from_its_file",
+          "an_empty_image_field_is_an_error_not_the_editors_image", "bad_input_reports_and_changes_nothing",
+          "file_bake_with_overwrite", "modal_cancel_changes_nothing", "modal_bake_shows_progress_and_finishes",
+          "cycles_renders_the_linear_reconstruction", "cycles_renders_the_nearest_reconstruction",
+          "reconstruction_survives_save_and_reopen", "unregister_removes_the_settings")
 
 
-def test_bake_operator_in_blender(tmp_path):
-    pytest.importorskip("bpy")
-    env = dict(os.environ, PYTHONPATH=REPO, HOME=str(tmp_path),
-               BLENDER_USER_RESOURCES=str(tmp_path / "blender_user"))
-    work = tmp_path / "work"
+@pytest.fixture(scope="module")
+def checks(tmp_path_factory):
+    if not os.environ.get("RANK1_BLENDER"):
+        pytest.importorskip("bpy")
+    home = tmp_path_factory.mktemp("texture_blender")
+    work = home / "work"
     work.mkdir()
-    result = subprocess.run([sys.executable, os.path.join(REPO, "tests", "texture_blender_checks.py"), str(work)],
-                            cwd=REPO, env=env, capture_output=True, text=True, timeout=300)
-    output = result.stdout + result.stderr
-    assert result.returncode == 0, output
-    assert "ALL TEXTURE CHECKS PASSED" in result.stdout, output
-    assert "Traceback" not in output, output
+    env = dict(os.environ, PYTHONPATH=REPO, HOME=str(home), BLENDER_USER_RESOURCES=str(home / "blender_user"))
+    return run_checks(SCRIPT, str(work), env=env, cwd=REPO, timeout=600)
+
+
+def test_every_check_is_run(checks):
+    assert tuple(checks.defined) == CHECKS, checks.failure("(definitions)")
+    assert "Traceback" not in checks.stderr, checks.stderr[-3000:]
+
+
+@pytest.mark.parametrize("name", CHECKS)
+def test_texture_in_blender(checks, name):
+    checks.assert_passed(name)

@@ -88,16 +88,33 @@ def test_exr_round_trip_is_bit_exact(tmp_path, n, g):
     assert rows * width == n and rows <= width
 
 
-def test_layout_is_documented_index_order(tmp_path):
+def test_layout_is_the_documented_point_order(tmp_path):
     from rank1_lattice.texture.image_io import read_exr
-    geo = geometry(360, (12, 7))
+    geo = geometry(360, (12, 7))                         # gcd(12, 360) = 12: 12 points share each x
     samples = np.arange(360, dtype=np.float32)[:, None]
     path = tmp_path / "order.exr"
     lt.save(lt.LatticeTexture(geo, samples, ("Y",)), path)
     pixels, _, meta = read_exr(path)
     assert pixels.shape == (18, 20, 1)                  # 18 = largest divisor of 360 <= sqrt(360)
-    assert pixels[2, 3, 0] == 2 * 20 + 3
-    assert meta["rank1:n"] == "360" and meta["rank1:g"] == "12,7"
+    for i in (0, 1, 29, 30, 359):                        # L = x + floor(y / (360 / 12))
+        position = (12 * i) % 360 + ((7 * i) % 360) // 30
+        assert pixels[position // 20, position % 20, 0] == i
+    assert sorted(pixels.ravel().tolist()) == list(range(360))       # every sample once
+    assert meta["rank1:n"] == "360" and meta["rank1:g"] == "12,7" and meta["rank1:version"] == "2"
+
+
+def test_version_1_files_in_index_order_still_load(tmp_path):
+    from rank1_lattice.texture.image_io import write_exr
+    geo = geometry(360, (12, 7))
+    samples = np.arange(360, dtype=np.float32)[:, None]
+    meta = lt.metadata(lt.LatticeTexture(geo, samples, ("Y",)))
+    meta["rank1:version"] = "1"
+    write_exr(tmp_path / "v1.exr", samples.reshape(18, 20, 1), ("Y",), meta)
+    assert lt.load(tmp_path / "v1.exr").samples.tobytes() == samples.tobytes()
+    meta["rank1:version"] = "7"
+    write_exr(tmp_path / "v7.exr", samples.reshape(18, 20, 1), ("Y",), meta)
+    with pytest.raises(ParameterError, match="format 7"):
+        lt.load(tmp_path / "v7.exr")
 
 
 def test_loading_a_plain_exr_is_refused(tmp_path):

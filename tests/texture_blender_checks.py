@@ -1,21 +1,35 @@
-"""Blender checks for rank1.bake_lattice_texture (run in a subprocess by test_texture_blender.py).
+"""Blender checks for the lattice texture bake (run by test_texture_blender.py, one pytest test per check).
 
-    python tests/texture_blender_checks.py WORKDIR
+    python tests/texture_blender_checks.py WORKDIR [CHECK ...]
+
+Each named check prints PASS/FAIL (tests/blender_harness.py).  Expected
+values come from the numpy side (reconstruct(), the files the bake wrote),
+which has its own oracle tests.
 """
 import os
 import sys
-import time
-import types
 
-import bpy
-import numpy as np
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
-import rank1_lattice
-from rank1_lattice.blender import texture_ops
-from rank1_lattice.blender.modal_worker import ModalWorker
+import bpy  # noqa: E402
+import numpy as np  # noqa: E402
 
-ARGS = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else sys.argv[1:]   # blender --python script -- args
+import blender_standin as standin  # noqa: E402
+from blender_harness import check, run  # noqa: E402
+from blender_run import script_args  # noqa: E402
+from texture_helpers import brute_nearest  # noqa: E402
+
+import rank1_lattice  # noqa: E402
+from rank1_lattice.blender import properties, texture_ops  # noqa: E402
+from rank1_lattice.texture import image_io, lattice_texture  # noqa: E402
+from rank1_lattice.texture.reconstruct import reconstruct  # noqa: E402
+
+ARGS = script_args()
 WORK = ARGS[0]
+REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+WOOD = os.path.join(REPO, "sample_scenes", "wood", "wood.png")
+W, H = 64, 48
 
 
 def stripes(width, height):
@@ -32,151 +46,249 @@ def state():
             sorted(os.listdir(WORK)))
 
 
+def image_pixels(image):
+    flat = np.empty(image.size[0] * image.size[1] * image.channels, np.float32)
+    image.pixels.foreach_get(flat)
+    return flat.reshape(image.size[1], image.size[0], image.channels)[::-1]      # top row first
+
+
 rank1_lattice.register()
 settings = bpy.context.scene.rank1_texture
-source = bpy.data.images.new("stripes", 64, 48, alpha=True, float_buffer=True)
-source.pixels.foreach_set(stripes(64, 48).ravel())
-settings.image = source
-settings.n, settings.mode, settings.make_material = 1024, 'tensor', True
-settings.out = os.path.join(WORK, "stripes.exr")
+source = bpy.data.images.new("stripes", W, H, alpha=True, float_buffer=True)
+source.pixels.foreach_set(stripes(W, H)[::-1].ravel())
 
-# A bake from a datablock: file, image, material and numbers.
-assert bpy.ops.rank1.bake_lattice_texture() == {'FINISHED'}
-texture = rank1_lattice.texture.lattice_texture.load(settings.out)
-assert texture.geometry.n == 1024 and texture.channels == ("R", "G", "B", "A")
-made = bpy.data.images[settings.result_image]
-assert tuple(made.size) == (64, 48) and made.is_float
-pixels = np.empty(64 * 48 * 4, np.float32)
-made.pixels.foreach_get(pixels)
-error = np.mean((pixels.reshape(48, 64, 4) - stripes(64, 48)) ** 2)
-assert abs(error - settings.result_mse_anisotropic) < 1e-6 * max(1.0, error), (error, settings.result_mse_anisotropic)
-assert settings.result_mse_regular > 0 and settings.result_mse_mmd > 0
-material = bpy.data.materials[made.name]
-assert any(node.type == 'TEX_IMAGE' and node.image == made for node in material.node_tree.nodes)
-print("CHECK datablock bake: file, image, material, MSE")
 
-# Bad input changes nothing: existing output, n above the pixel count, a missing file.
-before = state()
-with open(settings.out, "rb") as handle:
-    kept = handle.read()
-for change in ({}, {"out": os.path.join(WORK, "big.exr"), "n": 64 * 48 + 1},
-               {"source": 'FILE', "filepath": os.path.join(WORK, "missing.png")}):
-    for key, value in change.items():
+def reset(**values):
+    settings.source, settings.image, settings.n, settings.mode = 'IMAGE', source, 1024, 'fit'
+    settings.method, settings.prefilter, settings.overwrite = 'linear', 'fit', False
+    settings.make_material = settings.lookup_material = False
+    for key, value in values.items():
         setattr(settings, key, value)
+
+
+@check
+def check_defaults_are_fit_linear_fitted():
+    defaults = {name: prop.default for name, prop in properties.RANK1_PG_texture.bl_rna.properties.items()
+                if name in ("mode", "method", "prefilter")}
+    assert defaults == {"mode": 'fit', "method": 'linear', "prefilter": 'fit'}, defaults
+
+
+@check
+def check_settings_have_no_keyframe_dots():
+    animated = [name for name, prop in properties.RANK1_PG_texture.bl_rna.properties.items()
+                if name != "rna_type" and prop.is_animatable]
+    assert not animated, animated
+
+
+@check
+def check_datablock_bake_writes_both_files_and_loads_the_image_from_its_file():
+    reset(out=os.path.join(WORK, "stripes.exr"), make_material=True)
+    assert bpy.ops.rank1.bake_lattice_texture() == {'FINISHED'}
+    texture = lattice_texture.load(settings.out)
+    assert texture.geometry.n <= 1024 and texture.channels == ("R", "G", "B", "A")
+    assert (texture.method, texture.prefilter) == ("linear", "fit")
+    made = bpy.data.images[settings.result_image]
+    recon_file = os.path.join(WORK, "stripes_reconstruction.exr")
+    assert os.path.isfile(recon_file) and bpy.path.abspath(made.filepath) == recon_file, made.filepath
+    expected = reconstruct(texture.geometry, texture.samples, W, H, "linear")
+    assert np.abs(image_pixels(made) - expected).max() < 1e-6
+    error = np.mean((expected.astype(np.float64) - stripes(W, H)) ** 2)
+    assert abs(error - settings.result_mse) < 1e-6 * max(1.0, error)
+    assert 0 < settings.result_vs_plain < 1 and settings.result_vs_same > 0, settings.result_vs_plain
+    assert settings.result_chosen in ("anisotropic", "mmd", "grid")
+    material = bpy.data.materials[f"{made.name} Image Material"]
+    assert any(node.type == 'TEX_IMAGE' and node.image == made for node in material.node_tree.nodes)
+
+
+@check
+def check_an_empty_image_field_is_an_error_not_the_editors_image():
+    reset(image=None, out=os.path.join(WORK, "empty.exr"))
+    before = state()
     try:
         bpy.ops.rank1.bake_lattice_texture()
-        raise AssertionError(f"no error for {change}")
+        raise AssertionError("no error for an empty Image field")
     except RuntimeError as error:
-        assert "Error" in str(error), error
+        assert "Image: pick the image to bake" in str(error), error
     assert state() == before
-settings.source, settings.n, settings.out = 'IMAGE', 1024, os.path.join(WORK, "stripes.exr")
-with open(settings.out, "rb") as handle:
-    assert handle.read() == kept
-print("CHECK bad input: error reported, nothing changed")
-
-# From a file, with overwrite.
-settings.source = 'FILE'
-settings.filepath = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
-                                 "sample_scenes", "wood", "wood.png")
-settings.overwrite, settings.make_material, settings.mode = True, False, 'fit'
-assert bpy.ops.rank1.bake_lattice_texture() == {'FINISHED'}
-assert rank1_lattice.texture.lattice_texture.load(settings.out).source == "wood.png"
-print("CHECK file bake with overwrite")
 
 
-# Modal: progress, Esc cancels with nothing changed, a finished bake is stored.
-class WindowManager:
-    windows = ()
-
-    def event_timer_add(self, step, window=None):
-        return timer
-
-    def event_timer_remove(self, handle):
-        removed.append(handle)
-
-    def modal_handler_add(self, op):
-        pass
-
-
-class FakeOperator(ModalWorker):   # the real operator's methods, without bpy's Operator base
-    invoke = texture_ops.RANK1_OT_bake_lattice_texture.invoke
-    on_progress = texture_ops.RANK1_OT_bake_lattice_texture.on_progress
-    on_finish = texture_ops.RANK1_OT_bake_lattice_texture.on_finish
-    _settings = texture_ops.RANK1_OT_bake_lattice_texture._settings
-    execute = texture_ops.RANK1_OT_bake_lattice_texture.execute
-    _report_results = texture_ops.RANK1_OT_bake_lattice_texture._report_results
-
-    def __init__(self):
-        self.reports = []
-
-    def report(self, level, message):
-        self.reports.append((set(level), message))
+@check
+def check_bad_input_reports_and_changes_nothing():
+    reset(out=os.path.join(WORK, "kept.exr"))
+    assert bpy.ops.rank1.bake_lattice_texture() == {'FINISHED'}
+    with open(settings.out, "rb") as handle:
+        kept = handle.read()
+    with open(os.path.join(WORK, "lonely_reconstruction.exr"), "wb") as handle:
+        handle.write(b"someone's file")
+    before = state()
+    for change in ({}, {"out": os.path.join(WORK, "lonely.exr")},
+                   {"out": os.path.join(WORK, "big.exr"), "n": W * H + 1},
+                   {"source": 'FILE', "filepath": os.path.join(WORK, "missing.png")}):
+        reset(**{"out": os.path.join(WORK, "kept.exr"), **change})
+        try:
+            bpy.ops.rank1.bake_lattice_texture()
+            raise AssertionError(f"no error for {change}")
+        except RuntimeError as error:
+            assert "Error" in str(error), error
+        assert state() == before, change
+    with open(os.path.join(WORK, "kept.exr"), "rb") as handle:
+        assert handle.read() == kept
+    with open(os.path.join(WORK, "lonely_reconstruction.exr"), "rb") as handle:
+        assert handle.read() == b"someone's file"
 
 
-def run_modal(op, cancel_after=None):
-    seen = []
-    assert op.invoke(context, None) == {'RUNNING_MODAL'} and settings.running
-    for step in range(3000):
-        if cancel_after is not None and step == cancel_after:
-            assert op.modal(context, types.SimpleNamespace(type='ESC', value='PRESS', timer=None)) == {'RUNNING_MODAL'}
-        status = op.modal(context, tick)
-        seen.append(settings.status)
-        if status != {'RUNNING_MODAL'}:
-            return status, seen
-        time.sleep(0.005)
-    raise AssertionError("bake did not end")
+@check
+def check_file_bake_with_overwrite():
+    reset(source='FILE', filepath=WOOD, out=os.path.join(WORK, "kept.exr"), overwrite=True, mode='tensor')
+    assert bpy.ops.rank1.bake_lattice_texture() == {'FINISHED'}
+    assert lattice_texture.load(settings.out).source == "wood.png"
 
 
-timer, removed = object(), []
-context = types.SimpleNamespace(scene=bpy.context.scene, window=object(), window_manager=WindowManager(),
-                                workspace=None, space_data=None)
-tick = types.SimpleNamespace(type='TIMER', value='NOTHING', timer=timer)
-settings.out = os.path.join(WORK, "modal.exr")
-settings.overwrite = False
-before = state()
-status, seen = run_modal(FakeOperator(), cancel_after=1)
-assert status == {'CANCELLED'} and state() == before and not settings.running and removed == [timer]
-print("CHECK modal cancel: nothing changed")
-op = FakeOperator()
-status, seen = run_modal(op)
-assert status == {'FINISHED'} and os.path.isfile(settings.out), (status, op.reports)
-assert any(text for text in seen), "no progress text shown"
-print("CHECK modal bake finished")
+def modal_operator():
+    return standin.operator_standin(texture_ops.RANK1_OT_bake_lattice_texture)()
 
 
-# The lattice material: the shader looks the file up from UV; Cycles bakes its colour, which must
-# be the nearest (Voronoi) reconstruction at the bake's pixel centres.
-settings.source, settings.image, settings.mode, settings.n = 'IMAGE', source, 'tensor', 1024
-settings.out, settings.lookup_material, settings.make_material = os.path.join(WORK, "lookup.exr"), True, False
-assert bpy.ops.rank1.bake_lattice_texture() == {'FINISHED'}
-lookup = next(m for m in bpy.data.materials if "lattice lookup" in m.name)
-scene = bpy.context.scene
-scene.render.engine, scene.cycles.samples, scene.cycles.device = 'CYCLES', 1, 'CPU'
-scene.cycles.use_denoising = False
-bpy.ops.mesh.primitive_plane_add(size=2.0)
-plane = bpy.context.active_object
-plane.data.materials.append(lookup)
-size = 96
-target = bpy.data.images.new("lookup bake", size, size, float_buffer=True)
-tree = lookup.node_tree
-texel = next(n for n in tree.nodes if n.type == 'TEX_IMAGE')
-emission = tree.nodes.new("ShaderNodeEmission")        # bake the looked-up colour as it is
-tree.links.new(texel.outputs["Color"], emission.inputs["Color"])
-output = next(n for n in tree.nodes if n.type == 'OUTPUT_MATERIAL')
-tree.links.new(emission.outputs[0], output.inputs["Surface"])
-node = tree.nodes.new("ShaderNodeTexImage")
-node.image = target
-tree.nodes.active = node
-bpy.ops.object.bake(type='EMIT', margin=0)
-baked = np.empty(size * size * 4, np.float32)
-target.pixels.foreach_get(baked)
-baked = baked.reshape(size, size, 4)[::-1]                 # top row first, like reconstruct()
-texture = rank1_lattice.texture.lattice_texture.load(settings.out)
-expected = rank1_lattice.texture.reconstruct.reconstruct(texture.geometry, texture.samples, size, size)
-same = np.all(np.abs(baked[..., :3] - expected[..., :3]) < 1e-5, axis=2)
-assert same.mean() > 0.98, same.mean()
-print(f"CHECK lattice material: shader lookup equals the nearest reconstruction on {100 * same.mean():.1f}% of pixels")
+@check
+def check_modal_cancel_changes_nothing():
+    reset(source='FILE', filepath=WOOD, out=os.path.join(WORK, "modal.exr"))
+    context = standin.window_context(space_data=None)
+    before = state()
+    op = modal_operator()
+    assert op.invoke(context, None) == {'RUNNING_MODAL'}
+    assert texture_ops.RANK1_OT_bake_lattice_texture.is_running()
+    status = standin.run_modal(op, context, cancel_when=lambda op: True)
+    assert status == {'CANCELLED'} and state() == before
+    assert not texture_ops.RANK1_OT_bake_lattice_texture.is_running()
+    assert context.window_manager.removed == context.window_manager.timers
 
-rank1_lattice.unregister()
-assert not hasattr(bpy.types.Scene, "rank1_texture")
-print("ALL TEXTURE CHECKS PASSED")
+
+@check
+def check_modal_bake_shows_progress_and_finishes():
+    reset(out=os.path.join(WORK, "modal.exr"))
+    context = standin.window_context(space_data=None)
+    op = modal_operator()
+    assert op.invoke(context, None) == {'RUNNING_MODAL'}
+    status = standin.run_modal(op, context)
+    assert status == {'FINISHED'} and os.path.isfile(settings.out), (status, op.reports)
+    texts = [t for t in context.workspace.status_texts if t]
+    assert texts and all(t.startswith("Lattice texture") for t in texts), texts
+    assert "Esc: cancel" in texts[0]
+
+
+def render_material(material, name):
+    """Cycles render of a UV plane filling an orthographic camera, one sample at each pixel centre."""
+    scene = bpy.context.scene
+    for obj in list(bpy.data.objects):
+        bpy.data.objects.remove(obj)
+    bpy.ops.mesh.primitive_plane_add(size=2.0)
+    plane = bpy.context.active_object
+    plane.scale = (W / H, 1.0, 1.0)
+    plane.data.materials.append(material)
+    camera = bpy.data.objects.new("camera", bpy.data.cameras.new("camera"))
+    scene.collection.objects.link(camera)
+    camera.location = (0.0, 0.0, 2.0)
+    camera.data.type, camera.data.ortho_scale = 'ORTHO', 2.0 * W / H
+    scene.camera = camera
+    scene.render.engine = 'CYCLES'
+    scene.cycles.device, scene.cycles.samples = 'CPU', 1
+    scene.cycles.use_adaptive_sampling = scene.cycles.use_denoising = False
+    scene.cycles.filter_width = 0.01                      # the one sample sits at the pixel centre
+    scene.render.resolution_x, scene.render.resolution_y, scene.render.resolution_percentage = W, H, 100
+    scene.render.image_settings.file_format = 'OPEN_EXR'
+    scene.render.image_settings.color_depth = '32'
+    scene.render.filepath = os.path.join(WORK, name)
+    bpy.ops.render.render(write_still=True)
+    return image_io.read_exr(scene.render.filepath, parameter="render")[0][..., :3]
+
+
+def emission_of(material):
+    """The material with the lattice group's Color wired to an Emission shader (the colour as it is)."""
+    tree = material.node_tree
+    group = next(n for n in tree.nodes if n.type == 'GROUP')
+    emission = tree.nodes.new("ShaderNodeEmission")
+    tree.links.new(group.outputs["Color"], emission.inputs["Color"])
+    output = next(n for n in tree.nodes if n.type == 'OUTPUT_MATERIAL')
+    tree.links.new(emission.outputs[0], output.inputs["Surface"])
+    return material
+
+
+def lattice_material_render(method):
+    reset(out=os.path.join(WORK, f"lookup_{method}.exr"), lookup_material=True, method=method, overwrite=True)
+    assert bpy.ops.rank1.bake_lattice_texture() == {'FINISHED'}
+    material = next(m for m in bpy.data.materials if "Lattice Material" in m.name and
+                    m.name not in seen_materials)
+    seen_materials.add(material.name)
+    rendered = render_material(emission_of(material), f"render_{method}.exr")
+    texture = lattice_texture.load(settings.out)
+    expected = reconstruct(texture.geometry, texture.samples, W, H, method)[..., :3]
+    return rendered, expected
+
+
+seen_materials = set()
+
+
+def brute_second(geometry, width, height):
+    """(H, W) index of the second-nearest lattice point of every pixel centre (all n points checked)."""
+    n, (x, y) = geometry.n, geometry.aspect
+    i = np.arange(n)
+    px, py = (i * geometry.g[0] % n) / n, (i * geometry.g[1] % n) / n
+    u = (np.arange(width) + 0.5) / width
+    out = np.empty((height, width), dtype=np.int64)
+    for r in range(height):
+        v = (height - r - 0.5) / height
+        dx = np.abs(u[:, None] - px[None, :]); dx = np.minimum(dx, 1 - dx)
+        dy = np.abs(v - py[None, :]); dy = np.minimum(dy, 1 - dy)
+        out[r] = np.argsort((x * dx) ** 2 + (y * dy) ** 2, axis=1)[:, 1]
+    return out
+
+
+@check
+def check_cycles_renders_the_linear_reconstruction():
+    rendered, expected = lattice_material_render("linear")
+    rmse = float(np.sqrt(np.mean((rendered.astype(np.float64) - expected) ** 2)))
+    span = float(expected.max() - expected.min())
+    print(f"  linear: Cycles against reconstruct(): RMSE {rmse:.2e} = {rmse / span:.2e} of the range")
+    assert rmse <= 1e-3 * span, (rmse, span)
+
+
+@check
+def check_cycles_renders_the_nearest_reconstruction():
+    rendered, expected = lattice_material_render("nearest")
+    same = np.all(np.abs(rendered - expected) < 1e-5, axis=2)
+    print(f"  nearest: {100 * same.mean():.1f}% of pixels equal")
+    assert same.mean() > 0.9, same.mean()
+    # the others sit on a Voronoi edge: they show one of the two nearest samples, nearly equally near
+    texture = lattice_texture.load(settings.out)
+    geometry = texture.geometry
+    nearest, best, second = brute_nearest(geometry.n, geometry.g, geometry.aspect, W, H)
+    runner_up = brute_second(geometry, W, H)
+    shows = [np.abs(rendered - texture.samples[i][..., :3]).max(axis=2) < 1e-5 for i in (nearest, runner_up)]
+    spacing = min(geometry.dot(b, b) for b in geometry.basis) / geometry.n ** 2
+    tie = (second - best) < 0.02 * spacing
+    assert np.all(same | ((shows[0] | shows[1]) & tie)), np.argwhere(~(same | ((shows[0] | shows[1]) & tie)))[:5]
+
+
+@check
+def check_reconstruction_survives_save_and_reopen():
+    reset(out=os.path.join(WORK, "saved.exr"))
+    assert bpy.ops.rank1.bake_lattice_texture() == {'FINISHED'}
+    name = settings.result_image
+    expected = image_pixels(bpy.data.images[name]).copy()
+    blend = os.path.join(WORK, "saved.blend")
+    bpy.ops.wm.save_as_mainfile(filepath=blend)
+    bpy.ops.wm.open_mainfile(filepath=blend)
+    image = bpy.data.images[name]
+    assert image.has_data or image.size[0] > 0
+    assert np.abs(image_pixels(image) - expected).max() < 1e-6
+
+
+@check
+def check_unregister_removes_the_settings():
+    rank1_lattice.unregister()
+    assert not hasattr(bpy.types.Scene, "rank1_texture")
+
+
+if __name__ == "__main__":
+    ok = run(ARGS[1:])
+    print("ALL TEXTURE CHECKS PASSED" if ok else "SOME TEXTURE CHECKS FAILED")
+    sys.exit(0 if ok else 1)

@@ -1,4 +1,5 @@
-"""The 3D View sidebar tab "Rank-1": search settings and the last result."""
+"""Sidebar tabs "Rank-1": the 3D View's search settings and last result, and the
+Image Editor's lattice texture bake."""
 import textwrap
 
 import bpy
@@ -103,4 +104,45 @@ class RANK1_PT_search_result(bpy.types.Panel):
             wrapped_labels(col, context, line)
 
 
-classes = (RANK1_PT_search, RANK1_PT_search_result)
+class RANK1_PT_lattice_texture(bpy.types.Panel):
+    """Image Editor sidebar, tab "Rank-1": the lattice texture bake (texture_ops.py)."""
+    bl_space_type = 'IMAGE_EDITOR'
+    bl_region_type = 'UI'
+    bl_category = "Rank-1"
+    bl_label = "Lattice Texture"
+
+    def draw(self, context):
+        settings = context.scene.rank1_texture
+        layout = self.layout
+        layout.use_property_split = False          # labels above their fields: nothing cut at the default width
+        layout.use_property_decorate = False
+        layout.row().prop(settings, "source", expand=True)
+        if settings.source == 'FILE':
+            layout.prop(settings, "filepath", text="")
+        else:
+            layout.template_ID(settings, "image", open="image.open")
+        layout.prop(settings, "n")
+        for name in ("mode", "method", "prefilter"):
+            column = layout.column(align=True)
+            column.label(text=settings.bl_rna.properties[name].name)
+            column.row().prop(settings, name, expand=True)
+        column = layout.column(align=True)
+        column.label(text="Output")
+        column.prop(settings, "out", text="")
+        column = layout.column(align=True)
+        column.prop(settings, "overwrite")
+        column.prop(settings, "make_material")
+        column.prop(settings, "lookup_material")
+        if not modal_worker.draw_progress(layout, "rank1.bake_lattice_texture"):
+            layout.operator("rank1.bake_lattice_texture", icon='IMAGE_DATA')
+        if settings.result_image:
+            box = layout.box().column(align=True)
+            wrapped_labels(box, context, f"{settings.result_chosen} lattice, n = {settings.result_n}, "
+                                         f"g = ({settings.result_g}), w = {settings.result_w:.2f}")
+            wrapped_labels(box, context, f"MSE {settings.result_mse:.3e} in {settings.result_seconds:.2f} s")
+            wrapped_labels(box, context, f"{settings.result_vs_plain:.2f} x a plain texture's MSE")
+            wrapped_labels(box, context, f"{settings.result_vs_same:.2f} x the regular grid's MSE")
+            wrapped_labels(box, context, f"Image: {settings.result_image}")
+
+
+classes = (RANK1_PT_search, RANK1_PT_search_result, RANK1_PT_lattice_texture)

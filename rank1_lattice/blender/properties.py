@@ -1,4 +1,5 @@
-"""Scene settings (scene.rank1): what to search, and the last result.
+"""Scene settings: scene.rank1 (what to search, and the last result) and
+scene.rank1_texture (the lattice texture bake, and its last result).
 
 Nothing about a running search is stored here (see modal_worker).
 
@@ -6,10 +7,11 @@ Results are stored as exact decimal text where they may exceed Blender's
 32-bit integer properties (generators of sequences, squared distances).
 """
 import bpy
-from bpy.props import (EnumProperty, FloatProperty, IntProperty,
+from bpy.props import (BoolProperty, EnumProperty, FloatProperty, IntProperty,
                        IntVectorProperty, PointerProperty, StringProperty)
 
 from ..core import MAX_ASPECT
+from ..texture.pipeline import MIN_N as TEXTURE_MIN_N
 
 INT32_MAX = (1 << 31) - 1
 NOT_ANIMATED = set()      # options for settings nobody animates: no keyframe dots
@@ -94,12 +96,73 @@ class RANK1_PG_settings(bpy.types.PropertyGroup):
     result_method: StringProperty(options=NOT_ANIMATED, name="Method")
 
 
+# ----------------------------------------------------------------- lattice texture (scene.rank1_texture)
+TEXTURE_SOURCES = (('IMAGE', "Image", "An image datablock, picked below"),
+                   ('FILE', "File", "An image file on disk"))
+TEXTURE_MODES = (
+    ('fit', "Fit", "Measure anisotropic lattices, the MMD lattice and the regular grid; keep the best"),
+    ('tensor', "Tensor", "Direction and width from the mean structure tensor (fastest)"),
+    ('paper', "Paper", "The paper's rule: mean eigenvector, w = 1 - mean(λ1/λ2)/A_max"),
+)
+TEXTURE_METHODS = (
+    ('linear', "Linear", "Interpolate over the lattice's triangles (smooth)"),
+    ('nearest', "Nearest", "Voronoi cells: the lattice pixel look"),
+)
+TEXTURE_PREFILTERS = (
+    ('fit', "Fitted", "Samples that minimise the reconstruction's error (least squares)"),
+    ('average', "Average", "Each sample the mean of its Voronoi cell"),
+)
+
+
+class RANK1_PG_texture(bpy.types.PropertyGroup):
+    source: EnumProperty(options=NOT_ANIMATED, name="Source", items=TEXTURE_SOURCES, default='IMAGE')
+    image: PointerProperty(options=NOT_ANIMATED, name="Image", type=bpy.types.Image,
+                           description="The image to bake")
+    filepath: StringProperty(options=NOT_ANIMATED, name="File", subtype='FILE_PATH',
+                             description="Image file to bake")
+    n: IntProperty(options=NOT_ANIMATED, name="Points", default=16384, min=TEXTURE_MIN_N, max=INT32_MAX,
+                   description="Lattice points (texels), 4 up to the source's pixel count")
+    mode: EnumProperty(options=NOT_ANIMATED, name="Lattice", items=TEXTURE_MODES, default='fit',
+                       description="How the lattice is chosen")
+    method: EnumProperty(options=NOT_ANIMATED, name="Reconstruction", items=TEXTURE_METHODS, default='linear',
+                         description="How texels are mixed between lattice points, in the image and the shader")
+    prefilter: EnumProperty(options=NOT_ANIMATED, name="Samples", items=TEXTURE_PREFILTERS, default='fit',
+                            description="How the texel values are computed from the source")
+    out: StringProperty(options=NOT_ANIMATED, name="Output", subtype='FILE_PATH', default="//lattice_texture.exr",
+                        description="The lattice texture, an OpenEXR file; its reconstruction is written "
+                                    "beside it as <name>_reconstruction.exr")
+    overwrite: BoolProperty(options=NOT_ANIMATED, name="Overwrite Files", default=False,
+                            description="Replace existing output files")
+    make_material: BoolProperty(options=NOT_ANIMATED, name="Image Material", default=False,
+                                description="Also add a material with the reconstructed image in an Image Texture")
+    lookup_material: BoolProperty(
+        options=NOT_ANIMATED, name="Lattice Material", default=False,
+        description="Also add a material that looks the lattice texture file itself up from UV in the shader "
+                    "(no reconstructed image; exact while the lattice's integers stay below 2^24)")
+    result_n: IntProperty(options=NOT_ANIMATED, name="Points", default=0)
+    result_g: StringProperty(options=NOT_ANIMATED, name="Generator")
+    result_w: FloatProperty(options=NOT_ANIMATED, name="Width", default=0.0)
+    result_chosen: StringProperty(options=NOT_ANIMATED, name="Lattice",
+                                  description="Which lattice won: anisotropic, mmd or grid")
+    result_mse: FloatProperty(options=NOT_ANIMATED, name="MSE", default=0.0)
+    result_vs_plain: FloatProperty(options=NOT_ANIMATED, name="Against a Plain Texture", default=0.0,
+                                   description="MSE over that of the source downscaled to the same texel count "
+                                               "(box or Lanczos-3, the better) and upscaled bilinearly")
+    result_vs_same: FloatProperty(options=NOT_ANIMATED, name="Against the Regular Grid", default=0.0,
+                                  description="MSE over that of a regular grid with the same samples and reconstruction")
+    result_seconds: FloatProperty(options=NOT_ANIMATED, name="Time", default=0.0)
+    result_image: StringProperty(options=NOT_ANIMATED, name="Reconstruction")
+    result_file: StringProperty(options=NOT_ANIMATED, name="Lattice Texture File")
+
+
 def register():
     bpy.types.Scene.rank1 = PointerProperty(type=RANK1_PG_settings)
+    bpy.types.Scene.rank1_texture = PointerProperty(type=RANK1_PG_texture)
 
 
 def unregister():
+    del bpy.types.Scene.rank1_texture
     del bpy.types.Scene.rank1
 
 
-classes = (RANK1_PG_settings,)
+classes = (RANK1_PG_settings, RANK1_PG_texture)

@@ -5,10 +5,16 @@ cell) or "fit" (least squares for the kernel, fit.py; for nearest the two
 are the same).
 
 File layout (OpenEXR, float32, zip-compressed, the source's channels):
-the n samples in index order, row-major, in an image of R rows and n/R
-columns, R the largest divisor of n not above sqrt(n) (no padding; a prime n
-gives one row).  Sample i is at column i mod (n/R), row i div (n/R) counted
-from the top.  The lattice is in string attributes (exact decimal integers:
+the n samples row-major in an image of R rows and n/R columns, R the largest
+divisor of n not above sqrt(n) (no padding; a prime n gives one row).  The
+sample of point i, at (x, y) = (i g1 mod n, i g2 mod n) in the n-scaled
+lattice, is at position L = x + floor(y / (n / a)), a = gcd(g1, n): column
+L mod (n/R), row L div (n/R) counted from the top.  L is a bijection onto
+0..n-1 (x is a multiple of a, and the a points sharing an x have one each of
+the a values of floor(y a / n)), and a shader finds it from the point's
+coordinates without forming i, whose products would leave float32's exact
+integers (shader_lookup.py).  Version 1 files stored sample i at L = i; they
+still load.  The lattice is in string attributes (exact decimal integers:
 OpenEXR's own integer attributes are 32-bit):
   rank1:n, rank1:g "g1,g2", rank1:aspect "X,Y", rank1:basis "p1,q1,p2,q2",
   rank1:mode, rank1:d "dx,dy" and rank1:w (float repr, round-trip exact),
@@ -26,12 +32,13 @@ from ..errors import ParameterError
 from . import image_io
 from .fit import fitted_samples
 from .geometry import LatticeGeometry, cell_map, lattice_point_pixels
-from .kernels import DEFAULT_METHOD
+from .kernels import DEFAULT_METHOD, METHODS
 
 PREFILTERS = ("average", "fit")
 DEFAULT_PREFILTER = "fit"
-LAYOUT = "row-major index order, sample i at (i mod width, i div width), row 0 at the top"
-FORMAT_VERSION = "1"
+LAYOUT = ("row-major, the sample of the n-scaled point (x, y) at L = x + floor(y / (n / gcd(g1, n))), "
+          "(L mod width, L div width), row 0 at the top")
+FORMAT_VERSION = "2"
 
 
 @dataclasses.dataclass
@@ -104,6 +111,12 @@ def sample_layout(n):
     return rows, n // rows
 
 
+def file_positions(geometry):
+    """(n,) int64: where each sample (index order) sits in the file, L = x + floor(y / (n / a))."""
+    points = geometry.points_int()
+    return points[:, 0] + points[:, 1] // (geometry.n // math.gcd(geometry.g[0], geometry.n))
+
+
 def _pair_text(values):
     return ",".join(str(v) for v in values)
 
@@ -133,7 +146,9 @@ def save(texture, path, overwrite=False, parameter="--out"):
     """Write the lattice texture to an OpenEXR file (never replacing one unless overwrite)."""
     n = texture.geometry.n
     rows, width = sample_layout(n)
-    pixels = texture.samples.reshape(rows, width, -1)
+    ordered = np.empty_like(texture.samples)
+    ordered[file_positions(texture.geometry)] = texture.samples
+    pixels = ordered.reshape(rows, width, -1)
     return image_io.write_exr(path, pixels, texture.channels, metadata(texture), overwrite, parameter)
 
 
@@ -161,9 +176,19 @@ def load(path, parameter="FILE"):
         raise ParameterError(f"{parameter}: {path} holds {pixels.shape[1]}x{pixels.shape[0]} samples, "
                              f"not the layout of n={n}")
     geometry = LatticeGeometry(n, g, ((p1, q1), (p2, q2)), aspect)
+    version = meta.get("rank1:version", "1")
+    if version not in ("1", FORMAT_VERSION):
+        raise ParameterError(f"{parameter}: {path} is a lattice texture of format {version}; "
+                             f"this version reads 1 and {FORMAT_VERSION}")
+    samples = pixels.reshape(n, -1)
+    if version != "1":
+        samples = samples[file_positions(geometry)]
+    method, prefilter = meta.get("rank1:method", "nearest"), meta.get("rank1:prefilter", "average")
+    if method not in METHODS or prefilter not in PREFILTERS:
+        raise ParameterError(f"{parameter}: {path} names an unknown reconstruction {method!r} "
+                             f"or prefilter {prefilter!r}")
     direction = tuple(float(v) for v in meta.get("rank1:d", "1.0,0.0").split(","))
     size = _ints(meta.get("rank1:source_size", "0,0"), 2, "rank1:source_size")
-    return LatticeTexture(geometry, pixels.reshape(n, -1), channels, meta.get("rank1:mode", ""),
+    return LatticeTexture(geometry, np.ascontiguousarray(samples), channels, meta.get("rank1:mode", ""),
                           direction, float(meta.get("rank1:w", "1.0")), meta.get("rank1:source", ""),
-                          size, meta.get("rank1:transfer", "linear"), meta.get("rank1:method", "nearest"),
-                          meta.get("rank1:prefilter", "average"))
+                          size, meta.get("rank1:transfer", "linear"), method, prefilter)
