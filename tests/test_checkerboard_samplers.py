@@ -7,6 +7,15 @@ import pytest
 import rank1_lattice as rl
 from rank1_lattice import ParameterError
 from rank1_lattice.checkerboard import samplers
+from rank1_lattice.checkerboard.footprint import Footprints
+
+
+def pixel_centres(distance, direction, ratio=None, major=None):
+    """PixelCentres for hand-made per-pixel data (footprint form unused by the samplers)."""
+    shape = distance.shape
+    ratio = np.full(shape, np.nan) if ratio is None else ratio
+    major = np.zeros(shape + (2,)) if major is None else major
+    return samplers.PixelCentres(distance, direction, Footprints(np.full(shape + (2, 2), np.nan), major, ratio))
 
 
 @pytest.mark.parametrize("n", [1, 4, 12, 16, 7])
@@ -69,7 +78,7 @@ def test_anisotropic_uses_mmd_near_and_the_searched_lattice_far():
     direction = np.zeros((height, width, 2))
     direction[..., 1] = 1.0                                 # straight up: 90 degrees
     direction[3] = (1.0, 1.0)                               # 45 degrees
-    pattern = samplers.make("anisotropic", n, 0, (distance, direction), threshold=5.0, bins=bins)
+    pattern = samplers.make("anisotropic", n, 0, pixel_centres(distance, direction), threshold=5.0, bins=bins)
     offsets = pattern.offsets(0, height * width).reshape(2, height, width, n)
     mmd = samplers.make("mmd", n).offsets(0, 1)[:, 0]
     for row, col in [(0, 0), (0, 5), (1, 0)]:
@@ -102,5 +111,24 @@ def test_bad_thresholds_are_refused(value):
 
 
 def test_unknown_sampler_is_refused():
-    with pytest.raises(ParameterError, match="sampler must be one of jittered, mmd, anisotropic"):
+    with pytest.raises(ParameterError, match="sampler must be one of footprint, anisotropic, mmd"):
         samplers.make("sobol", 16)
+
+
+@pytest.mark.parametrize("name", samplers.PER_PIXEL)
+def test_per_pixel_samplers_need_the_pixel_centres(name):
+    with pytest.raises(ParameterError, match="needs the pixel centres"):
+        samplers.make(name, 16)
+
+
+@pytest.mark.parametrize("value", [0.5, -1.0, float("nan"), "x"])
+def test_bad_ratio_bounds_are_refused(value):
+    with pytest.raises(ParameterError, match="ratio bound must be an axis ratio >= 1"):
+        samplers.check_ratio_bound(value)
+
+
+def test_the_sampler_list_is_one_source():
+    assert samplers.SAMPLERS == tuple(name for name, _, _ in samplers.SAMPLER_INFO)
+    assert len(set(samplers.SAMPLERS)) == len(samplers.SAMPLERS)
+    assert samplers.LABELS["anisotropic"] == "Anisotropic Lattice (Paper, w = 0)"
+    assert set(samplers.PER_PIXEL) <= set(samplers.SAMPLERS)

@@ -81,7 +81,7 @@ def _prepare_out(out_dir, paths, overwrite):
 
 def horizon_row(prepared):
     """The first image row (top first) whose centre ray meets a plane."""
-    distance, _ = prepared.centre
+    distance = prepared.centre.distance
     hit_rows = np.flatnonzero(np.isfinite(distance[::-1]).any(axis=1))
     return int(hit_rows[0]) if hit_rows.size else 0
 

@@ -15,7 +15,9 @@ import numpy as np
 
 from ..errors import Cancelled
 from .checker import NUDGE, SHRINK
+from .footprint import pixel_footprints
 from .projection import PlaneMap, View, centre_hits
+from .samplers import PixelCentres
 from .scene import check_resolution, validate
 
 BLOCK_SAMPLES = 1 << 16     # small blocks stay in cache: faster than large ones
@@ -39,10 +41,12 @@ class Prepared:
 
     @property
     def centre(self):
-        """(distance, image direction of the normal) at each pixel centre, rows bottom-up."""
+        """samplers.PixelCentres: distance, image direction of the normal and footprint at
+        each pixel centre, rows bottom-up."""
         if self._centre is None:
-            distance, _, direction = centre_hits(self.view, self.maps)
-            self._centre = (distance, direction)
+            distance, plane_index, direction = centre_hits(self.view, self.maps)
+            footprints = pixel_footprints(self.view, self.scene.planes, plane_index)
+            self._centre = PixelCentres(distance, direction, footprints)
         return self._centre
 
 

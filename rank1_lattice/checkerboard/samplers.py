@@ -9,12 +9,16 @@ contiguous).  The box filter is the plain mean over them.
 - random: N uniform points.
 - mmd: the same maximized-minimum-distance rank-1 lattice in every pixel.
 - mmd-shift: that lattice with a random toroidal shift per pixel.
-- anisotropic: per pixel, the anisotropic lattice of width `width` (the
-  paper fixes 0) for the direction of the surface normal projected onto
-  the image plane (paper Section 5.1),
-  where the centre ray's hit is farther than `threshold`; the MMD lattice
-  elsewhere.  Directions are quantized to `direction_bins` angles over 180
-  degrees; each lattice is searched once per process and cached.
+- footprint: per pixel, the lattice whose image on the plane is most
+  isotropic for the pixel's footprint (footprint.py, projected_lattice.py),
+  where the footprint's axis ratio is at least `ratio_bound`; the MMD
+  lattice elsewhere.  Its width follows the footprint.
+- anisotropic: the paper's rule (Section 5.1): per pixel, the anisotropic
+  lattice of width `width` (the paper fixes 0) for the direction of the
+  surface normal projected onto the image plane, where the centre ray's hit
+  is farther than `threshold`; the MMD lattice elsewhere.
+Directions are quantized to `bins` angles over 180 degrees; each lattice
+is searched once per process and cached.
 
 Lattices are centred by default: every rank-1 lattice contains the origin,
 so its points sit on average (d1, d2)/(2n) below and left of the pixel
@@ -23,6 +27,7 @@ all points by that amount (modulo 1) puts their centroid on the pixel
 centre without changing the lattice; centre=False keeps the paper's
 uncentred points.
 """
+import dataclasses
 import functools
 import math
 
@@ -30,16 +35,53 @@ import numpy as np
 
 from .. import core
 from ..errors import ParameterError
+from .footprint import Footprints
+from .projected_lattice import MAX_RATIO_BIN, direction_bin, projected_lattice, ratio_bin
 
-SAMPLERS = ("jittered", "mmd", "anisotropic", "random", "mmd-shift")
+# The one list of samplers: (name, label, description).  The CLI, the
+# comparison and the render engine's menu all read it.
+SAMPLER_INFO = (
+    ("footprint", "Anisotropic Lattice (Footprint)",
+     "Per pixel, the rank-1 lattice that is most isotropic on the surface for the pixel's footprint (ray "
+     "differentials) where its axis ratio is at least the bound; MMD lattice elsewhere"),
+    ("anisotropic", "Anisotropic Lattice (Paper, w = 0)",
+     "The paper's rule: per pixel, the anisotropic rank-1 lattice of the spectrum width (0 in the paper) for "
+     "the projected surface normal beyond the distance threshold; MMD lattice elsewhere"),
+    ("mmd", "MMD Lattice", "The same maximized-minimum-distance rank-1 lattice in every pixel"),
+    ("mmd-shift", "MMD Lattice, Random Shift", "The MMD lattice with a random toroidal shift per pixel"),
+    ("jittered", "Jittered Grid", "One random point in each cell of a stratified grid"),
+    ("random", "Uniform Random", "Independent uniform random points"),
+)
+SAMPLERS = tuple(name for name, _, _ in SAMPLER_INFO)
+LABELS = {name: label for name, label, _ in SAMPLER_INFO}
+PER_PIXEL = ("footprint", "anisotropic")      # samplers that read the pixel centres
 DEFAULT_DIRECTION_BINS = 90
+DEFAULT_RATIO_BOUND = 1.0
 MAX_SPP = 1 << 20
+
+
+@dataclasses.dataclass(frozen=True)
+class PixelCentres:
+    """What the per-pixel samplers read at each pixel centre (rows bottom-up)."""
+    distance: np.ndarray        # to the hit; inf on a miss
+    direction: np.ndarray       # image direction of the hit plane's normal (0 on a miss)
+    footprints: Footprints
 
 
 def check_spp(spp, parameter="spp"):
     if isinstance(spp, bool) or not isinstance(spp, (int, np.integer)) or not 1 <= spp <= MAX_SPP:
         raise ParameterError(f"{parameter} must be an integer in 1..{MAX_SPP} samples per pixel, got {spp!r}")
     return int(spp)
+
+
+def check_ratio_bound(bound, parameter="ratio bound"):
+    try:
+        value = float(bound)
+    except (TypeError, ValueError):
+        raise ParameterError(f"{parameter} must be an axis ratio >= 1, got {bound!r}") from None
+    if not value >= 1.0:                    # also refuses NaN; inf means "never anisotropic"
+        raise ParameterError(f"{parameter} must be an axis ratio >= 1 (1: every pixel), got {bound!r}")
+    return value
 
 
 def check_threshold(threshold, parameter="threshold"):
@@ -148,33 +190,57 @@ def anisotropic_choice(distance, direction, threshold, bins=DEFAULT_DIRECTION_BI
     return np.where(usable, bin_index, -1)
 
 
+def footprint_choice(footprints, ratio_bound, bins=DEFAULT_DIRECTION_BINS):
+    """Cache key per pixel, direction bin · (MAX_RATIO_BIN + 1) + ratio bin, or -1 where the
+    MMD lattice is used (a miss, or an axis ratio below the bound)."""
+    ratio = footprints.ratio
+    usable = ~np.isnan(ratio) & (ratio >= ratio_bound)
+    steps = ratio_bin(np.where(usable, ratio, 1.0))
+    usable &= steps > 0                       # ratio bin 0 is the isotropic form: the MMD lattice
+    key = direction_bin(np.nan_to_num(footprints.major), bins) * (MAX_RATIO_BIN + 1) + steps
+    return np.where(usable, key, -1)
+
+
+def _table(n, choice, lattice_of, centre, describe):
+    """A LatticeTable: row 0 the MMD lattice, then one row per distinct key in `choice`."""
+    choice = choice.ravel()
+    used = np.unique(choice[choice >= 0])
+    lattices = [lattice_of(int(key)) for key in used]
+    table = [lattice_points(n, mmd_lattice(n).g, centre)] + [lattice_points(n, lat.g, centre) for lat in lattices]
+    row = np.zeros(choice.size, dtype=np.int64)
+    usable = choice >= 0
+    row[usable] = np.searchsorted(used, choice[usable]) + 1
+    counts = np.bincount(row, minlength=len(table))[1:]
+    generators = [{**describe(lat), "g": list(lat.g), "pixels": int(count)} for lat, count in zip(lattices, counts)]
+    return LatticeTable(np.stack(table), row, generators)
+
+
 def make(name, n, seed=0, pixel_centres=None, threshold=None, bins=DEFAULT_DIRECTION_BINS, centre=True,
-         width=0.0):
+         width=0.0, ratio_bound=DEFAULT_RATIO_BOUND):
     """The pattern of sampler `name` for n samples per pixel.
 
-    pixel_centres: (distance, direction) at the pixel centres, for anisotropic.
+    pixel_centres: a PixelCentres (render.Prepared.centre), for footprint and anisotropic.
+    threshold, width: the paper's anisotropic rule (distance threshold, spectrum width w in [0, 1]).
+    ratio_bound: the footprint sampler's smallest axis ratio for an anisotropic lattice.
     centre: centre the lattices in the pixel (see above).
-    width: the anisotropic search's spectrum width w in [0, 1] (paper: 0).
     """
     n = check_spp(n)
     if name == "jittered":
         return Jittered(n, seed)
     if name == "random":
         return Uniform(n, seed)
-    if name in ("mmd", "mmd-shift", "anisotropic"):
+    if name in ("mmd", "mmd-shift"):
         mmd = lattice_points(n, mmd_lattice(n).g, centre)
-        if name == "mmd":
-            return SameLattice(mmd)
-        if name == "mmd-shift":
-            return ShiftedLattice(mmd, seed)
-        distance, direction = pixel_centres
-        choice = anisotropic_choice(distance, direction, check_threshold(threshold), bins).ravel()
-        used = np.unique(choice[choice >= 0])
-        lattices = [(float(b) * 180.0 / bins, anisotropic_lattice(n, float(b) * 180.0 / bins, width)) for b in used]
-        table = [mmd] + [lattice_points(n, lattice.g, centre) for _, lattice in lattices]
-        slot = np.zeros(bins + 1, dtype=np.int64)       # bin -> row of the table; -1 -> row 0
-        slot[used] = np.arange(1, len(used) + 1)
-        generators = [{"angle": angle, "g": list(lattice.g), "min_dist_sq": lattice.min_dist_sq,
-                       "pixels": int(np.count_nonzero(choice == b))} for (angle, lattice), b in zip(lattices, used)]
-        return LatticeTable(np.stack(table), np.where(choice >= 0, slot[choice], 0), generators)
+        return SameLattice(mmd) if name == "mmd" else ShiftedLattice(mmd, seed)
+    if name in PER_PIXEL and not isinstance(pixel_centres, PixelCentres):
+        raise ParameterError(f"sampler {name!r} needs the pixel centres of the scene (render.Prepared.centre)")
+    if name == "footprint":
+        choice = footprint_choice(pixel_centres.footprints, check_ratio_bound(ratio_bound), bins)
+        return _table(n, choice, lambda key: projected_lattice(n, *divmod(key, MAX_RATIO_BIN + 1), bins), centre,
+                      lambda lat: {"angle": lat.angle, "ratio": lat.ratio, "isotropy": lat.isotropy})
+    if name == "anisotropic":
+        choice = anisotropic_choice(pixel_centres.distance, pixel_centres.direction, check_threshold(threshold), bins)
+        return _table(n, choice, lambda key: anisotropic_lattice(n, key * 180.0 / bins, width), centre,
+                      lambda lat: {"angle": math.degrees(math.atan2(lat.direction[1], lat.direction[0])) % 180.0,
+                                   "min_dist_sq": lat.min_dist_sq})
     raise ParameterError(f"sampler must be one of {', '.join(SAMPLERS)}, got {name!r}")

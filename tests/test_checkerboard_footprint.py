@@ -1,0 +1,173 @@
+"""The footprint sampler: the pixel footprint from ray differentials, checked against
+finite differences of the image-to-plane homography, and its lattice choice, checked
+against a brute force over every lattice in exact integers."""
+import math
+
+import numpy as np
+import pytest
+
+import oracle
+import rank1_lattice as rl
+from rank1_lattice.checkerboard import samplers
+from rank1_lattice.checkerboard.footprint import axes_of, footprint_form, scene_footprints, texture_jacobian
+from rank1_lattice.checkerboard.heldout import heldout_scenes
+from rank1_lattice.checkerboard.projected_lattice import (FORM_SCALE, MAX_RATIO_BIN, hnf_lattices, integer_form,
+                                                          projected_lattice, ratio_bin, reduced_min_norm_sq)
+from rank1_lattice.checkerboard.projection import PlaneMap, View
+from rank1_lattice.checkerboard.render import Prepared
+from rank1_lattice.checkerboard.scene import CheckerPlane
+from checkerboard_helpers import ground_scene, plane_matrix
+
+
+def finite_difference_jacobian(view, plane, sx, sy, h=1e-4):
+    """d tex / d(sx, sy) by central differences of the homography (projection.PlaneMap)."""
+    plane_map = PlaneMap.of(view, plane)
+
+    def tex(x, y):
+        return np.moveaxis(plane_map.evaluate(x, y)[0], 0, -1) * plane.scale
+    dx = (tex(sx + h, sy) - tex(sx - h, sy)) / (2 * h)
+    dy = (tex(sx, sy + h) - tex(sx, sy - h)) / (2 * h)
+    return np.stack([dx, dy], axis=-1)
+
+
+@pytest.mark.parametrize("camera_type", ["PERSP", "ORTHO"])
+@pytest.mark.parametrize("pitch, yaw", [(8.0, 0.0), (35.0, 20.0), (70.0, -50.0)])
+def test_ray_differentials_match_finite_differences(camera_type, pitch, yaw):
+    texture = plane_matrix((0.3, -2.0, 0.5), (1, 2, 3), 17.0, 0.7)
+    plane = CheckerPlane(plane_matrix((0.5, 1.0, -0.2), (0.2, 1, 0.1), 12.0, 2.0), texture_matrix=texture, scale=3.0)
+    scene = ground_scene((48, 24), pitch=pitch, yaw=yaw, camera_type=camera_type, plane=plane,
+                         shift_x=0.1, ortho_scale=4.0)
+    view = View.of(scene)
+    rng = np.random.default_rng(3)
+    sx, sy = rng.uniform(0, 48, 200), rng.uniform(0, 12, 200)     # lower half: the plane is hit
+    analytic = texture_jacobian(view, plane, sx, sy)
+    numeric = finite_difference_jacobian(view, plane, sx, sy)
+    scale = np.abs(numeric).max(axis=(-2, -1), keepdims=True)
+    np.testing.assert_allclose(analytic / scale, numeric / scale, atol=1e-6)
+
+
+def test_axes_are_the_eigenvectors_of_the_form():
+    rng = np.random.default_rng(4)
+    jacobian = rng.normal(size=(100, 3, 2))
+    form = footprint_form(jacobian)
+    np.testing.assert_allclose(form, np.transpose(jacobian, (0, 2, 1)) @ jacobian)
+    major, ratio = axes_of(form)
+    values, vectors = np.linalg.eigh(form)
+    np.testing.assert_allclose(ratio, np.sqrt(values[:, 1] / values[:, 0]), rtol=1e-9)
+    np.testing.assert_allclose(np.abs(np.sum(major * vectors[..., 1], axis=-1)), 1.0, atol=1e-9)
+
+
+def test_a_ground_plane_seen_from_above_has_a_round_footprint_and_near_the_horizon_a_long_one():
+    down = scene_footprints(ground_scene((32, 16), pitch=90.0, camera_type="ORTHO", ortho_scale=4.0))
+    np.testing.assert_allclose(down.ratio, 1.0, atol=1e-9)
+    tilted = scene_footprints(ground_scene((32, 16), pitch=30.0, camera_type="ORTHO", ortho_scale=4.0))
+    np.testing.assert_allclose(tilted.ratio, 1.0 / math.sin(math.radians(30.0)), rtol=1e-9)   # 1/sin(pitch)
+    np.testing.assert_allclose(np.abs(tilted.major[..., 1]), 1.0, atol=1e-9)                    # vertical
+    grazing = scene_footprints(ground_scene((32, 16), pitch=3.0))
+    hit = ~np.isnan(grazing.ratio)
+    assert hit[0].all() and not hit[-1].any()           # bottom row sees the plane, top row the sky
+    assert np.all(np.diff(grazing.ratio[:8, 16]) > 0)    # longer towards the horizon
+
+
+def exact_min_norm(n, hnf, form):
+    """λ1² in the integer form of the lattice with HNF `hnf`, by brute force over every
+    integer vector in a box that must hold the shortest one (Python ints)."""
+    a, b, c = form
+    smallest_eigenvalue = (a + c) / 2 - math.hypot((a - c) / 2, b)
+    assert smallest_eigenvalue > 0
+    first = (hnf[0], hnf[1])                                   # a lattice vector: an upper bound
+    bound = a * first[0] ** 2 + 2 * b * first[0] * first[1] + c * first[1] ** 2
+    reach = math.isqrt(int(bound / smallest_eigenvalue)) + 1
+    best = bound
+    for p in range(-reach, reach + 1):
+        for q in range(-reach, reach + 1):
+            if (p or q) and oracle.contains(n, hnf, (p, q)):
+                best = min(best, a * p * p + 2 * b * p * q + c * q * q)
+    return best
+
+
+@pytest.mark.parametrize("n", [4, 9, 12, 16, 25])
+@pytest.mark.parametrize("direction, step", [(0, 4), (45, 8), (17, 12), (80, 20), (30, 0)])
+def test_the_chosen_lattice_is_the_most_isotropic_of_all(n, direction, step):
+    lattice = projected_lattice(n, direction, step)
+    assert oracle.hnf(n, lattice.g) == lattice.hnf
+    assert lattice.form == integer_form(direction * 2.0, 2.0 ** (step / 4))
+    assert exact_min_norm(n, lattice.hnf, lattice.form) == lattice.min_norm_sq
+    others = [exact_min_norm(n, hnf, lattice.form) for hnf in oracle.hnf_lattices(n)]
+    assert lattice.min_norm_sq == max(others)
+    assert 0 < lattice.isotropy <= 1.0 + 1e-12
+
+
+@pytest.mark.parametrize("n", [16, 64, 256, 1000])
+def test_an_isotropic_footprint_gets_the_mmd_lattice(n):
+    lattice = projected_lattice(n, 0, 0)
+    assert lattice.min_norm_sq == FORM_SCALE * rl.search(n).min_dist_sq
+    assert lattice.isotropy == pytest.approx(rl.search(n).bound_ratio)
+
+
+@pytest.mark.parametrize("n", [16, 64, 256])
+@pytest.mark.parametrize("step", [4, 8, 12, 16, 24])
+def test_the_projection_is_more_isotropic_than_mmd_or_the_papers_lattice(n, step):
+    lattice = projected_lattice(n, 45, step)           # 90 degrees
+    assert lattice.width == pytest.approx(2.0 ** (-step / 8))
+    for other in (rl.search(n).g, rl.anisotropic_search(n, 0.0, angle=90.0).g,
+                  rl.anisotropic_search(n, lattice.width, angle=90.0).g):
+        a, b = oracle.hnf(n, other)          # reduced as in the search (exact: the test above)
+        assert lattice.min_norm_sq >= int(reduced_min_norm_sq(lattice.form, [a], [b], [0], [n // a])[0])
+
+
+def test_hnf_lattices_count_every_lattice_once():
+    for n in (1, 12, 36, 97):
+        a, b = hnf_lattices(n)
+        assert len(a) == oracle.psi(n)
+        assert sorted(zip(a.tolist(), b.tolist())) == sorted(oracle.hnf_lattices(n))
+
+
+def test_ratio_bins():
+    assert ratio_bin([1.0, 0.5, 2 ** 0.25, 2.0, 2.0 ** 7, 1e9, np.inf, np.nan]).tolist() == \
+        [0, 0, 1, 4, 28, MAX_RATIO_BIN, MAX_RATIO_BIN, MAX_RATIO_BIN]
+
+
+def test_cache_keys_and_the_bound():
+    shape = (2, 3)
+    ratio = np.array([[1.05, 1.5, 3.0], [3.05, np.nan, 100.0]])
+    major = np.zeros(shape + (2,))
+    major[..., 1] = 1.0                                          # 90 degrees: direction bin 45
+    footprints = samplers.Footprints(np.full(shape + (2, 2), np.nan), major, ratio)
+    keys = samplers.footprint_choice(footprints, 1.0)
+    expected_steps = ratio_bin(np.array([3.0, 3.05, 100.0]))
+    assert keys[0, 0] == -1                                      # bin 0 is isotropic: MMD
+    assert keys[1, 1] == -1                                      # a miss
+    assert keys[0, 2] == keys[1, 0] == 45 * (MAX_RATIO_BIN + 1) + expected_steps[0]
+    assert keys[1, 2] == 45 * (MAX_RATIO_BIN + 1) + expected_steps[2]
+    bounded = samplers.footprint_choice(footprints, 4.0)
+    assert (bounded[0] == -1).all() and bounded[1, 0] == -1 and bounded[1, 2] == keys[1, 2]
+
+
+def test_each_key_is_searched_once_and_the_pattern_is_deterministic():
+    _, _, scene = heldout_scenes(2, resolution=(32, 16))[1]
+    prepared = Prepared(scene)
+    projected_lattice.cache_clear()
+    first = samplers.make("footprint", 16, 0, prepared.centre)
+    misses = projected_lattice.cache_info().misses
+    assert misses == first.used == len(np.unique(samplers.footprint_choice(prepared.centre.footprints, 1.0))) - 1
+    second = samplers.make("footprint", 16, 0, prepared.centre)
+    assert projected_lattice.cache_info().misses == misses
+    np.testing.assert_array_equal(first.offsets(0, 512), second.offsets(0, 512))
+    assert first.generators == second.generators
+    assert sum(item["pixels"] for item in first.generators) == np.count_nonzero(first.index)
+
+
+def test_footprint_pixels_use_their_keys_lattice_centred():
+    _, _, scene = heldout_scenes(1, resolution=(24, 12))[0]
+    prepared = Prepared(scene)
+    pattern = samplers.make("footprint", 25, 0, prepared.centre)
+    keys = samplers.footprint_choice(prepared.centre.footprints, 1.0).ravel()
+    offsets = pattern.offsets(0, keys.size)
+    mmd = samplers.lattice_points(25, rl.search(25).g)
+    for pixel in range(0, keys.size, 7):
+        if keys[pixel] < 0:
+            expected = mmd
+        else:
+            expected = samplers.lattice_points(25, projected_lattice(25, *divmod(int(keys[pixel]), MAX_RATIO_BIN + 1)).g)
+        np.testing.assert_allclose(offsets[:, pixel].T, expected, atol=1e-7)
