@@ -118,9 +118,12 @@ def scatter_uv(surface, unit_points, domain="UNIT", repeat=1, normals="FACE"):
     total = len(points) * copies
     check_budget(total)
     # Copy c = a·repeat + b of point i sits at (x + b, y + a) / repeat, index i·repeat² + c.
-    shift = np.stack(np.meshgrid(np.arange(repeat), np.arange(repeat)), -1).reshape(-1, 2)
-    unit = ((points[:, None, :] + shift[None, :, :]) / repeat).reshape(-1, 2)
-    queries = lo + unit * (hi - lo)
+    if repeat == 1:
+        unit = points
+    else:
+        shift = np.stack(np.meshgrid(np.arange(repeat), np.arange(repeat)), -1).reshape(-1, 2)
+        unit = ((points[:, None, :] + shift[None, :, :]) / repeat).reshape(-1, 2)
+    queries = unit if domain == "UNIT" else lo + unit * (hi - lo)
     triangle, bary = UVGrid(surface.uv, usable, lo, hi).locate(queries)
     kept = np.flatnonzero(triangle >= 0)
     return _finish(surface, triangle[kept], bary[kept], kept, total, queries[kept], "UV", normals,

@@ -7,15 +7,14 @@ of the lowest face index wins (the same answer every time); a point in no
 triangle is reported as -1.  Points on a shared edge belong to the lower
 face too (barycentrics down to -EDGE_TOLERANCE count as inside).
 """
-import math
-
 import numpy as np
 
 from ..limits import check_allocation
 
 EDGE_TOLERANCE = 1e-9          # barycentric slack, so points on an edge are not lost to rounding
-MAX_CELLS_PER_SIDE = 2048
-CELLS_PER_TRIANGLE_SIDE = 2    # about 4 cells per triangle: few candidates per cell
+MAX_CELLS_PER_SIDE = 4096
+CELLS_PER_TRIANGLE = 4         # at most this many grid cells per triangle
+CELLS_PER_EXTENT = 2.0         # cells across the median triangle extent, per axis
 
 
 class UVGrid:
@@ -26,11 +25,11 @@ class UVGrid:
         self.hi = np.asarray(hi, dtype=np.float64)
         ids = np.flatnonzero(usable)
         w = uv[ids]
-        side = int(min(MAX_CELLS_PER_SIDE, max(1, math.ceil(CELLS_PER_TRIANGLE_SIDE * math.sqrt(len(ids))))))
-        self.side = side
-        self.scale = side / (self.hi - self.lo)
+        self.side = self._sides(w, len(ids))
+        self.scale = self.side / (self.hi - self.lo)
         cmin = np.floor((w.min(axis=1) - self.lo) * self.scale).astype(np.int64)
         cmax = np.floor((w.max(axis=1) - self.lo) * self.scale).astype(np.int64)
+        side = self.side
         inside = (cmax >= 0).all(axis=1) & (cmin < side).all(axis=1)
         ids, w, cmin, cmax = ids[inside], w[inside], np.clip(cmin[inside], 0, side - 1), np.clip(cmax[inside], 0, side - 1)
         nx = cmax[:, 0] - cmin[:, 0] + 1
@@ -40,10 +39,10 @@ class UVGrid:
         first = np.repeat(np.cumsum(per) - per, per)
         local = np.arange(total, dtype=np.int64) - first
         nx_rep = np.repeat(nx, per)
-        cells = (np.repeat(cmin[:, 1], per) + local // nx_rep) * side + np.repeat(cmin[:, 0], per) + local % nx_rep
+        cells = (np.repeat(cmin[:, 1], per) + local // nx_rep) * side[0] + np.repeat(cmin[:, 0], per) + local % nx_rep
         order = np.argsort(cells, kind="stable")          # stable: lower triangles first in a cell
         self.cell_triangles = np.repeat(np.arange(len(ids)), per)[order]
-        counts = np.bincount(cells, minlength=side * side)
+        counts = np.bincount(cells, minlength=int(side[0] * side[1]))
         self.cell_start = np.cumsum(counts) - counts
         self.cell_count = counts
         self.triangle_ids = ids                            # grid-local triangle -> surface triangle
@@ -54,6 +53,16 @@ class UVGrid:
         self.m00, self.m01 = e2[:, 1] / det, -e2[:, 0] / det
         self.m10, self.m11 = -e1[:, 1] / det, e1[:, 0] / det
 
+    def _sides(self, w, count):
+        """Cells per axis: about the median triangle's UV extent on each axis (so a
+        triangle touches about four cells), at most CELLS_PER_TRIANGLE cells in all."""
+        extent = np.maximum(np.median(w.max(axis=1) - w.min(axis=1), axis=0), 1e-12) if count else np.ones(2)
+        sides = np.clip(np.ceil(CELLS_PER_EXTENT * (self.hi - self.lo) / extent), 1, MAX_CELLS_PER_SIDE)
+        total = sides[0] * sides[1]
+        if total > CELLS_PER_TRIANGLE * max(count, 1):
+            sides = np.maximum(1, np.floor(sides * np.sqrt(CELLS_PER_TRIANGLE * max(count, 1) / total)))
+        return sides.astype(np.int64)
+
     def locate(self, queries):
         """(triangle (N,) int64 with -1 for none, barycentrics (N, 3)) of UV points (N, 2)."""
         queries = np.asarray(queries, dtype=np.float64)
@@ -62,7 +71,7 @@ class UVGrid:
         bary = np.zeros((count, 3))
         c = np.floor((queries - self.lo) * self.scale).astype(np.int64)
         valid = (c >= 0).all(axis=1) & (c < self.side).all(axis=1)
-        cell = c[valid, 1] * self.side + c[valid, 0]
+        cell = c[valid, 1] * self.side[0] + c[valid, 0]
         point = np.flatnonzero(valid)
         first, tests = self.cell_start[cell], self.cell_count[cell]
         keep = tests > 0
