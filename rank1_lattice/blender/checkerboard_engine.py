@@ -21,14 +21,7 @@ from ..control import Control
 from ..errors import Cancelled, ParameterError
 
 ENGINE_ID = "RANK1_CHECKERBOARD"
-SAMPLER_ITEMS = (
-    ('anisotropic', "Anisotropic Lattice", "Per pixel, the width-0 anisotropic rank-1 lattice for the projected "
-                                           "surface normal beyond the distance threshold; MMD lattice elsewhere"),
-    ('mmd', "MMD Lattice", "The same maximized-minimum-distance rank-1 lattice in every pixel"),
-    ('mmd-shift', "MMD Lattice, Random Shift", "The MMD lattice with a random toroidal shift per pixel"),
-    ('jittered', "Jittered Grid", "One random point in each cell of a stratified grid"),
-    ('random', "Uniform Random", "Independent uniform random points"),
-)
+SAMPLER_ITEMS = samplers.SAMPLER_INFO      # (identifier, label, description): one list, in samplers.py
 
 
 class RANK1_PG_checkerboard(bpy.types.PropertyGroup):
@@ -79,7 +72,7 @@ class RANK1_CheckerboardEngine(bpy.types.RenderEngine):
                 self.report({'WARNING'}, "Rank-1 Checkerboard does not render: " + "; ".join(description.unsupported))
             prepared = Prepared(description)
             pattern = samplers.make(settings.sampler, settings.samples, settings.seed, prepared.centre
-                                    if settings.sampler == 'anisotropic' else None,
+                                    if settings.sampler in samplers.PER_PIXEL else None,
                                     settings.threshold, centre=settings.centre, width=settings.width)
             control = Control()
 
