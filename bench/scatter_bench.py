@@ -183,15 +183,23 @@ def moved(full, half):
 
 
 # ------------------------------------------------------------------ runs
-def rank1_points(obj, count, placement, sequence=False):
+def rank1_points(obj, count, placement, sequence=False, detail=False):
     obj_out, lattice, result = scatter_ops.scatter_object(
         bpy.context, obj, count, placement, "SEQUENCE" if sequence else "LATTICE", base=2)
     positions = result.positions.copy()
-    rank = result.rank.copy()
+    rank = result.rank.copy() if not detail else result
     data = obj_out.data
     bpy.data.objects.remove(obj_out)
     (bpy.data.pointclouds if isinstance(data, bpy.types.PointCloud) else bpy.data.meshes).remove(data)
     return positions, rank, lattice
+
+
+def matched_count(obj, count, placement):
+    """The lattice size whose kept points are about `count` (UV drops points outside the islands)."""
+    if placement != "UV":
+        return count
+    _, result, _ = rank1_points(obj, count, placement, detail=True)
+    return max(1, round(count * count / max(result.count, 1)))
 
 
 def compare_meshes(count):
@@ -199,24 +207,32 @@ def compare_meshes(count):
     for name, (obj, placement) in make_meshes().items():
         surface = triangles(obj)
         area = float(surface.face_normals()[1].sum())
-        lattice_pos, _, lattice = rank1_points(obj, count, placement)
-        seq_pos, seq_rank, _ = rank1_points(obj, count, placement, sequence=True)
+        entry = {"mesh": name, "faces": len(obj.data.polygons), "area": area, "count": count}
+        sets = {}
+        for where in ((placement, "AREA") if placement == "UV" else ("AREA",)):
+            n = matched_count(obj, count, where)
+            lattice_pos, _, lattice = rank1_points(obj, n, where)
+            seq_pos, seq_rank, _ = rank1_points(obj, n, where, sequence=True)
+            label = "UV" if where == "UV" else "area"
+            entry[f"lattice {label}"] = {"n": n, "g": list(lattice.g), "aspect": list(lattice.aspect)}
+            sets[f"rank-1 lattice, {label}"] = (lattice_pos, None)
+            sets[f"rank-1 sequence, {label}"] = (seq_pos, seq_pos[seq_rank < 0.5])
         random_pos, _ = blender_points(obj, 'RANDOM', count / area)
         random_half, _ = blender_points(obj, 'RANDOM', 0.5 * count / area)
         poisson_pos, distance = poisson_points(obj, count, area)
         poisson_half, _ = poisson_points(obj, count, area, density_factor=0.5)
-        entry = {"mesh": name, "placement": placement, "faces": len(obj.data.polygons), "area": area,
-                 "lattice_g": list(lattice.g), "lattice_aspect": list(lattice.aspect), "poisson_distance_min": distance}
-        for method, points, halved in (
-                ("rank-1 lattice", lattice_pos, None),
-                ("rank-1 sequence", seq_pos, (seq_pos[seq_rank < 0.5], seq_pos)),
-                ("Blender Random", random_pos, (random_half, random_pos)),
-                ("Blender Poisson Disk", poisson_pos, (poisson_half, poisson_pos))):
+        sets["Blender Random"] = (random_pos, random_half)
+        sets["Blender Poisson Disk"] = (poisson_pos, poisson_half)
+        entry["poisson_distance_min"] = distance
+        # Control for the moved count: another seed moves (nearly) every point.
+        entry["control_moved_other_seed"] = moved(random_pos, blender_points(obj, 'RANDOM', 0.5 * count / area, seed=1)[0])
+        entry["methods"] = {}
+        for method, (points, half) in sets.items():
             metrics = quality(surface, points, count)
-            if halved is not None:
-                metrics["half_points"] = int(len(halved[0]))
-                metrics["moved_at_half"] = moved(halved[1], halved[0])
-            entry[method] = metrics
+            if half is not None:
+                metrics["half"] = quality(surface, half, count // 2)
+                metrics["moved_at_half"] = moved(points, half)
+            entry["methods"][method] = metrics
         rows.append(entry)
         print(f"{name}: done", flush=True)
     return rows
@@ -230,16 +246,19 @@ def time_big(big_count, repeats):
     area = float(triangles(obj).face_normals()[1].sum())
     result = {"faces": faces, "count": big_count, "blender": bpy.app.version_string, "cpu_count": os.cpu_count()}
     for placement in ("UV", "AREA"):
-        times = []
+        times, cpu = [], []
         for _ in range(repeats):
-            start = time.perf_counter()
+            start, start_cpu = time.perf_counter(), time.process_time()
             made, lattice, points = scatter_ops.scatter_object(bpy.context, obj, big_count, placement)
             times.append(time.perf_counter() - start)
+            cpu.append(time.process_time() - start_cpu)
             result[f"{placement}_points"] = points.count
             data = made.data
             bpy.data.objects.remove(made)
             (bpy.data.pointclouds if isinstance(data, bpy.types.PointCloud) else bpy.data.meshes).remove(data)
         result[f"{placement}_seconds"] = sorted(times)[len(times) // 2]
+        result[f"{placement}_cpu_seconds"] = sorted(cpu)[len(cpu) // 2]
+    result["load_average"] = os.getloadavg()[0]
     # Where the time goes (UV), each part on its own.
     start = time.perf_counter()
     surface, _ = scatter_io.read_surface(obj, bpy.context.evaluated_depsgraph_get())
@@ -259,6 +278,9 @@ def time_big(big_count, repeats):
     parts["write object"] = time.perf_counter() - start
     result["UV_parts"] = parts
     random_times = [blender_points(obj, 'RANDOM', big_count / area)[1] for _ in range(repeats)]
+    start_cpu = time.process_time()
+    blender_points(obj, 'RANDOM', big_count / area)
+    result["blender_random_cpu_seconds"] = time.process_time() - start_cpu   # includes the tree set-up, all threads
     result["blender_random_seconds"] = sorted(random_times)[len(random_times) // 2]
     del data
     return result
@@ -337,31 +359,40 @@ def markdown(rows, timing, count, picture):
              "hexagonal packing). min NN: the smallest nearest-neighbour distance; NN p05/mean/CV: its 5th "
              "percentile, mean and coefficient of variation. density CV: spread of count/expected over "
              f"patches of about {PATCH_POINTS} expected points (voxels of the face centroids); empty: share "
-             "of patches with no point. moved: points of the half-density set (rank < 0.5 for rank-1, "
-             "Density or Density Factor × 0.5 for Blender) that are not points of the full set.", ""]
+             "of patches with no point. At density 0.5: the half-density set (rank < 0.5 for rank-1, "
+             "Density × 0.5 for Random, Density Factor × 0.5 for Poisson Disk): its size, how many of its points are "
+             "not points of the full set (moved), and its min NN and NN CV relative to its own spacing. "
+             "UV placements use the lattice size whose kept points match the count.", ""]
     for row in rows:
-        lines += [f"## {row['mesh']} ({row['placement']} placement, {row['faces']} faces, area {row['area']:.3g})", "",
-                  f"Lattice g = {tuple(row['lattice_g'])}, aspect {row['lattice_aspect'][0]}:{row['lattice_aspect'][1]}.", "",
-                  "| method | points | min NN | NN p05 | NN mean | NN CV | density CV | empty | moved at 0.5 |",
+        lattices = "; ".join(f"{key}: n = {v['n']}, g = {tuple(v['g'])}, aspect {v['aspect'][0]}:{v['aspect'][1]}"
+                             for key, v in row.items() if key.startswith("lattice "))
+        lines += [f"## {row['mesh']} ({row['faces']} faces, area {row['area']:.3g})", "", lattices + ".", "",
+                  "| method | points | min NN | NN p05 | NN mean | NN CV | density CV | empty | "
+                  "at density 0.5: points, moved, min NN, NN CV |",
                   "|---|---|---|---|---|---|---|---|---|"]
-        for method in ("rank-1 lattice", "rank-1 sequence", "Blender Random", "Blender Poisson Disk"):
-            m = row[method]
-            move = f"{m['moved_at_half']} of {m['half_points']}" if "moved_at_half" in m else "—"
+        for method, m in row["methods"].items():
+            half = m.get("half")
+            at_half = (f"{half['points']}, {m['moved_at_half']} moved, {half['min_nn']:.3f}, {half['nn_cv']:.3f}"
+                       if half else "—")
             lines.append(f"| {method} | {m['points']} | {m['min_nn']:.3f} | {m['nn_p05']:.3f} | {m['nn_mean']:.3f} | "
-                         f"{m['nn_cv']:.3f} | {m['density_cv']:.3f} | {m['empty_patches']:.3f} | {move} |")
-        lines.append("")
+                         f"{m['nn_cv']:.3f} | {m['density_cv']:.3f} | {m['empty_patches']:.3f} | {at_half} |")
+        lines += ["", f"Control for 'moved': Blender Random at half density with another seed moves "
+                      f"{row['control_moved_other_seed']} points.", ""]
     t = timing
     lines += ["## Time: 1,000,000 points on a 100,000-face mesh", "",
               f"UV sphere with {t['faces']} faces; median of the runs; `scatter_object` end to end "
               "(read the evaluated mesh, exact MMD search for the count and aspect, place, write the object "
               "with its five attributes). Baseline measured in the same run: Blender's Random at the same "
               "count on the same mesh (evaluation only).", "",
-              "| what | seconds | vs Blender Random |", "|---|---|---|",
-              f"| Rank-1 Scatter, UV ({t['UV_points']} points kept) | {t['UV_seconds']:.3f} | "
+              f"Load average during the run: {t['load_average']:.1f} on {t['cpu_count']} CPUs (a shared machine: "
+              "wall times include waiting; CPU seconds are this process's own, all threads).", "",
+              "| what | wall seconds | CPU seconds | wall vs Blender Random |", "|---|---|---|---|",
+              f"| Rank-1 Scatter, UV ({t['UV_points']} points kept) | {t['UV_seconds']:.3f} | {t['UV_cpu_seconds']:.3f} | "
               f"{t['UV_seconds'] / t['blender_random_seconds']:.2f}× |",
-              f"| Rank-1 Scatter, Area ({t['AREA_points']} points) | {t['AREA_seconds']:.3f} | "
+              f"| Rank-1 Scatter, Area ({t['AREA_points']} points) | {t['AREA_seconds']:.3f} | {t['AREA_cpu_seconds']:.3f} | "
               f"{t['AREA_seconds'] / t['blender_random_seconds']:.2f}× |",
-              f"| Blender Random ({t['count']} expected) | {t['blender_random_seconds']:.3f} | 1.00× |", "",
+              f"| Blender Random ({t['count']} expected) | {t['blender_random_seconds']:.3f} | "
+              f"{t['blender_random_cpu_seconds']:.3f} | 1.00× |", "",
               "UV run by part: " + ", ".join(f"{k} {v:.3f} s" for k, v in t["UV_parts"].items()) + ".", ""]
     if picture:
         lines += ["## Picture", "", f"![rank-1, Random, Poisson Disk]({os.path.basename(picture)})", "",

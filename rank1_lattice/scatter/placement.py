@@ -10,7 +10,9 @@ rank = index / (count·repeat²) ≈ i / count and thinning by rank stays
 progressive across the copies.
 
 Area: the point's first coordinate x, scaled by the total area, is looked
-up in the cumulative table of triangle areas (in face order): the triangle
+up in the cumulative table of triangle areas, the triangles taken along a
+Z-order (Morton) curve through their centroids so that nearby x lie near
+each other on the surface (the face order of a mesh is often not): the triangle
 whose interval holds it is chosen, with probability proportional to its
 area.  The position of x inside that interval, u, and the second
 coordinate y give the barycentrics through Heitz's area-preserving
@@ -138,12 +140,25 @@ def square_to_triangle(u, v):
     return np.stack([b0, b1, 1.0 - b0 - b1], axis=1)
 
 
+def spatial_order(centroids, bits=10):
+    """Triangle order along a Z-order (Morton) curve through their centroids, ties by index."""
+    lo, hi = centroids.min(axis=0), centroids.max(axis=0)
+    cells = np.floor((centroids - lo) / np.where(hi > lo, hi - lo, 1) * ((1 << bits) - 1)).astype(np.int64)
+    code = np.zeros(len(centroids), dtype=np.int64)
+    for bit in range(bits):
+        for axis in range(3):
+            code |= ((cells[:, axis] >> bit) & 1) << (3 * bit + axis)
+    return np.argsort(code, kind="stable")
+
+
 def scatter_area(surface, unit_points, normals="FACE"):
     """Place (N, 2) unit-square points uniformly by surface area (see the module text)."""
     _check_choice(normals, NORMALS, "normals")
     points = np.asarray(unit_points, dtype=np.float64)
     check_budget(len(points))
-    _, area = surface.face_normals()
+    _, area_by_index = surface.face_normals()
+    order = spatial_order(surface.corners.mean(axis=1))
+    area = area_by_index[order]
     cumulative = np.cumsum(area)
     total_area = cumulative[-1]
     target = points[:, 0] * total_area
@@ -153,9 +168,10 @@ def scatter_area(surface, unit_points, normals="FACE"):
     below = np.where(triangle > 0, cumulative[triangle - 1], 0.0)
     u = np.clip((target - below) / area[triangle], 0.0, np.nextafter(1.0, 0.0))
     bary = square_to_triangle(u, points[:, 1])
+    triangle = order[triangle]
     if surface.uv is not None:
         uv = np.einsum("nk,nkj->nj", bary, surface.uv[triangle])
     else:
         uv = points.copy()
     return _finish(surface, triangle, bary, np.arange(len(points)), len(points), uv, "AREA", normals,
-                   int((area <= 0).sum()))
+                   int((area_by_index <= 0).sum()))
