@@ -16,12 +16,15 @@ def read_xwd(data):
     fields = struct.unpack(">25I", data[:100])
     header_size, depth, width, height = fields[0], fields[3], fields[4], fields[5]
     byte_order, bits_per_pixel, bytes_per_line, ncolors = fields[7], fields[11], fields[12], fields[19]
-    if bits_per_pixel != 32 or depth < 24:
-        raise ValueError(f"xwd: expected a 24-bit display at 32 bits per pixel, got {depth}/{bits_per_pixel}")
+    if bits_per_pixel not in (24, 32) or depth < 24:
+        raise ValueError(f"xwd: expected a 24-bit display at 24 or 32 bits per pixel, got {depth}/{bits_per_pixel}")
     start = header_size + 12 * ncolors
+    step = bits_per_pixel // 8
     rows = np.frombuffer(data, np.uint8, bytes_per_line * height, start).reshape(height, bytes_per_line)
-    pixels = rows[:, :width * 4].reshape(height, width, 4)
-    return pixels[..., [2, 1, 0]] if byte_order == 0 else pixels[..., [1, 2, 3]]
+    pixels = rows[:, :width * step].reshape(height, width, step)
+    if byte_order == 0:                       # LSBFirst: B, G, R(, X)
+        return pixels[..., [2, 1, 0]]
+    return pixels[..., [step - 3, step - 2, step - 1]]
 
 
 def write_png(pixels, path):

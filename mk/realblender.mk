@@ -1,0 +1,24 @@
+# A real Blender binary: Debian trixie's blender 4.3 (Python 3.13) in a chroot
+# cached outside the clone (tools/realblender/make_chroot.sh; made here when
+# missing, or this fails with one line saying why).  The extension zip is
+# installed the way a user does, then tested headless and in the GUI under Xvfb.
+REALBLENDER := $(CURDIR)/tools/realblender/blender
+REALBLENDER_ENV := RANK1_BLENDER=$(REALBLENDER) RANK1_EXTENSION_ZIP=$(CURDIR)/$(EXT_ZIP)
+# The Blender checks that run in either Blender (tests/blender_run.py), here in the real one.
+REALBLENDER_CHECKS ?= $(shell grep -l "blender_argv" tests/test_*.py 2>/dev/null)
+
+.PHONY: realblender-chroot test-realblender test-realblender-headless test-realblender-gui
+realblender-chroot:
+	@tools/realblender/make_chroot.sh
+
+test-realblender: test-realblender-headless test-realblender-gui
+
+test-realblender-headless: $(SETUP) $(EXT_ZIP) realblender-chroot
+	$(REALBLENDER_ENV) $(PY53) -m pytest -q tests/realblender/test_headless.py $(REALBLENDER_CHECKS)
+
+# Screenshots and the driver's console go to build/realblender/.
+test-realblender-gui: $(SETUP) $(EXT_ZIP) realblender-chroot
+	rm -rf build/realblender && mkdir -p build/realblender
+	$(REALBLENDER_ENV) RANK1_GUI_OUT=$(CURDIR)/build/realblender $(PY53) -m pytest -q tests/realblender/test_gui.py
+
+TEST_STEPS += test-realblender

@@ -1,0 +1,362 @@
+"""Drive the live Blender UI under Xvfb with timers and real key events.
+
+    DISPLAY=:N blender --python gui_driver.py -- OUT_DIR CHECKERBOARD.blend IMAGE
+
+Started by test_gui.py in a Blender whose user folders hold the installed
+extension.  A persistent bpy.app.timers callback steps through scenarios
+(generators that yield seconds to wait, or until(predicate)), so modal
+operators run for real in the window manager's loop; Esc is a real X key
+press (xdotool).  Each behaviour prints `RANK1 PASS name` or
+`RANK1 FAIL name: why`; screenshots go to OUT_DIR/*.png; then Blender quits.
+"""
+import glob
+import importlib
+import os
+import subprocess
+import sys
+import tempfile
+import time
+import traceback
+
+import bpy
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from screenshot import screenshot  # noqa: E402
+
+OUT, SCENE, IMAGE = sys.argv[sys.argv.index("--") + 1:][:3]
+ADDON = "bl_ext.user_default.rank1_lattice"
+worker = importlib.import_module(ADDON + ".blender.modal_worker")
+LONG_SEARCH = dict(search_kind='LATTICE', method='exhaustive', n=10 ** 9)     # about a minute
+
+
+def result(name, ok, detail=""):
+    print(f"RANK1 {'PASS' if ok else 'FAIL'} {name}" + (f": {detail}" if detail else ""), flush=True)
+
+
+def shot(name):
+    try:
+        screenshot(os.path.join(OUT, name + ".png"))
+    except Exception as error:         # a missing screenshot is reported, not fatal
+        result(f"screenshot_{name}", False, repr(error))
+
+
+class until:
+    def __init__(self, predicate, timeout):
+        self.predicate, self.deadline = predicate, time.monotonic() + timeout
+
+
+def window():
+    return bpy.context.window_manager.windows[0]
+
+
+def area(kind):
+    areas = [a for a in window().screen.areas if a.type == kind]
+    return max(areas, key=lambda a: a.width * a.height) if areas else None
+
+
+def override(kind):
+    target = area(kind)
+    region = next(r for r in target.regions if r.type == 'WINDOW')
+    return bpy.context.temp_override(window=window(), area=target, region=region)
+
+
+def press(key):
+    """A real key press, with the pointer over the largest area of the window."""
+    target = max(window().screen.areas, key=lambda a: a.width * a.height)
+    x, y = target.x + target.width // 2, window().height - (target.y + target.height // 2)
+    subprocess.run(["xdotool", "mousemove", str(x), str(y), "key", key], check=True)
+
+
+def job(idname):
+    """The running job of operator `idname` ("rank1.search"); also found under the
+    instance's spelling of the id ("RANK1_OT_search"), so the driver sees a job
+    even where the add-on keys it that way."""
+    module, name = idname.split(".")
+    return worker.running(idname) or worker.running(f"{module.upper()}_OT_{name}")
+
+
+def set_props(group, **values):
+    for key, value in values.items():
+        setattr(group, key, value)
+
+
+def cancel_with_escape(idname, name, cancel_within=5.0):
+    """Press Esc while `idname` runs; PASS when its job ends within `cancel_within` seconds
+    (generous for a loaded 2-core machine; callers also check that nothing was finished)."""
+    if job(idname) is None:
+        result(name, False, f"{idname} was not running when Esc was to be pressed")
+        return
+    press("Escape")
+    start = time.monotonic()
+    yield until(lambda: job(idname) is None, 30)
+    elapsed = time.monotonic() - start
+    result(name, elapsed <= cancel_within, f"ended {elapsed:.1f} s after Esc")
+
+
+# ----------------------------------------------------------------- scenarios
+def settings_without_keyframes():
+    scene = bpy.context.scene
+    animatable = [f"{group}.{prop.identifier}" for group in ("rank1", "rank1_texture", "rank1_checkerboard")
+                  for prop in getattr(scene, group).bl_rna.properties
+                  if prop.identifier != "rna_type" and prop.is_animatable]
+    result("settings_show_no_keyframe_dots", not animatable, ", ".join(animatable))
+    yield 0
+
+
+def search():
+    view = area('VIEW_3D')
+    view.spaces.active.show_region_ui = True              # the sidebar with the Rank-1 tab
+    settings = bpy.context.scene.rank1
+    set_props(settings, search_kind='LATTICE', method='exact', n=56)
+    with override('VIEW_3D'):
+        bpy.ops.rank1.search('INVOKE_DEFAULT')
+    yield until(lambda: job("rank1.search") is None, 30)
+    result("search_modal_finishes", settings.result_g == "7, 4", f"g = {settings.result_g}")
+
+    set_props(settings, **LONG_SEARCH)
+    with override('VIEW_3D'):
+        started = bpy.ops.rank1.search('INVOKE_DEFAULT')
+    result("search_runs_modal", started == {'RUNNING_MODAL'}, str(started))
+    yield until(lambda: job("rank1.search") is not None and job("rank1.search").fraction > 0, 20)
+    running = job("rank1.search")
+    first = running.fraction if running else 0.0
+    yield 1.5
+    running = job("rank1.search")
+    later = running.fraction if running else 0.0
+    result("search_progress_bar_moves", 0 < first < later < 1, f"{first:.3f} -> {later:.3f}")
+    result("search_button_greyed_while_running", not bpy.ops.rank1.search.poll())
+    shot("search_running")
+    yield from cancel_with_escape("rank1.search", "search_escape_cancels")
+    result("search_cancel_keeps_last_result", settings.result_g == "7, 4", f"g = {settings.result_g}")
+    result("search_button_live_after_cancel", bpy.ops.rank1.search.poll())
+
+
+def point_set_and_redo():
+    settings = bpy.context.scene.rank1
+    set_props(settings, search_kind='LATTICE', method='exact', n=4096)
+    bpy.ops.rank1.search()
+    lattice_g = tuple(int(v) for v in settings.result_g.split(","))
+    objects = len(bpy.data.objects)
+    with override('VIEW_3D'):
+        # undo=True: called as from the UI, so it is the last operator and can be redone.
+        bpy.ops.rank1.add_point_set('INVOKE_DEFAULT', True)
+    yield 0.5
+    mesh = bpy.context.active_object.data if bpy.context.active_object else None
+    result("point_set_added", len(bpy.data.objects) == objects + 1 and mesh is not None and len(mesh.vertices) == 4096,
+           f"{len(bpy.data.objects) - objects} objects, {len(mesh.vertices) if mesh else 0} points")
+    last = bpy.context.window_manager.operators[-1]
+    result("point_set_is_the_last_operator", last.bl_idname == "RANK1_OT_add_point_set", last.bl_idname)
+    # What the Adjust Last Operation panel does: change a property, then undo and redo.
+    last.properties.kind = 'SEQUENCE'
+    with override('VIEW_3D'):
+        bpy.ops.ed.undo_redo('EXEC_DEFAULT', False)
+    yield 0.5
+    redone = bpy.context.window_manager.operators[-1].properties
+    g = tuple(redone.g)
+    result("point_set_redo_replaces_the_object", len(bpy.data.objects) == objects + 1,
+           f"{len(bpy.data.objects) - objects} objects after redo")
+    result("point_set_redo_sequence_does_not_keep_the_lattice_generator", g != lattice_g,
+           f"sequence g = {g}, lattice g = {lattice_g}")
+    mesh = bpy.context.active_object.data
+    result("point_set_redo_makes_the_sequence", len(mesh.vertices) == redone.count,
+           f"{len(mesh.vertices)} points, count {redone.count}")
+    shot("point_set_redo")
+
+
+def bake():
+    window().workspace = bpy.data.workspaces["UV Editing"]
+    yield 1.0
+    editor = area('IMAGE_EDITOR')
+    source = bpy.data.images.load(IMAGE, check_existing=True)
+    editor.spaces.active.image = source
+    settings = bpy.context.scene.rank1_texture
+    out = os.path.join(OUT, "bake.exr")
+    set_props(settings, source='IMAGE', image=source, n=4096, mode='tensor', out=out, overwrite=True)
+    with override('IMAGE_EDITOR'):
+        started = bpy.ops.rank1.bake_lattice_texture('INVOKE_DEFAULT')
+    result("bake_runs_modal", started == {'RUNNING_MODAL'}, str(started))
+    yield until(lambda: job("rank1.bake_lattice_texture") is None, 180)
+    yield 0.5
+    shown = area('IMAGE_EDITOR').spaces.active.image
+    result("bake_result_shown_in_image_editor", shown is not None and shown != source,
+           f"the editor shows {shown.name if shown else None}")
+    again = settings.image if settings.image is not None else shown
+    result("bake_again_bakes_the_source_not_the_result", again == source,
+           f"the next bake would read {again.name if again else None}")
+    shot("bake_result")
+
+    # The UI's errors name UI fields, never command-line flags.
+    settings.overwrite = False
+    try:
+        with override('IMAGE_EDITOR'):
+            bpy.ops.rank1.bake_lattice_texture('EXEC_DEFAULT')
+        message = ""
+    except RuntimeError as error:
+        message = str(error)
+    result("bake_exists_error_names_the_ui_field", "exists" in message and "--overwrite" not in message, message.strip())
+    window().workspace = bpy.data.workspaces["Layout"]
+    yield 0.5
+
+
+def comparison_settings(out, spp, reference, cycles, resolution):
+    scene = bpy.context.scene
+    scene.render.resolution_x, scene.render.resolution_y = resolution
+    scene.render.resolution_percentage = 100
+    set_props(scene.rank1_checkerboard, comparison_samples=spp, reference_samples=reference, use_cycles=cycles,
+              output=os.path.join(OUT, out), overwrite=True)
+
+
+def run_comparison():
+    with override('PROPERTIES'):
+        return bpy.ops.rank1.checkerboard_comparison('INVOKE_DEFAULT')
+
+
+def phase(text):
+    running = job("rank1.checkerboard_comparison")
+    return running is not None and text in running.text
+
+
+def checkerboard():
+    bpy.ops.wm.open_mainfile(filepath=SCENE)
+    yield 2.0
+    properties = area('PROPERTIES')
+    properties.spaces.active.context = 'RENDER'
+    comparison_settings("exists", "4", 64, False, (32, 16))
+    folder = bpy.context.scene.rank1_checkerboard.output
+    os.makedirs(folder, exist_ok=True)
+    open(os.path.join(folder, "comparison.json"), "w").close()
+    temporary = set(glob.glob(os.path.join(tempfile.gettempdir(), "rank1-checkerboard-*")))
+    bpy.context.scene.rank1_checkerboard.overwrite = False
+    try:
+        with override('PROPERTIES'):
+            bpy.ops.rank1.checkerboard_comparison('EXEC_DEFAULT')
+        message = ""
+    except RuntimeError as error:
+        message = str(error)
+    result("comparison_exists_error_names_the_ui_field", "exists" in message and "--overwrite" not in message,
+           message.strip())
+    left = set(glob.glob(os.path.join(tempfile.gettempdir(), "rank1-checkerboard-*"))) - temporary
+    result("comparison_refused_before_saving_a_temporary_blend", not left, ", ".join(sorted(left)))
+
+    # Cancelled in each phase: a reference nobody has cached, then samplers, then Cycles.
+    for name, settings, wait_for in (
+            ("reference", ("cancel_reference", "4", 65537, True, (256, 128)), "Reference"),
+            ("samplers", ("cancel_samplers", "4,16,64,256", 256, True, (512, 256)), "Samplers"),
+            ("cycles", ("cancel_cycles", "4,16,64,256", 256, True, (256, 128)), "Cycles")):
+        comparison_settings(*settings)
+        started = run_comparison()
+        if started != {'RUNNING_MODAL'}:
+            result(f"comparison_escape_in_{name}", False, f"did not start: {started}")
+            continue
+        yield until(lambda: phase(wait_for) or job("rank1.checkerboard_comparison") is None, 300)
+        if not phase(wait_for):
+            result(f"comparison_escape_in_{name}", False, f"never reached the {wait_for} phase")
+            continue
+        if name == "reference":
+            yield 1.0
+            running = job("rank1.checkerboard_comparison")
+            result("comparison_progress_bar_shown", running is not None and running.text.startswith("Checkerboard"),
+                   running.text if running else "ended")
+            shot("comparison_reference")
+        yield from cancel_with_escape("rank1.checkerboard_comparison", f"comparison_escape_in_{name}")
+        written = os.path.exists(os.path.join(OUT, settings[0], "comparison.json"))
+        result(f"comparison_cancelled_in_{name}_writes_no_summary", not written)
+
+    comparison_settings("full", "4,16", 256, True, (64, 32))
+    images_before = set(bpy.data.images)
+    run_comparison()
+    yield until(lambda: job("rank1.checkerboard_comparison") is None, 300)
+    yield 0.3
+    result("comparison_button_live_after_run", bpy.ops.rank1.checkerboard_comparison.poll())
+    new = [image for image in bpy.data.images if image not in images_before and image.filepath]
+    result("comparison_pictures_loaded_with_users", len(new) >= 3 and all(i.users > 0 for i in new),
+           ", ".join(f"{i.name} ({i.users})" for i in new))
+    editors = [a for w in bpy.context.window_manager.windows for a in w.screen.areas if a.type == 'IMAGE_EDITOR']
+    shown = [a.spaces.active.image for a in editors if a.spaces.active.image in new]
+    result("comparison_sheet_opens_in_an_image_editor", bool(shown), f"{len(editors)} image editors")
+    plot = next((i for i in new if "error_vs_spp" in i.filepath), None)
+    result("comparison_plot_has_text", plot is not None and _has_text(plot), plot.filepath if plot else "no plot")
+    yield 1.0
+    shot("comparison_done")
+
+
+def _has_text(image):
+    """Dark pixels in the title band of a white plot (its text)."""
+    import numpy as np
+    pixels = np.empty(image.size[0] * image.size[1] * image.channels, np.float32)
+    image.pixels.foreach_get(pixels)
+    rows = pixels.reshape(image.size[1], image.size[0], image.channels)[::-1]      # row 0 on top
+    return int((rows[:40, :, :3].mean(axis=-1) < 0.5).sum()) > 30
+
+
+def save_and_reopen_mid_run():
+    settings = bpy.context.scene.rank1
+    set_props(settings, **LONG_SEARCH)
+    with override('VIEW_3D'):
+        bpy.ops.rank1.search('INVOKE_DEFAULT')
+    yield until(lambda: job("rank1.search") is not None, 10)
+    path = os.path.join(OUT, "saved_mid_run.blend")
+    bpy.ops.wm.save_as_mainfile(filepath=path, copy=True)
+    yield from cancel_with_escape("rank1.search", "search_escape_cancels_again")
+    bpy.ops.wm.open_mainfile(filepath=path)
+    yield 1.0
+    scene = bpy.context.scene
+    result("reopened_file_shows_the_search_button", job("rank1.search") is None and bpy.ops.rank1.search.poll())
+    stored = [f"{group}.{key}" for group in ("rank1", "rank1_texture", "rank1_checkerboard")
+              for key in ("searching", "running", "progress", "status")
+              if key in getattr(scene, group).bl_rna.properties]
+    result("run_state_is_not_scene_data", not stored, ", ".join(stored))
+    shot("reopened_mid_run")
+
+
+SCENARIOS = [settings_without_keyframes, search, point_set_and_redo, bake, checkerboard, save_and_reopen_mid_run]
+if os.environ.get("RANK1_GUI_ONLY"):          # while debugging one scenario
+    SCENARIOS = [f for f in SCENARIOS if f.__name__ in os.environ["RANK1_GUI_ONLY"].split(",")]
+
+
+# ----------------------------------------------------------------- the timer
+class Driver:
+    def __init__(self):
+        self.scenarios = list(SCENARIOS)
+        self.current = None
+        self.waiting = None
+
+    def tick(self):
+        try:
+            return self._tick()
+        except Exception:
+            traceback.print_exc()
+            return None
+
+    def _tick(self):
+        if self.waiting is not None:
+            if not self.waiting.predicate() and time.monotonic() < self.waiting.deadline:
+                return 0.1
+            self.waiting = None
+        while True:
+            if self.current is None:
+                if not self.scenarios:
+                    print("RANK1 DONE", flush=True)
+                    bpy.ops.wm.quit_blender()
+                    return None
+                function = self.scenarios.pop(0)
+                self.name, self.current = function.__name__, function()
+            try:
+                step = next(self.current)
+            except StopIteration:
+                self.current = None
+                continue
+            except Exception as error:
+                traceback.print_exc(file=sys.stdout)
+                result(f"{self.name}_ran_to_the_end", False, f"{type(error).__name__}: {error}")
+                self.current = None
+                continue
+            if isinstance(step, until):
+                self.waiting = step
+                return 0.1
+            return max(float(step), 0.01)
+
+
+os.makedirs(OUT, exist_ok=True)
+driver = Driver()
+bpy.app.timers.register(driver.tick, first_interval=3.0, persistent=True)

@@ -1,0 +1,77 @@
+"""The GUI of real Blender under Xvfb (software OpenGL), driven by
+gui_driver.py with timers and real key events; one test per behaviour.
+Screenshots: $RANK1_GUI_OUT (make test-realblender-gui: build/realblender/)."""
+import os
+import subprocess
+import time
+
+import pytest
+
+from conftest import REPO, console_problems, results
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+RUN = os.path.join(REPO, "tools", "realblender", "run")
+IMAGE = os.path.join(REPO, "sample_scenes", "images", "grace_hopper.jpg")
+BEHAVIOURS = [
+    "settings_show_no_keyframe_dots",
+    "search_modal_finishes", "search_runs_modal", "search_progress_bar_moves",
+    "search_button_greyed_while_running", "search_escape_cancels", "search_cancel_keeps_last_result",
+    "search_button_live_after_cancel",
+    "point_set_added", "point_set_is_the_last_operator", "point_set_redo_replaces_the_object",
+    "point_set_redo_sequence_does_not_keep_the_lattice_generator", "point_set_redo_makes_the_sequence",
+    "bake_runs_modal", "bake_result_shown_in_image_editor", "bake_again_bakes_the_source_not_the_result",
+    "bake_exists_error_names_the_ui_field",
+    "comparison_exists_error_names_the_ui_field", "comparison_refused_before_saving_a_temporary_blend",
+    "comparison_progress_bar_shown",
+    "comparison_escape_in_reference", "comparison_cancelled_in_reference_writes_no_summary",
+    "comparison_escape_in_samplers", "comparison_cancelled_in_samplers_writes_no_summary",
+    "comparison_escape_in_cycles", "comparison_cancelled_in_cycles_writes_no_summary",
+    "comparison_button_live_after_run", "comparison_pictures_loaded_with_users",
+    "comparison_sheet_opens_in_an_image_editor", "comparison_plot_has_text",
+    "search_escape_cancels_again", "reopened_file_shows_the_search_button", "run_state_is_not_scene_data",
+]
+
+
+@pytest.fixture(scope="module")
+def display():
+    """An Xvfb display inside the chroot (the binary and its GL stack live there)."""
+    number = 90 + os.getpid() % 100
+    server = subprocess.Popen([RUN, "Xvfb", f":{number}", "-screen", "0", "1600x1000x24", "-nolisten", "tcp"],
+                              stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    time.sleep(2)
+    assert server.poll() is None, server.stderr.read().decode()
+    yield f":{number}"
+    server.terminate()
+    server.wait(10)
+
+
+@pytest.fixture(scope="module")
+def gui(user_blender, display, tmp_path_factory):
+    out = os.environ.get("RANK1_GUI_OUT") or str(tmp_path_factory.mktemp("gui"))
+    scene = tmp_path_factory.mktemp("scene") / "checkerboard.blend"
+    built = user_blender.run("-b", "--factory-startup", "--python-exit-code", "1", "--python",
+                             os.path.join(REPO, "sample_scenes", "build_checkerboard_scene.py"), "--", str(scene))
+    assert built.returncode == 0, built.output
+    run = user_blender.run("--python", os.path.join(HERE, "gui_driver.py"), "--", out, str(scene), IMAGE,
+                           env={"DISPLAY": display, "LIBGL_ALWAYS_SOFTWARE": "1"}, timeout=1200)
+    with open(os.path.join(out, "console.txt"), "w") as log:
+        log.write(run.output)
+    return run
+
+
+@pytest.mark.parametrize("name", BEHAVIOURS)
+def test_behaviour(gui, name):
+    found = results(gui.output)
+    assert name in found, f"{name} was not reached:\n{gui.output[-3000:]}"
+    passed, detail = found[name]
+    assert passed, detail
+
+
+def test_driver_ran_every_scenario(gui):
+    assert "RANK1 DONE" in gui.output, gui.output[-3000:]
+    crashed = [name for name, (passed, _) in results(gui.output).items() if name.endswith("_ran_to_the_end")]
+    assert not crashed, crashed
+
+
+def test_console_has_no_tracebacks_nor_image_or_font_warnings(gui):
+    assert not console_problems(gui.output), console_problems(gui.output)
