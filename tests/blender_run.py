@@ -21,3 +21,35 @@ def script_args(argv=None):
     """A check script's own arguments: those after "--" if present, else argv[1:]."""
     argv = sys.argv if argv is None else argv
     return argv[argv.index("--") + 1:] if "--" in argv else argv[1:]
+
+
+class CheckRun:
+    """The output of one Blender check script (tests/blender_harness.py's lines)."""
+
+    def __init__(self, result):
+        self.returncode, self.stdout, self.stderr = result.returncode, result.stdout, result.stderr
+        lines = self.stdout.splitlines()
+        self.defined = next((line.split()[1:] for line in lines if line.startswith("CHECKS")), [])
+        self.passed = {line.split()[1] for line in lines if line.startswith("PASS ")}
+
+    def failure(self, name):
+        """The FAIL block of `name` (with its traceback), or the tail of the output."""
+        start = self.stdout.find(f"FAIL {name}\n")
+        if start >= 0:
+            end = self.stdout.find("\nPASS ", start)
+            following = self.stdout.find("\nFAIL ", start + 1)
+            ends = [e for e in (end, following) if e > 0]
+            return self.stdout[start:min(ends) if ends else None]
+        return f"{name} did not report (exit status {self.returncode}):\n" \
+               f"{self.stdout[-3000:]}\n{self.stderr[-3000:]}"
+
+    def assert_passed(self, name):
+        assert name in self.passed, self.failure(name)
+
+
+def run_checks(script, *args, env=None, cwd=None, timeout=600):
+    """Run a check script once in the selected Blender; returns a CheckRun."""
+    import subprocess
+    result = subprocess.run(blender_argv(script, *args), capture_output=True, text=True,
+                            env=env, cwd=cwd, timeout=timeout)
+    return CheckRun(result)

@@ -19,7 +19,8 @@ def wrapped_labels(layout, context, text):
     """Labels for text wrapped to the region's width (a label is cut, never wrapped)."""
     region = getattr(context, "region", None)
     width = region.width if region is not None else 300
-    scale = context.preferences.system.ui_scale if getattr(context, "preferences", None) else 1.0
+    preferences = getattr(context, "preferences", None)
+    scale = (preferences.system.ui_scale if preferences else 0.0) or 1.0     # 0 in background mode
     for line in textwrap.wrap(text, max(16, int(width / (7 * scale))), subsequent_indent="  ") or [""]:
         layout.label(text=line)
 

@@ -1,15 +1,17 @@
 """Every operator of the add-on, then a check that nothing is left behind.
 
-Run in a fresh Python with bpy (the tests start it as a subprocess):
-  python extension_checks.py --source      register from the source tree
-  python extension_checks.py --zip FILE    install FILE into the user
-                                           extension repository (the caller
-                                           points BLENDER_USER_RESOURCES at
-                                           a temporary folder), enable it,
-                                           and disable and remove it at the end
-Prints "CHECKED <name>" per check and "ALL CHECKS PASSED" at the end; any
-failed check raises (non-zero exit status).  Expected values are recomputed
-here by brute force from the definitions, or taken from the paper.
+Run in a fresh Blender (the tests start it as a subprocess, see
+tests/blender_run.py):
+  extension_checks.py --source      register from the source tree
+  extension_checks.py --zip FILE    install FILE into the user extension
+                                    repository (the caller points
+                                    BLENDER_USER_RESOURCES at a temporary
+                                    folder), enable it, and disable and
+                                    remove it at the end
+Each named check prints "PASS <name>" or "FAIL <name>" with its traceback
+(tests/blender_harness.py); "ALL CHECKS PASSED" at the end.  Expected
+values are recomputed here by brute force from the definitions, or taken
+from the paper.
 """
 import argparse
 import contextlib
@@ -20,18 +22,27 @@ import json
 import math
 import os
 import sys
-import time
+import tempfile
 import types
 
-import bpy
-import numpy as np
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+import bpy  # noqa: E402
+import numpy as np  # noqa: E402
+
+import blender_standin as standin  # noqa: E402
+from blender_harness import CHECKS, check, run  # noqa: E402
 
 MODULE_NAMES = ("properties", "preferences", "search_ops", "pointset_ops", "panels", "menus",
-                "cli_command", "texture_ops", "checkerboard_engine", "checkerboard_ops")
+                "cli_command", "texture_ops", "checkerboard_engine", "checkerboard_ops", "modal_worker")
+CLASS_NAMES = ("RANK1_OT_search", "RANK1_OT_add_point_set", "RANK1_PT_search", "RANK1_PT_search_result",
+               "RANK1_MT_lattice")
+MODULES = {}          # name -> module of the add-on under test (source tree or installed zip)
 
 
-def checked(name):
-    print(f"CHECKED {name}", flush=True)
+def load_modules(package_name):
+    MODULES.clear()
+    MODULES.update({name: importlib.import_module(f"{package_name}.blender.{name}") for name in MODULE_NAMES})
 
 
 # ------------------------------------------------------------ brute force
@@ -69,24 +80,78 @@ def scene_state():
             settings.result_n, settings.result_min_dist_sq)
 
 
+def expect_error(operator, fragment, **props):
+    """The operator reports an ERROR naming `fragment` (bpy raises it as RuntimeError)."""
+    try:
+        operator(**props)
+    except RuntimeError as error:
+        assert fragment in str(error), f"error {error!s} does not name {fragment!r}"
+        return str(error)
+    raise AssertionError(f"{operator} with {props} did not report an error")
+
+
+def scene_state():
+    """What an operator must leave unchanged when it fails."""
+    settings = bpy.context.scene.rank1
+    return (len(bpy.data.objects), len(bpy.data.meshes), settings.result_kind, settings.result_g,
+            settings.result_n, settings.result_min_dist_sq)
+
+
+def menu_entries(menu, function):
+    return function in menu._dyn_ui_initialize()
+
+
 # ------------------------------------------------------------ the checks
-def check_registered(pkg, modules):
+@check
+def check_standins_like_bpy():
+    """The stand-in window manager and workspace offer only what the real types offer."""
+    standin.check_like_bpy()
+
+
+@check
+def check_registered():
+    """Scene.rank1, operators, panels, menus, CLI command, every module's classes."""
     assert hasattr(bpy.types.Scene, "rank1")
-    for name in ("RANK1_OT_search", "RANK1_OT_add_point_set", "VIEW3D_PT_rank1", "VIEW3D_PT_rank1_result"):
+    for name in CLASS_NAMES:
         assert hasattr(bpy.types, name), name
-    for module in modules.values():
+    for module in MODULES.values():
         for cls in module.classes:
             assert cls.is_registered, cls
-    assert modules["menus"].draw_add_mesh in bpy.types.VIEW3D_MT_mesh_add._dyn_ui_initialize()
-    assert modules["cli_command"]._handle is not None
+    assert menu_entries(bpy.types.VIEW3D_MT_mesh_add, MODULES["menus"].draw_add_mesh)
+    assert menu_entries(bpy.types.VIEW3D_MT_object, MODULES["menus"].draw_object_menu)
+    assert MODULES["cli_command"]._handle is not None
     # F3 search finds operators by their label and description.
     for op in (bpy.ops.rank1.search, bpy.ops.rank1.add_point_set):
         rna = op.get_rna_type()
         assert rna.name and rna.description, op
-    checked("registered: Scene.rank1, operators, panels, Add > Mesh entry, CLI command, other modules' classes")
 
 
-def check_searches(pkg):
+@check
+def check_class_names_follow_blender():
+    """Every operator, panel, property group and menu class is named RANK1_OT/PT/PG/MT_*."""
+    prefixes = {bpy.types.Operator: "RANK1_OT_", bpy.types.Panel: "RANK1_PT_",
+                bpy.types.PropertyGroup: "RANK1_PG_", bpy.types.Menu: "RANK1_MT_"}
+    for module in MODULES.values():
+        for cls in module.classes:
+            for base, prefix in prefixes.items():
+                if issubclass(cls, base):
+                    assert cls.__name__.startswith(prefix), cls.__name__
+
+
+@check
+def check_settings_have_no_keyframe_dots():
+    """No setting is animatable (so none shows a keyframe dot), and no run state is saved."""
+    for group in (MODULES["properties"].RANK1_PG_settings, MODULES["checkerboard_engine"].RANK1_PG_checkerboard):
+        for prop in group.bl_rna.properties:
+            if prop.identifier != "rna_type":
+                assert not prop.is_animatable, f"{group.__name__}.{prop.identifier} shows keyframe dots"
+        for name in ("searching", "progress", "running"):
+            assert name not in group.bl_rna.properties, f"{group.__name__}.{name} keeps run state in the file"
+
+
+@check
+def check_search_methods():
+    """rank1.search: exact, exhaustive, default, ring, korobov against brute force"""
     settings = bpy.context.scene.rank1
     search = bpy.ops.rank1.search
     n = 56
@@ -111,8 +176,13 @@ def check_searches(pkg):
     assert search() == {'FINISHED'}
     g = tuple(int(v) for v in settings.result_g.split(","))
     assert g[0] == 1 and int(settings.result_min_dist_sq) == mmd_lambda1_sq(n, [(1, a) for a in range(n)])
-    checked("rank1.search: exact, exhaustive, default, ring, korobov against brute force")
 
+
+@check
+def check_search_aspect():
+    """rank1.search: aspect from render resolution 16:9, object 3:2, custom 4:6 -> 2:3; no active object is an error"""
+    settings = bpy.context.scene.rank1
+    search = bpy.ops.rank1.search
     # Aspect from the render resolution, from the active object, typed.
     settings.method, settings.n = 'exact', 40
     scene = bpy.context.scene
@@ -137,8 +207,13 @@ def check_searches(pkg):
     assert scene_state() == before
     bpy.data.objects.remove(cube)
     settings.aspect_source = 'SQUARE'
-    checked("rank1.search: aspect from render resolution 16:9, object 3:2, custom 4:6 -> 2:3; no active object is an error")
 
+
+@check
+def check_search_anisotropic():
+    """rank1.search: anisotropic fast and exhaustive"""
+    settings = bpy.context.scene.rank1
+    search = bpy.ops.rank1.search
     # Anisotropic.
     settings.search_kind, settings.n, settings.angle, settings.width = 'ANISOTROPIC', 64, math.radians(30), 0.7
     for method in ("fast", "exhaustive"):
@@ -147,8 +222,13 @@ def check_searches(pkg):
         g = tuple(int(v) for v in settings.result_g.split(","))
         assert int(settings.result_min_dist_sq) == lambda1_sq(64, g)
         assert "w_L" in settings.result_detail and "ω" in settings.result_detail
-    checked("rank1.search: anisotropic fast and exhaustive")
 
+
+@check
+def check_search_sequences():
+    """rank1.search: sequences initial (82, 129) and rings (47, 19) as in Table 1, exhaustive"""
+    settings = bpy.context.scene.rank1
+    search = bpy.ops.rank1.search
     # Lattice sequences, Table 1 of the paper (base 3).
     settings.search_kind, settings.base, settings.k = 'SEQUENCE', 3, 6
     settings.sequence_method, settings.initial, settings.m_min, settings.m_max = 'initial', (1, 3), 2, 7
@@ -160,103 +240,261 @@ def check_searches(pkg):
     assert settings.result_n == str(3 ** 7) and settings.result_min_dist_sq == str(d[-1])
     settings.sequence_method, settings.m_min, settings.m_max = 'exhaustive', 1, 3
     assert search() == {'FINISHED'}
-    checked("rank1.search: sequences initial (82, 129) and rings (47, 19) as in Table 1, exhaustive")
 
+
+@check
+def check_search_bad_input_keeps_result():
+    """rank1.search: an out-of-range parameter is reported by name; the result is kept"""
+    settings = bpy.context.scene.rank1
+    search = bpy.ops.rank1.search
+    settings.search_kind = 'SEQUENCE'
     before = scene_state()
     settings.base, settings.m_max, settings.m_min = 1000, 62, 1
     expect_error(search, "base**m_max")
     assert scene_state() == before
     settings.search_kind, settings.base, settings.m_max = 'LATTICE', 3, 7
-    checked("rank1.search: an out-of-range parameter is reported by name; the result is kept")
 
 
-def check_modal_search(pkg, search_ops):
-    """Drive invoke/modal as the window manager would: progress, then Esc."""
-    class Timer:
-        pass
+def search_standin():
+    return standin.operator_standin(MODULES["search_ops"].RANK1_OT_search)()
 
-    class WindowManager:
-        windows = ()
 
-        def event_timer_add(self, step, window=None):
-            return timer
-
-        def event_timer_remove(self, handle):
-            removed.append(handle)
-
-        def modal_handler_add(self, op):
-            pass
-
-    real = search_ops.RANK1_OT_search
-
-    class FakeOperator(search_ops.ModalWorker):
-        invoke, execute, _settings = real.invoke, real.execute, real._settings
-        on_progress, on_finish = real.on_progress, real.on_finish
-
-        def __init__(self):
-            self.reports = []
-
-        def report(self, level, message):
-            self.reports.append((set(level), message))
-
-    class Workspace:
-        def status_text_set(self, text):
-            status_texts.append(text)
-
-    # The stand-ins offer only what the real types offer.
-    for cls, real in ((WindowManager, bpy.types.WindowManager), (Workspace, bpy.types.WorkSpace)):
-        for name in (n for n in vars(cls) if not n.startswith("_")):
-            assert name in real.bl_rna.functions or name in real.bl_rna.properties or hasattr(real, name), name
-    timer, removed, status_texts = Timer(), [], []
-    context = types.SimpleNamespace(scene=bpy.context.scene, window=object(), window_manager=WindowManager(),
-                                    workspace=Workspace(), preferences=bpy.context.preferences,
-                                    active_object=None)
-    # Only what bpy.types.Event offers: type and value.
-    tick = types.SimpleNamespace(type='TIMER', value='NOTHING')
-    settings = bpy.context.scene.rank1
+def long_search(settings):
     settings.search_kind, settings.method, settings.aspect_source = 'LATTICE', 'exhaustive', 'SQUARE'
-
-    # A long exhaustive search: progress grows, Esc cancels, the last result stays.
     settings.n = 2_000_000_011
+
+
+@check
+def check_modal_search_shows_progress_and_esc_cancels():
+    """A long search: progress grows (panel, progress bar, status bar), Esc cancels, the last result stays."""
+    worker = MODULES["modal_worker"]
+    settings = bpy.context.scene.rank1
+    long_search(settings)
     before = scene_state()
-    op = FakeOperator()
-    assert op.invoke(context, None) == {'RUNNING_MODAL'} and settings.searching
-    assert search_ops._active is not None and not bpy.ops.rank1.search.poll()
-    progress = []
-    for _ in range(50):
-        assert op.modal(context, tick) == {'RUNNING_MODAL'}
-        progress.append(settings.progress)
-        if settings.progress > 0:
-            break
-        time.sleep(0.02)
-    assert progress[-1] > 0, "no progress shown"
-    assert op.modal(context, types.SimpleNamespace(type='ESC', value='PRESS')) == {'RUNNING_MODAL'}
-    for _ in range(500):
-        status = op.modal(context, tick)
-        if status != {'RUNNING_MODAL'}:
-            break
-        time.sleep(0.01)
+    context = standin.window_context()
+    op = search_standin()
+    assert op.invoke(context, None) == {'RUNNING_MODAL'}
+    assert worker.running("rank1.search") is op.job and not bpy.ops.rank1.search.poll()
+    status = standin.run_modal(op, context, cancel_when=lambda op: op.job.fraction > 0)
     assert status == {'CANCELLED'}, status
     assert any("cancelled" in message for _, message in op.reports), op.reports
-    assert scene_state() == before and not settings.searching and removed == [timer]
-    assert any(text and "Esc: cancel" in text for text in status_texts) and status_texts[-1] is None
-    assert search_ops._active is None
+    wm, workspace = context.window_manager, context.workspace
+    assert scene_state() == before and wm.removed == wm.timers
+    assert wm.progress[0] == ("begin", 0.0, 1.0) and wm.progress[-1] == "end"
+    assert any(isinstance(value, float) and 0 < value <= 1 for value in wm.progress), wm.progress
+    assert any(text and "Esc: cancel" in text for text in workspace.status_texts)
+    assert workspace.status_texts[-1] is None
+    assert worker.running("rank1.search") is None and bpy.ops.rank1.search.poll()
 
-    # A short one runs to the end and stores its result.
-    settings.n = 89
-    op = FakeOperator()
+
+@check
+def check_modal_search_stores_a_finished_result():
+    """A short modal search runs to the end and stores its result."""
+    settings = bpy.context.scene.rank1
+    settings.search_kind, settings.method, settings.aspect_source, settings.n = 'LATTICE', 'exhaustive', 'SQUARE', 89
+    context = standin.window_context()
+    op = search_standin()
     assert op.invoke(context, None) == {'RUNNING_MODAL'}
-    for _ in range(500):
-        status = op.modal(context, tick)
-        if status != {'RUNNING_MODAL'}:
-            break
-        time.sleep(0.01)
-    assert status == {'FINISHED'} and settings.result_n == "89"
+    assert standin.run_modal(op, context) == {'FINISHED'} and settings.result_n == "89"
     assert int(settings.result_min_dist_sq) == lambda1_sq(89, tuple(int(v) for v in settings.result_g.split(",")))
-    checked("rank1.search modal: progress shown, Esc cancels and keeps the last result, a finished search is stored")
 
 
-def check_point_sets(pkg):
+@check
+def check_modal_search_stops_when_blender_cancels_it():
+    """Blender ends the modal operator (cancel(), as on file load): the job stops and the button is back."""
+    worker = MODULES["modal_worker"]
+    settings = bpy.context.scene.rank1
+    long_search(settings)
+    before = scene_state()
+    context = standin.window_context()
+    op = search_standin()
+    assert op.invoke(context, None) == {'RUNNING_MODAL'}
+    op.cancel(context)
+    op._thread.join(10)
+    assert not op._thread.is_alive() and worker.running("rank1.search") is None
+    assert context.window_manager.removed == context.window_manager.timers and scene_state() == before
+
+
+@check
+def check_file_saved_mid_search_reopens_with_the_search_button():
+    """Save during a search, open that file: no job runs, and the panel draws the Search button."""
+    worker = MODULES["modal_worker"]
+    settings = bpy.context.scene.rank1
+    long_search(settings)
+    context = standin.window_context()
+    op = search_standin()
+    assert op.invoke(context, None) == {'RUNNING_MODAL'}
+    with tempfile.TemporaryDirectory() as folder:
+        path = os.path.join(folder, "mid_search.blend")
+        bpy.ops.wm.save_as_mainfile(filepath=path, copy=True)
+        bpy.ops.wm.open_mainfile(filepath=path)         # load_pre stops every job
+    op._thread.join(10)
+    assert not op._thread.is_alive() and worker.running("rank1.search") is None
+    assert bpy.ops.rank1.search.poll()
+    drawn = []
+    MODULES["panels"].RANK1_PT_search.draw(types.SimpleNamespace(layout=RecordingLayout(drawn)), bpy.context)
+    assert "rank1.search" in drawn and not any("Esc" in text for text in drawn), drawn
+    # The stand-in's own modal loop ends too: the scene it started in is gone.
+    assert standin.run_modal(op, context) == {'CANCELLED'}
+    bpy.context.scene.rank1.n = 1024
+
+
+class RecordingLayout:
+    """Stands in for UILayout in draw(): every prop and operator must exist,
+    and every keyword and icon must be one that UILayout takes."""
+
+    def __init__(self, drawn):
+        self.drawn = drawn
+        self.use_property_split = self.use_property_decorate = False
+        self.active = True
+
+    @staticmethod
+    def _check(function, kwargs):
+        parameters = bpy.types.UILayout.bl_rna.functions[function].parameters
+        assert set(kwargs) <= set(parameters.keys()), (function, kwargs)
+        if "icon" in kwargs:
+            assert kwargs["icon"] in parameters["icon"].enum_items.keys(), kwargs["icon"]
+
+    def prop(self, data, name, **kwargs):
+        self._check("prop", kwargs)
+        assert name in data.bl_rna.properties, f"{type(data).__name__} has no property {name!r}"
+        self.drawn.append(name)
+        if "text" in kwargs:
+            self.drawn.append(kwargs["text"])
+
+    def operator(self, idname, **kwargs):
+        self._check("operator", kwargs)
+        module, _, name = idname.partition(".")
+        getattr(getattr(bpy.ops, module), name).get_rna_type()      # raises if not registered
+        self.drawn.append(idname)
+
+    def menu(self, menu, **kwargs):
+        self._check("menu", kwargs)
+        assert hasattr(bpy.types, menu), menu
+        self.drawn.append(menu)
+
+    def label(self, **kwargs):
+        self._check("label", kwargs)
+        self.drawn.append(kwargs.get("text", ""))
+
+    def progress(self, **kwargs):
+        self._check("progress", kwargs)
+        assert 0.0 <= kwargs["factor"] <= 1.0
+        self.drawn.append(kwargs.get("text", ""))
+
+    def column(self, **kwargs):
+        self._check("column", kwargs)
+        return self
+
+    def row(self, **kwargs):
+        self._check("row", kwargs)
+        return self
+
+    def separator(self, **kwargs):
+        self._check("separator", kwargs)
+
+
+def draw(panel_or_function, **holder):
+    drawn = []
+    target = types.SimpleNamespace(layout=RecordingLayout(drawn), **holder)
+    getattr(panel_or_function, "draw", panel_or_function)(target, bpy.context)
+    return drawn
+
+
+@check
+def check_sidebar_draws_every_state():
+    """The sidebar draws only existing properties and operators, labels both aspect and generator fields."""
+    panel = MODULES["panels"].RANK1_PT_search
+    settings = bpy.context.scene.rank1
+    drawn = []
+    for kind in ('LATTICE', 'ANISOTROPIC', 'SEQUENCE'):
+        for method in ('PREFERENCES', 'ring'):
+            for source in ('SQUARE', 'CUSTOM'):
+                for sequence_method in ('initial', 'restricted'):
+                    settings.search_kind, settings.method, settings.aspect_source = kind, method, source
+                    settings.sequence_method = sequence_method
+                    drawn += draw(panel)
+    assert "rank1.search" in drawn and "rank1.add_point_set" in drawn
+    for name in ("angle", "width", "m_min", "m_max", "initial", "k", "aspect", "base"):
+        assert name in drawn, name
+    assert {"Aspect X", "Y", "Initial Generator g1", "g2"} <= set(drawn)
+    settings.search_kind, settings.method, settings.aspect_source = 'LATTICE', 'PREFERENCES', 'SQUARE'
+
+
+@check
+def check_sidebar_shows_a_progress_bar_in_place_of_the_button():
+    """While a search runs the panel draws one progress row instead of the Search button (nothing moves)."""
+    panel = MODULES["panels"].RANK1_PT_search
+    settings = bpy.context.scene.rank1
+    idle = draw(panel)
+    long_search(settings)
+    context = standin.window_context()
+    op = search_standin()
+    assert op.invoke(context, None) == {'RUNNING_MODAL'}
+    try:
+        running = draw(panel)
+    finally:
+        op.modal(context, standin.ESC)
+        assert standin.run_modal(op, context) == {'CANCELLED'}
+    assert "rank1.search" in idle and "rank1.search" not in running
+    (bar,) = [text for text in running if "Esc: cancel" in text]
+    assert bar.startswith("Starting") or bar.startswith("Searching"), bar
+    assert len(running) == len(draw(panel)), "the panel changes height while searching"
+    settings.n = 1024
+
+
+@check
+def check_result_panel_shows_ui_names_and_wraps():
+    """The Result panel names methods as the UI does ("Rings", not "restricted") and wraps long lines."""
+    panel = MODULES["panels"].RANK1_PT_search_result
+    settings = bpy.context.scene.rank1
+    drawn = []
+    for result_kind in ('NONE', 'LATTICE', 'ANISOTROPIC', 'SEQUENCE'):
+        settings.result_kind = result_kind
+        drawn += draw(panel)
+    assert any(text.startswith("λ1² = ") for text in drawn) and "No search yet" in drawn
+    settings.search_kind, settings.base, settings.k = 'SEQUENCE', 3, 6
+    settings.sequence_method, settings.m_min, settings.m_max = 'restricted', 1, 12
+    assert bpy.ops.rank1.search() == {'FINISHED'} and settings.result_method == "restricted"
+    drawn = draw(panel)
+    assert any("(Rings)" in text for text in drawn) and not any("restricted" in text for text in drawn), drawn
+    assert max(len(text) for text in drawn) <= 50, [text for text in drawn if len(text) > 50]
+    numbers = [text for text in drawn if "λ1² for m" in text or text.startswith("  ")]
+    assert len(numbers) > 1, drawn        # the 12 λ1² values run over several lines
+    settings.search_kind, settings.m_max = 'LATTICE', 7
+
+
+@check
+def check_redo_panel_labels_every_field():
+    """The point-set redo panel draws existing properties; Aspect and Generator rows are labelled."""
+    operator = MODULES["pointset_ops"].RANK1_OT_add_point_set
+    operator_rna = bpy.ops.rank1.add_point_set.get_rna_type()
+    drawn = []
+    for kind, generator in (('LATTICE', 'MMD'), ('LATTICE', 'CUSTOM'), ('SEQUENCE', 'MMD')):
+        drawn += draw(operator, kind=kind, generator=generator, bl_rna=operator_rna)
+    assert {"n", "g", "count", "base", "aspect", "width", "cells", "location"} <= set(drawn)
+    assert {"Aspect X", "Y", "Generator g1", "g2"} <= set(drawn)
+
+
+@check
+def check_menus_offer_the_point_set_in_add_and_the_search_in_object():
+    """Add > Mesh adds the point set only (the search adds nothing); Object > Rank-1 Lattice has both."""
+    menus = MODULES["menus"]
+    assert draw(menus.draw_add_mesh) == ["rank1.add_point_set"]
+    assert draw(menus.draw_object_menu) == ["RANK1_MT_lattice"]
+    assert draw(menus.RANK1_MT_lattice)[:2] == ["rank1.search", "rank1.add_point_set"]
+
+
+@check
+def check_preferences_draw():
+    """The add-on preferences draw the default method and ring width."""
+    preferences = MODULES["preferences"].Rank1Preferences
+    assert draw(preferences, bl_rna=preferences.bl_rna) == ["method", "k"]
+
+
+@check
+def check_point_set_mmd():
+    """rank1.add_point_set: MMD lattice points x_i with attribute index = i"""
     add = bpy.ops.rank1.add_point_set
     objects = set(bpy.data.objects)
 
@@ -281,37 +519,89 @@ def check_point_sets(pkg):
     i = np.arange(n)
     expected = np.stack([(i * g[0] % n) / n - 0.5, (i * g[1] % n) / n - 0.5], axis=1) * 2.0
     np.testing.assert_allclose(co[:, :2], expected, atol=1e-6)
-    checked("rank1.add_point_set: MMD lattice points x_i with attribute index = i")
+
+
+@check
+def check_point_set_cells():
+    """rank1.add_point_set: Voronoi cells, one face per point, centred on it, tiling the 3 x 2 rectangle"""
+    add = bpy.ops.rank1.add_point_set
+    objects = set(bpy.data.objects)
+
+    def new_object():
+        (obj,) = set(bpy.data.objects) - objects
+        objects.add(obj)
+        return obj
 
     assert add(kind='LATTICE', generator='CUSTOM', n=89, g=(1, 55), width=3.0, aspect=(3, 2), cells=True) == {'FINISHED'}
     mesh = new_object().data
-    check_cells(mesh, 89, (3.0, 2.0))
-    checked("rank1.add_point_set: Voronoi cells, one face per point, centred on it, tiling the 3 x 2 rectangle")
+    assert_cells(mesh, 89, (3.0, 2.0))
+
+
+@check
+def check_point_set_sequences():
+    """rank1.add_point_set: sequence points with and without cells"""
+    add = bpy.ops.rank1.add_point_set
+    objects = set(bpy.data.objects)
+
+    def new_object():
+        (obj,) = set(bpy.data.objects) - objects
+        objects.add(obj)
+        return obj
 
     assert add(kind='SEQUENCE', count=27, base=3, g=(47, 19), width=1.0, cells=True) == {'FINISHED'}
     mesh = new_object().data
-    check_cells(mesh, 27, (1.0, 1.0))
+    assert_cells(mesh, 27, (1.0, 1.0))
     assert add(kind='SEQUENCE', count=10, base=2, g=(1, 3), width=1.0) == {'FINISHED'}
     mesh = new_object().data
     assert len(mesh.vertices) == 10 and len(mesh.polygons) == 0
-    checked("rank1.add_point_set: sequence points with and without cells")
+
+
+@check
+def check_point_set_bad_input():
+    """rank1.add_point_set: bad input is reported by name and adds nothing"""
+    add = bpy.ops.rank1.add_point_set
+    objects = set(bpy.data.objects)
+
+    def new_object():
+        (obj,) = set(bpy.data.objects) - objects
+        objects.add(obj)
+        return obj
 
     before = scene_state()
     expect_error(add, "count must be a power of base 2", kind='SEQUENCE', count=10, base=2, g=(1, 3), cells=True)
     expect_error(add, "gcd", kind='LATTICE', generator='CUSTOM', n=8, g=(2, 4))
     assert scene_state() == before
-    checked("rank1.add_point_set: bad input is reported by name and adds nothing")
 
 
-def check_defaults_from_scene(pointset_ops):
-    """What Add > Mesh > Rank-1 Point Set starts from (its invoke)."""
+def assert_cells(mesh, count, size):
+    assert not mesh.validate(verbose=True), "invalid mesh"
+    k = len(mesh.vertices) // count - 1
+    assert k in (4, 6) and len(mesh.polygons) == count
+    index = np.empty(len(mesh.vertices), dtype=np.int32)
+    mesh.attributes["index"].data.foreach_get("value", index)
+    co = np.empty(3 * len(mesh.vertices), dtype=np.float32)
+    mesh.vertices.foreach_get("co", co)
+    co = co.reshape(-1, 3)
+    area = 0.0
+    for face in mesh.polygons:
+        corners = list(face.vertices)
+        assert len(corners) == k and set(index[corners]) == {face.index}
+        assert np.allclose(co[corners].mean(axis=0), co[face.index], atol=1e-5)
+        area += face.area
+    assert math.isclose(area, size[0] * size[1], rel_tol=1e-5), area
+
+
+@check
+def check_defaults_from_scene():
+    """Add > Mesh > Rank-1 Point Set starts from the scene's last result (its invoke)."""
+    pointset_ops = MODULES["pointset_ops"]
     settings = bpy.context.scene.rank1
     operator = pointset_ops.RANK1_OT_add_point_set
 
     def defaults(already_set=()):
         props = types.SimpleNamespace(properties=types.SimpleNamespace(is_property_set=lambda p: p in already_set),
                                       kind='LATTICE', generator='MMD', n=1024, g=(47, 19), count=729, base=3,
-                                      aspect=(1, 1))
+                                      aspect=(1, 1), lattice_g=(47, 19), sequence_g=(47, 19))
         operator._defaults_from_scene(props, bpy.context)
         return props
 
@@ -334,114 +624,36 @@ def check_defaults_from_scene(pointset_ops):
     assert (props.kind, props.base, props.count) == ('SEQUENCE', 2, 1 << 20)
     assert defaults(already_set=("n",)).kind == 'LATTICE'      # what the caller set wins
     settings.search_kind, settings.aspect_source, settings.aspect = 'LATTICE', 'SQUARE', (1, 1)
-    checked("Add > Mesh > Rank-1 Point Set starts from the scene's last result")
 
 
-def check_cells(mesh, count, size):
-    assert not mesh.validate(verbose=True), "invalid mesh"
-    k = len(mesh.vertices) // count - 1
-    assert k in (4, 6) and len(mesh.polygons) == count
-    index = np.empty(len(mesh.vertices), dtype=np.int32)
-    mesh.attributes["index"].data.foreach_get("value", index)
-    co = np.empty(3 * len(mesh.vertices), dtype=np.float32)
-    mesh.vertices.foreach_get("co", co)
-    co = co.reshape(-1, 3)
-    area = 0.0
-    for face in mesh.polygons:
-        corners = list(face.vertices)
-        assert len(corners) == k and set(index[corners]) == {face.index}
-        assert np.allclose(co[corners].mean(axis=0), co[face.index], atol=1e-5)
-        area += face.area
-    assert math.isclose(area, size[0] * size[1], rel_tol=1e-5), area
-
-
-class RecordingLayout:
-    """Stands in for UILayout in draw(): every prop and operator must exist,
-    and every keyword and icon must be one that UILayout takes."""
-
-    def __init__(self, drawn):
-        self.drawn = drawn
-        self.use_property_split = self.use_property_decorate = False
-
-    @staticmethod
-    def _check(function, kwargs):
-        parameters = bpy.types.UILayout.bl_rna.functions[function].parameters
-        assert set(kwargs) <= set(parameters.keys()), (function, kwargs)
-        if "icon" in kwargs:
-            assert kwargs["icon"] in parameters["icon"].enum_items.keys(), kwargs["icon"]
-
-    def prop(self, data, name, **kwargs):
-        self._check("prop", kwargs)
-        assert name in data.bl_rna.properties, f"{type(data).__name__} has no property {name!r}"
-        self.drawn.append(name)
-
-    def operator(self, idname, **kwargs):
-        self._check("operator", kwargs)
-        module, _, name = idname.partition(".")
-        getattr(getattr(bpy.ops, module), name).get_rna_type()      # raises if not registered
-        self.drawn.append(idname)
-
-    def label(self, **kwargs):
-        self._check("label", kwargs)
-        self.drawn.append(kwargs.get("text", ""))
-
-    def progress(self, **kwargs):
-        self._check("progress", kwargs)
-        assert 0.0 <= kwargs["factor"] <= 1.0
-        self.drawn.append(kwargs.get("text", ""))
-
-    def column(self, **kwargs):
-        self._check("column", kwargs)
-        return self
-
-    def row(self, **kwargs):
-        self._check("row", kwargs)
-        return self
-
-    def separator(self, **kwargs):
-        self._check("separator", kwargs)
-
-
-def check_drawing(modules):
-    """Draw the sidebar, the redo panel and the preferences in every state."""
-    panels = modules["panels"]
+@check
+def check_point_set_redo_switches_the_generator_with_the_type():
+    """Redo: switching Type to Sequence takes the sequence's generator, not the lattice's, and back."""
     settings = bpy.context.scene.rank1
-    drawn = []
-    holder = types.SimpleNamespace(layout=RecordingLayout(drawn))
-    for kind in ('LATTICE', 'ANISOTROPIC', 'SEQUENCE'):
-        for method in ('PREFERENCES', 'ring'):
-            for source in ('SQUARE', 'CUSTOM'):
-                for sequence_method in ('initial', 'restricted'):
-                    for searching in (False, True):
-                        settings.search_kind, settings.method, settings.aspect_source = kind, method, source
-                        settings.sequence_method, settings.searching = sequence_method, searching
-                        panels.VIEW3D_PT_rank1.draw(holder, bpy.context)
-    settings.searching = False
-    assert "Searching… 0%" in drawn and "rank1.search" in drawn and "rank1.add_point_set" in drawn
-    for name in ("angle", "width", "m_min", "m_max", "initial", "k", "aspect", "base"):
-        assert name in drawn, name
-    for result_kind in ('NONE', 'LATTICE', 'ANISOTROPIC', 'SEQUENCE'):
-        settings.result_kind = result_kind
-        panels.VIEW3D_PT_rank1_result.draw(holder, bpy.context)
-    assert any(text.startswith("λ1² = ") for text in drawn) and "No search yet" in drawn
-    operator = modules["pointset_ops"].RANK1_OT_add_point_set
-    operator_rna = bpy.ops.rank1.add_point_set.get_rna_type()
-    before = len(drawn)
-    for kind, generator in (('LATTICE', 'MMD'), ('LATTICE', 'CUSTOM'), ('SEQUENCE', 'MMD')):
-        props = types.SimpleNamespace(kind=kind, generator=generator, layout=holder.layout, bl_rna=operator_rna)
-        operator.draw(props, bpy.context)
-    assert {"n", "g", "count", "base", "aspect", "width", "cells", "location"} <= set(drawn[before:])
-    before = len(drawn)
-    modules["menus"].draw_add_mesh(holder, bpy.context)
-    assert drawn[before:] == ["rank1.add_point_set", "rank1.search"]
-    preferences = modules["preferences"].Rank1Preferences
-    before = len(drawn)
-    preferences.draw(types.SimpleNamespace(layout=holder.layout, bl_rna=preferences.bl_rna), bpy.context)
-    assert drawn[before:] == ["method", "k"]
-    checked("sidebar, result panel, redo panel and preferences draw only existing properties and operators")
+    settings.search_kind, settings.n, settings.method, settings.aspect_source = 'LATTICE', 1597, 'exact', 'SQUARE'
+    assert bpy.ops.rank1.search() == {'FINISHED'}
+    lattice_g = tuple(int(v) for v in settings.result_g.split(","))
+    props = bpy.context.window_manager.operator_properties_last("rank1.add_point_set")
+    # The operator's own update: what the redo panel does when Type changes.
+    props.kind, props.g = 'LATTICE', lattice_g
+    props.sequence_g = (47, 19)
+    props.kind = 'SEQUENCE'
+    assert tuple(props.g) == (47, 19) and tuple(props.lattice_g) == lattice_g
+    props.kind = 'LATTICE'
+    assert tuple(props.g) == lattice_g
+    assert bpy.ops.rank1.add_point_set.get_rna_type().properties["sequence_g"].is_hidden
+    # Keyword arguments (scripts) set g as given, whatever the order.
+    before = set(bpy.data.objects)
+    assert bpy.ops.rank1.add_point_set(g=(1, 3), kind='SEQUENCE', count=8, base=2) == {'FINISHED'}
+    (obj,) = set(bpy.data.objects) - before
+    assert obj.name.startswith("Rank-1 Sequence b2 g(1,3)"), obj.name
+    bpy.data.objects.remove(obj)
 
 
-def check_cli(pkg, cli_command):
+@check
+def check_cli():
+    """CLI command handler: `rank1 search --n 56 --json` and an error exit."""
+    cli_command = MODULES["cli_command"]
     out = io.StringIO()
     with contextlib.redirect_stdout(out):
         status = cli_command.execute(["search", "--n", "56", "--json"])
@@ -452,36 +664,28 @@ def check_cli(pkg, cli_command):
     with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
         assert cli_command.execute(["search", "--n", "0", "--json"]) == 2
     assert "n" in err.getvalue()
-    checked("CLI command handler: `rank1 search --n 56 --json` and an error exit")
 
 
-def check_nothing_left(modules):
+# The add-on checks, in order (the file-load check last: it replaces the scene).
+LAST = "file_saved_mid_search_reopens_with_the_search_button"
+ADDON_CHECKS = [name for name in CHECKS if name != LAST] + [LAST]
+
+
+def check_nothing_left():
+    """Nothing left registered: Scene.rank1, classes, menu entries, CLI command, load handler."""
     assert not hasattr(bpy.types.Scene, "rank1")
-    for name in ("RANK1_OT_search", "RANK1_OT_add_point_set", "VIEW3D_PT_rank1", "VIEW3D_PT_rank1_result"):
+    for name in CLASS_NAMES:
         assert not hasattr(bpy.types, name), name
-    for module in modules.values():
+    for module in MODULES.values():
         for cls in module.classes:
             assert not cls.is_registered, cls
-    assert modules["menus"].draw_add_mesh not in bpy.types.VIEW3D_MT_mesh_add._dyn_ui_initialize()
-    assert modules["cli_command"]._handle is None
+    assert not menu_entries(bpy.types.VIEW3D_MT_mesh_add, MODULES["menus"].draw_add_mesh)
+    assert not menu_entries(bpy.types.VIEW3D_MT_object, MODULES["menus"].draw_object_menu)
+    assert MODULES["cli_command"]._handle is None
+    assert MODULES["modal_worker"]._stop_on_load not in bpy.app.handlers.load_pre
     # The CLI id is free again: registering it now must not warn of a duplicate
     # (the calling test reads stderr for that warning).
     bpy.utils.unregister_cli_command(bpy.utils.register_cli_command("rank1", lambda argv: 0))
-    checked("nothing left registered: Scene.rank1, operators, panels, menu entry, classes, CLI command")
-
-
-def run_checks(pkg, set_preferences=None):
-    modules = {name: importlib.import_module(f"{pkg.__name__}.blender.{name}") for name in MODULE_NAMES}
-    check_registered(pkg, modules)
-    if set_preferences:
-        set_preferences()
-    check_searches(pkg)
-    check_modal_search(pkg, modules["search_ops"])
-    check_drawing(modules)
-    check_point_sets(pkg)
-    check_defaults_from_scene(modules["pointset_ops"])
-    check_cli(pkg, modules["cli_command"])
-    return modules
 
 
 def only_bundled_core(site_packages):
@@ -499,61 +703,86 @@ def only_bundled_core(site_packages):
     sys.meta_path.insert(0, Finder)
 
 
+def source_tree():
+    import rank1_lattice
+    load_modules("rank1_lattice")
+    rank1_lattice.register()
+    passed = run(ADDON_CHECKS)
+    rank1_lattice.unregister()
+    check(check_nothing_left)
+    return run(["nothing_left"]) and passed
+
+
+def installed_zip(path):
+    """Install, enable, use, disable, enable again, disable and remove the zip."""
+    user = bpy.utils.user_resource('EXTENSIONS')
+    site = os.path.join(user, ".local", "lib", f"python{sys.version_info[0]}.{sys.version_info[1]}",
+                        "site-packages")
+    module_name = "bl_ext.user_default.rank1_lattice"
+
+    @check
+    def check_installed():
+        """installed and enabled; the core imported from the bundled wheel."""
+        assert user.startswith(os.environ["BLENDER_USER_RESOURCES"]), user   # never the real user config
+        only_bundled_core(site)
+        assert bpy.ops.extensions.package_install_files(
+            filepath=os.path.abspath(path), repo='user_default', enable_on_install=True) == {'FINISHED'}
+        assert module_name in bpy.context.preferences.addons, "the extension is not enabled"
+        core = sys.modules["rank1_lattice_core"]
+        assert core.__file__.startswith(site), core.__file__
+        assert sys.modules[module_name].core._core is core
+        load_modules(module_name)
+        print(f"installed and enabled {module_name}; core imported from the bundled wheel at {core.__file__}")
+
+    @check
+    def check_preferences_set_the_default_method():
+        """add-on preferences: the Default method follows the preferences."""
+        prefs = bpy.context.preferences.addons[module_name].preferences
+        assert (prefs.method, prefs.k) == ('exact', 6)
+        prefs.method = 'korobov'
+        settings = bpy.context.scene.rank1
+        settings.search_kind, settings.n, settings.method, settings.aspect_source = 'LATTICE', 56, 'PREFERENCES', 'SQUARE'
+        assert bpy.ops.rank1.search() == {'FINISHED'} and settings.result_g.startswith("1,")
+        assert settings.result_method == "korobov"
+        prefs.method = 'exact'
+
+    @check
+    def check_disabled_leaves_nothing():
+        """Disabling the extension unregisters everything."""
+        assert bpy.ops.preferences.addon_disable(module=module_name) == {'FINISHED'}
+        assert module_name not in bpy.context.preferences.addons
+        check_nothing_left()
+
+    @check
+    def check_enabled_again():
+        """Enabling again (Blender re-imports the package) registers everything once more."""
+        assert bpy.ops.preferences.addon_enable(module=module_name) == {'FINISHED'}
+        load_modules(module_name)
+        check_registered()
+        assert bpy.ops.rank1.add_point_set(n=13, generator='MMD') == {'FINISHED'}
+        assert bpy.ops.preferences.addon_disable(module=module_name) == {'FINISHED'}
+        check_nothing_left()
+
+    @check
+    def check_removed():
+        """disabled and removed the extension."""
+        repo_index = [repo.module for repo in bpy.context.preferences.extensions.repos].index('user_default')
+        assert bpy.ops.extensions.package_uninstall(repo_index=repo_index, pkg_id="rank1_lattice") == {'FINISHED'}
+        assert not os.path.exists(os.path.join(user, "user_default", "rank1_lattice"))
+        print("disabled and removed the extension")
+
+    return run(["installed", "preferences_set_the_default_method", *ADDON_CHECKS,
+                "disabled_leaves_nothing", "enabled_again", "removed"])
+
+
 def main():
     parser = argparse.ArgumentParser()
     group = parser.add_mutually_exclusive_group(required=True)
     group.add_argument("--source", action="store_true")
     group.add_argument("--zip")
     args = parser.parse_args(sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else None)
-    if args.source:
-        import rank1_lattice
-        rank1_lattice.register()
-        modules = run_checks(rank1_lattice)
-        rank1_lattice.unregister()
-        check_nothing_left(modules)
-    else:
-        user = bpy.utils.user_resource('EXTENSIONS')
-        assert user.startswith(os.environ["BLENDER_USER_RESOURCES"]), user   # never the real user config
-        site = os.path.join(user, ".local", "lib", f"python{sys.version_info[0]}.{sys.version_info[1]}",
-                            "site-packages")
-        only_bundled_core(site)
-        assert bpy.ops.extensions.package_install_files(
-            filepath=os.path.abspath(args.zip), repo='user_default', enable_on_install=True) == {'FINISHED'}
-        module_name = "bl_ext.user_default.rank1_lattice"
-        assert module_name in bpy.context.preferences.addons, "the extension is not enabled"
-        pkg = sys.modules[module_name]
-        core = sys.modules["rank1_lattice_core"]
-        assert core.__file__.startswith(site), core.__file__
-        assert pkg.core._core is core
-        checked(f"installed and enabled {module_name}; core imported from the bundled wheel at {core.__file__}")
-
-        def prefer_korobov():
-            prefs = bpy.context.preferences.addons[module_name].preferences
-            assert (prefs.method, prefs.k) == ('exact', 6)
-            prefs.method = 'korobov'
-            settings = bpy.context.scene.rank1
-            settings.search_kind, settings.n, settings.method, settings.aspect_source = 'LATTICE', 56, 'PREFERENCES', 'SQUARE'
-            assert bpy.ops.rank1.search() == {'FINISHED'} and settings.result_g.startswith("1,")
-            assert settings.result_method == "korobov"
-            prefs.method = 'exact'
-            checked("add-on preferences: the Default method follows the preferences")
-
-        modules = run_checks(pkg, prefer_korobov)
-        assert bpy.ops.preferences.addon_disable(module=module_name) == {'FINISHED'}
-        assert module_name not in bpy.context.preferences.addons
-        check_nothing_left(modules)
-        # Enabling again (Blender re-imports the package) registers everything once more.
-        assert bpy.ops.preferences.addon_enable(module=module_name) == {'FINISHED'}
-        again = {name: sys.modules[f"{module_name}.blender.{name}"] for name in MODULE_NAMES}
-        check_registered(sys.modules[module_name], again)
-        assert bpy.ops.rank1.add_point_set(n=13, generator='MMD') == {'FINISHED'}
-        assert bpy.ops.preferences.addon_disable(module=module_name) == {'FINISHED'}
-        check_nothing_left(again)
-        repo_index = [repo.module for repo in bpy.context.preferences.extensions.repos].index('user_default')
-        assert bpy.ops.extensions.package_uninstall(repo_index=repo_index, pkg_id="rank1_lattice") == {'FINISHED'}
-        assert not os.path.exists(os.path.join(user, "user_default", "rank1_lattice"))
-        checked("disabled and removed the extension")
-    print("ALL CHECKS PASSED", flush=True)
+    if source_tree() if args.source else installed_zip(args.zip):
+        print("ALL CHECKS PASSED", flush=True)
 
 
 if __name__ == "__main__":

@@ -1,0 +1,96 @@
+"""Stand-ins for what a modal operator touches in a window, so the real
+operators' invoke/modal/cancel run inside the bpy module (no window there).
+
+One copy for every Blender check script.  The stand-ins offer only what the
+real types offer (check_like_bpy), and record what the operator did: timers
+removed, progress reported, status texts shown.
+"""
+import time
+import types
+
+import bpy
+
+TICK = types.SimpleNamespace(type='TIMER', value='NOTHING')    # like bpy.types.Event: no timer id
+ESC = types.SimpleNamespace(type='ESC', value='PRESS')
+
+
+class WindowManager:
+    windows = ()
+
+    def __init__(self):
+        self.timers, self.removed, self.progress = [], [], []
+
+    def event_timer_add(self, step, window=None):
+        self.timers.append(object())
+        return self.timers[-1]
+
+    def event_timer_remove(self, timer):
+        self.removed.append(timer)
+
+    def modal_handler_add(self, operator):
+        pass
+
+    def progress_begin(self, low, high):
+        self.progress.append(("begin", low, high))
+
+    def progress_update(self, value):
+        self.progress.append(value)
+
+    def progress_end(self):
+        self.progress.append("end")
+
+
+class Workspace:
+    def __init__(self):
+        self.status_texts = []
+
+    def status_text_set(self, text):
+        self.status_texts.append(text)
+
+
+def check_like_bpy():
+    """Every public name of a stand-in exists on the real type."""
+    for cls, real in ((WindowManager, bpy.types.WindowManager), (Workspace, bpy.types.WorkSpace)):
+        for name in (n for n in vars(cls) if not n.startswith("_")):
+            assert name in real.bl_rna.functions or name in real.bl_rna.properties or hasattr(real, name), name
+
+
+def window_context(**extra):
+    """A context as a modal operator sees it in a window, from bpy.context."""
+    values = dict(scene=bpy.context.scene, window=object(), window_manager=WindowManager(), workspace=Workspace(),
+                  preferences=bpy.context.preferences, active_object=None, region=None,
+                  evaluated_depsgraph_get=bpy.context.evaluated_depsgraph_get)
+    values.update(extra)
+    return types.SimpleNamespace(**values)
+
+
+def operator_standin(real):
+    """The registered operator class `real`'s own methods and settings, on
+    ModalWorker without bpy's Operator base (which needs a window to invoke)."""
+    own = {name: value for name, value in vars(real).items()
+           if not name.startswith("__") and name not in ("bl_rna", "poll")}
+    # The add-on's ModalWorker, from wherever it was loaded (source tree or installed zip).
+    modal_worker = next(cls for cls in real.__mro__ if cls.__name__ == "ModalWorker")
+
+    def __init__(self):
+        self.reports = []
+
+    def report(self, level, message):
+        self.reports.append((set(level), message))
+
+    return type(real.__name__ + "_standin", (modal_worker,), {**own, "__init__": __init__, "report": report})
+
+
+def run_modal(operator, context, cancel_when=None, limit=60.0):
+    """Tick operator.modal until it ends; press Esc once cancel_when(operator) is true."""
+    end = time.monotonic() + limit
+    cancelled = False
+    while time.monotonic() < end:
+        if cancel_when is not None and not cancelled and cancel_when(operator):
+            assert operator.modal(context, ESC) == {'RUNNING_MODAL'}
+            cancelled = True
+        status = operator.modal(context, TICK)
+        if status != {'RUNNING_MODAL'}:
+            return status
+        time.sleep(0.01)
+    raise AssertionError(f"{type(operator).__name__} did not end within {limit} s")
