@@ -69,8 +69,8 @@ def _check_choice(value, allowed, name):
 
 
 def _finish(surface, triangle, bary, index, total, uv, placement, normals, skipped):
-    corners = surface.corners[triangle]
-    positions = np.einsum("nk,nkj->nj", bary, corners)
+    c = surface.corners
+    positions = bary[:, :1] * c[triangle, 0] + bary[:, 1:2] * c[triangle, 1] + bary[:, 2:] * c[triangle, 2]
     face_unit, _ = surface.face_normals()
     normal = face_unit[triangle]
     if normals == "SMOOTH" and surface.corner_normals is not None:

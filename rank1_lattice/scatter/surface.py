@@ -25,14 +25,18 @@ class Surface:
     def count(self):
         return len(self.corners)
 
-    def face_normals(self):
-        """Unit normals of the triangles (zero for a degenerate one) and their areas."""
+    def __post_init__(self):
+        # Computed once: every placement needs them.
         p = self.corners
         cross = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
-        length = np.linalg.norm(cross, axis=1)
+        length = np.sqrt(np.einsum("ij,ij->i", cross, cross))
         with np.errstate(invalid="ignore", divide="ignore"):
             unit = np.where(length[:, None] > 0, cross / length[:, None], 0.0)
-        return unit, 0.5 * length
+        object.__setattr__(self, "_normals", (unit, 0.5 * length))
+
+    def face_normals(self):
+        """Unit normals of the triangles (zero for a degenerate one) and their areas."""
+        return self._normals
 
     def uv_areas(self):
         """Signed UV areas of the triangles (0 for a degenerate one)."""

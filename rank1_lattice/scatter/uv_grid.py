@@ -49,9 +49,9 @@ class UVGrid:
         # Barycentric solve per triangle: (b1, b2) = M⁻¹ (q - w0), M = [w1 - w0, w2 - w0].
         e1, e2 = w[:, 1] - w[:, 0], w[:, 2] - w[:, 0]
         det = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
-        self.origin_u, self.origin_v = w[:, 0, 0].copy(), w[:, 0, 1].copy()
-        self.m00, self.m01 = e2[:, 1] / det, -e2[:, 0] / det
-        self.m10, self.m11 = -e1[:, 1] / det, e1[:, 0] / det
+        # One row per triangle, gathered at once: origin u, v and the inverse's four entries.
+        self.params = np.stack([w[:, 0, 0], w[:, 0, 1], e2[:, 1] / det, -e2[:, 0] / det,
+                                -e1[:, 1] / det, e1[:, 0] / det], axis=1)
 
     def _sides(self, w, count):
         """Cells per axis: about the median triangle's UV extent on each axis (so a
@@ -73,25 +73,34 @@ class UVGrid:
         valid = (c >= 0).all(axis=1) & (c < self.side).all(axis=1)
         cell = c[valid, 1] * self.side[0] + c[valid, 0]
         point = np.flatnonzero(valid)
+        by_cell = np.argsort(cell, kind="stable")      # neighbouring queries share triangles: cache-friendly gathers
+        cell, point = cell[by_cell], point[by_cell]
         first, tests = self.cell_start[cell], self.cell_count[cell]
         keep = tests > 0
         point, first, tests = point[keep], first[keep], tests[keep]
+        # Work in cell order (slot s holds query point[s]) and scatter back once at the end.
         u, v = queries[point, 0], queries[point, 1]
+        found_triangle = np.full(len(point), -1, dtype=np.int64)
+        found_b1, found_b2 = np.zeros(len(point)), np.zeros(len(point))
+        slot = np.arange(len(point))
         k = 0
         # Round k tests every unresolved point against the k-th triangle of its cell, so the
         # first hit is the lowest triangle; most points resolve in the first rounds.
-        while len(point):
+        while len(slot):
             t = self.cell_triangles[first + k]
-            du, dv = u - self.origin_u[t], v - self.origin_v[t]
-            b1 = self.m00[t] * du + self.m01[t] * dv
-            b2 = self.m10[t] * du + self.m11[t] * dv
-            b0 = 1.0 - b1 - b2
-            hit = (b0 >= -EDGE_TOLERANCE) & (b1 >= -EDGE_TOLERANCE) & (b2 >= -EDGE_TOLERANCE)
-            p = point[hit]
-            triangle[p] = self.triangle_ids[t[hit]]
-            b = np.clip(np.stack([b0[hit], b1[hit], b2[hit]], axis=1), 0.0, None)
-            bary[p] = b / b.sum(axis=1, keepdims=True)
+            p = self.params[t]
+            du, dv = u - p[:, 0], v - p[:, 1]
+            b1 = p[:, 2] * du + p[:, 3] * dv
+            b2 = p[:, 4] * du + p[:, 5] * dv
+            hit = (b1 >= -EDGE_TOLERANCE) & (b2 >= -EDGE_TOLERANCE) & (b1 + b2 <= 1.0 + EDGE_TOLERANCE)
+            done = slot[hit]
+            found_triangle[done], found_b1[done], found_b2[done] = t[hit], b1[hit], b2[hit]
             k += 1
             more = ~hit & (tests > k)
-            point, first, tests, u, v = point[more], first[more], tests[more], u[more], v[more]
+            slot, first, tests, u, v = slot[more], first[more], tests[more], u[more], v[more]
+        kept = found_triangle >= 0
+        point, t = point[kept], found_triangle[kept]
+        b = np.clip(np.stack([1.0 - found_b1[kept] - found_b2[kept], found_b1[kept], found_b2[kept]], axis=1), 0.0, None)
+        triangle[point] = self.triangle_ids[t]
+        bary[point] = b / b.sum(axis=1, keepdims=True)
         return triangle, bary
