@@ -1,6 +1,14 @@
-"""Checkerboard renderer speed (issue 5), as ratios against a baseline run here.
+"""Checkerboard renderer speed (issue 5) and sampler quality on held-out scenes (issue 14).
 
-    python bench/checkerboard_bench.py [--out bench/results]
+    python bench/checkerboard_bench.py [--out bench/results] [--no-cycles] [--no-quality]
+
+Quality (checkerboard_heldout.md/.json): every sampler at N = 4..256 on the
+generated held-out scenes (checkerboard/heldout.py) and on the bundled
+scene (the only one anything was tuned on), each against its own jittered
+reference; the footprint sampler's targets (at most 1.05 x the best other
+sampler at every N; log-log slope from 64 to 256 at least as steep as the
+jittered grid's) are measured and reported, never asserted.  Cycles is not
+in this table: it needs a .blend per scene and 10-90x the time.
 
 Baseline: the plainest vectorised numpy renderer of the same image, one
 thread: per sample a float64 camera ray, its intersection with the plane,
@@ -25,6 +33,9 @@ sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 from rank1_lattice.blender import bpy_process  # noqa: E402
 from rank1_lattice.checkerboard import samplers  # noqa: E402
+from rank1_lattice.checkerboard.heldout import heldout_scenes  # noqa: E402
+from rank1_lattice.checkerboard.reference import rmse  # noqa: E402
+from rank1_lattice.fileio import atomic_output  # noqa: E402
 from rank1_lattice.checkerboard.checker import checker_factor  # noqa: E402
 from rank1_lattice.checkerboard.projection import View  # noqa: E402
 from rank1_lattice.checkerboard.reference import reference  # noqa: E402
@@ -36,6 +47,111 @@ SCENE = os.path.join(ROOT, "sample_scenes", "checkerboard.blend")
 RESOLUTION = (512, 256)
 SPP = 16
 REFERENCE_SPP = 4096
+QUALITY_RESOLUTION = (128, 64)
+QUALITY_SPP = (4, 9, 16, 25, 36, 64, 100, 144, 256)
+QUALITY_REFERENCE_SPP = 200 * 200
+TARGET_RATIO = 1.05
+
+
+def write_text(path, text):
+    with atomic_output(path, overwrite=True) as tmp:
+        with open(tmp, "w") as stream:
+            stream.write(text)
+
+
+def slope(errors, spp, low=64, high=256):
+    return (np.log(errors[spp.index(high)]) - np.log(errors[spp.index(low)])) / (np.log(high) - np.log(low))
+
+
+def scene_quality(scene):
+    """Errors of every sampler at every N (and what the footprint rule chose) on one scene."""
+    prepared = Prepared(scene)
+    ref, info = reference(prepared, QUALITY_REFERENCE_SPP)
+    errors, anisotropic = {}, {}
+    for name in samplers.SAMPLERS:
+        errors[name] = []
+        for n in QUALITY_SPP:
+            pattern = samplers.make(name, n, 0, prepared.centre, 4.0)
+            errors[name].append(rmse(render(prepared, pattern), ref))
+            if name in samplers.PER_PIXEL:
+                anisotropic[name] = pattern.anisotropic_fraction
+    others = [name for name in samplers.SAMPLERS if name != "footprint"]
+    best = [min(errors[name][i] for name in others) for i in range(len(QUALITY_SPP))]
+    ratio = [f / b for f, b in zip(errors["footprint"], best)]
+    ratios = prepared.centre.footprints.ratio
+    hit = ~np.isnan(ratios)
+    return {"errors": errors, "best_other": best, "footprint_over_best": ratio,
+            "best_other_name": [min(others, key=lambda name: errors[name][i]) for i in range(len(QUALITY_SPP))],
+            "slope_64_256": {name: slope(errors[name], list(QUALITY_SPP)) for name in samplers.SAMPLERS},
+            "anisotropic_pixels": anisotropic, "hit_pixels": float(hit.mean()),
+            "median_axis_ratio": float(np.median(ratios[hit])) if hit.any() else None,
+            "reference_error": info["estimated_error"],
+            "reference_below_smallest": min(min(e) for e in errors.values()) / max(info["estimated_error"], 1e-30)}
+
+
+def quality(bundled_scene, out_dir):
+    scenes = [("bundled", "sample_scenes/checkerboard.blend (tuned on)", bundled_scene.with_resolution(QUALITY_RESOLUTION))]
+    scenes += heldout_scenes(resolution=QUALITY_RESOLUTION)
+    start = time.perf_counter()
+    results = {}
+    for name, summary, scene in scenes:
+        results[name] = {"summary": summary, **scene_quality(scene)}
+        print(f"quality: {name} done ({time.perf_counter() - start:.0f} s)", flush=True)
+    held = [r for name, r in results.items() if name != "bundled"]
+    median = {name: [float(np.median([r["errors"][name][i] for r in held])) for i in range(len(QUALITY_SPP))]
+              for name in samplers.SAMPLERS}
+    met_ratio = all(v <= TARGET_RATIO for r in held for v in r["footprint_over_best"])
+    met_slope = all(r["slope_64_256"]["footprint"] <= r["slope_64_256"]["jittered"] for r in held)
+    data = {"resolution": list(QUALITY_RESOLUTION), "spp": list(QUALITY_SPP), "reference_spp": QUALITY_REFERENCE_SPP,
+            "ratio_bound": samplers.DEFAULT_RATIO_BOUND, "threshold": 4.0, "scenes": results, "heldout_median": median,
+            "targets": {"footprint_within_1.05_of_best_everywhere": met_ratio,
+                        "footprint_slope_at_least_jittered_everywhere": met_slope},
+            "seconds": time.perf_counter() - start}
+    write_text(os.path.join(out_dir, "checkerboard_heldout.json"), json.dumps(data, indent=1) + "\n")
+    write_text(os.path.join(out_dir, "checkerboard_heldout.md"), quality_markdown(data))
+    return data
+
+
+def quality_markdown(data):
+    spp = data["spp"]
+    head = "| sampler | " + " | ".join(str(n) for n in spp) + " | slope 64→256 |"
+    rule = "|---|" + "---:|" * (len(spp) + 1)
+    lines = [f"# Checkerboard samplers on held-out scenes ({data['resolution'][0]} x {data['resolution'][1]})", "",
+             f"RMSE against a jittered reference of {data['reference_spp']} spp per scene; footprint rule: axis "
+             f"ratio >= {data['ratio_bound']:g}; the paper's rule: distance > {data['threshold']:g}, w = 0. "
+             "Only the bundled scene was used for choosing settings. Cycles is not in this table "
+             "(it needs a .blend per scene). Bold: the lowest error at that N.", ""]
+
+    def table(errors, extra=None):
+        out = [head, rule]
+        for name in samplers.SAMPLERS:
+            cells = []
+            for i in range(len(spp)):
+                value = errors[name][i]
+                low = min(errors[other][i] for other in samplers.SAMPLERS)
+                cells.append(f"**{value:.4f}**" if value == low else f"{value:.4f}")
+            slope_text = f"{slope(errors[name], spp):.2f}"
+            out.append(f"| {samplers.LABELS[name]} | " + " | ".join(cells) + f" | {slope_text} |")
+        if extra:
+            out.append("| footprint / best other | " + " | ".join(f"{v:.3f}" for v in extra) + " | |")
+        return out
+
+    lines += ["## Median over the held-out scenes", ""] + table(data["heldout_median"]) + [""]
+    for name, r in data["scenes"].items():
+        fraction = r["anisotropic_pixels"]
+        lines += [f"## {name}: {r['summary']}", "",
+                  f"Plane in {100 * r['hit_pixels']:.0f}% of the pixels, median footprint axis ratio "
+                  f"{r['median_axis_ratio'] or float('nan'):.2f}; anisotropic pixels: footprint rule "
+                  f"{100 * fraction['footprint']:.0f}%, paper's rule {100 * fraction['anisotropic']:.0f}%; reference's "
+                  f"own error {r['reference_error']:.1e} ({r['reference_below_smallest']:.0f}x below the smallest).", ""]
+        lines += table(r["errors"], r["footprint_over_best"]) + [""]
+    targets = data["targets"]
+    lines += ["## Targets (measured)", "",
+              f"- Footprint sampler within {TARGET_RATIO} x the best other sampler at every N on every held-out scene: "
+              f"{'met' if targets['footprint_within_1.05_of_best_everywhere'] else 'NOT met'}.",
+              f"- Its log-log slope from 64 to 256 at least as steep as the jittered grid's on every held-out scene: "
+              f"{'met' if targets['footprint_slope_at_least_jittered_everywhere'] else 'NOT met'}.", ""]
+    return "\n".join(lines)
 
 
 def baseline_render(scene, n, seed=0):
@@ -75,17 +191,21 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", default=os.path.join(ROOT, "bench", "results"))
     parser.add_argument("--no-cycles", action="store_true")
+    parser.add_argument("--no-quality", action="store_true", help="speed only, no held-out quality table")
     args = parser.parse_args()
     scene = scene_from_dict(bpy_process.export_scene(SCENE)).with_resolution(RESOLUTION)
     prepared = Prepared(scene)
     samples = RESOLUTION[0] * RESOLUTION[1] * SPP
     baseline = best_of(2, lambda: baseline_render(scene, SPP))
     rows = []
-    for name in ("jittered", "mmd", "anisotropic", "random", "mmd-shift"):
+    setup = {}
+    for name in samplers.SAMPLERS:
+        start = time.perf_counter()
         pattern = samplers.make(name, SPP, 0, prepared.centre, 4.0)
+        setup[name] = time.perf_counter() - start        # lattice searches (first use in this process)
         seconds = best_of(3, lambda: render(prepared, pattern))
         rows.append({"what": f"engine {name}, {SPP} spp", "seconds": seconds, "samples_per_second": samples / seconds,
-                     "speedup_over_baseline": baseline / seconds})
+                     "speedup_over_baseline": baseline / seconds, "setup_seconds": setup[name]})
     if not args.no_cycles:
         with tempfile.TemporaryDirectory() as folder:
             cycles = bpy_process.render_cycles(SCENE, folder, RESOLUTION, [SPP, SPP])["results"]
@@ -100,6 +220,7 @@ def main():
                  "samples_per_second": samples / SPP * REFERENCE_SPP / ref_seconds,
                  "speedup_over_baseline": baseline / SPP * REFERENCE_SPP / ref_seconds})
     engine16 = next(r for r in rows if r["what"].startswith("engine anisotropic"))
+    footprint16 = next(r for r in rows if r["what"].startswith("engine footprint"))
     result = {
         "resolution": list(RESOLUTION), "spp": SPP, "cpus": os.cpu_count(), "machine": platform.machine(),
         "python": platform.python_version(),
@@ -107,23 +228,30 @@ def main():
                      "samples_per_second": samples / baseline},
         "rows": rows,
         "targets": {"engine_16spp_seconds": 0.2, "engine_16spp_measured": engine16["seconds"],
+                    "footprint_over_anisotropic": footprint16["seconds"] / engine16["seconds"],
+                    "footprint_over_anisotropic_target": 1.5,
                     "reference_4096spp_seconds": 30.0, "reference_4096spp_measured": ref_seconds},
     }
     os.makedirs(args.out, exist_ok=True)
-    with open(os.path.join(args.out, "checkerboard.json"), "w") as stream:
-        json.dump(result, stream, indent=1)
+    write_text(os.path.join(args.out, "checkerboard.json"), json.dumps(result, indent=1) + "\n")
     lines = [f"# Checkerboard renderer ({RESOLUTION[0]} x {RESOLUTION[1]}, sample scene)", "",
              f"Baseline (same run): {result['baseline']['what']}: {baseline:.3f} s "
              f"({samples / baseline / 1e6:.1f} M samples/s). {os.cpu_count()} CPUs, Python {platform.python_version()}.",
-             "", "| what | seconds | M samples/s | speed-up over baseline |", "|---|---:|---:|---:|"]
+             "", "| what | seconds | M samples/s | speed-up over baseline | lattice set-up s |", "|---|---:|---:|---:|---:|"]
     for row in rows:
+        setup_text = f"{row['setup_seconds']:.3f}" if "setup_seconds" in row else ""
         lines.append(f"| {row['what']} | {row['seconds']:.3f} | {row['samples_per_second'] / 1e6:.1f} | "
-                     f"{row['speedup_over_baseline']:.1f}x |")
+                     f"{row['speedup_over_baseline']:.1f}x | {setup_text} |")
     lines += ["", f"Targets of issue 5: {SPP} spp within 0.2 s (measured {engine16['seconds']:.3f} s for the "
-                  f"anisotropic sampler); reference at {REFERENCE_SPP} spp within 30 s (measured {ref_seconds:.1f} s)."]
-    with open(os.path.join(args.out, "checkerboard.md"), "w") as stream:
-        stream.write("\n".join(lines) + "\n")
+                  f"anisotropic sampler); reference at {REFERENCE_SPP} spp within 30 s (measured {ref_seconds:.1f} s).",
+              f"Target of issue 14: the footprint sampler renders within 1.5x of the paper's anisotropic sampler "
+              f"(measured {footprint16['seconds'] / engine16['seconds']:.2f}x; its lattice searches, once per "
+              f"process, took {footprint16['setup_seconds']:.2f} s)."]
+    write_text(os.path.join(args.out, "checkerboard.md"), "\n".join(lines) + "\n")
     print("\n".join(lines))
+    if not args.no_quality:
+        data = quality(scene, args.out)
+        print(json.dumps(data["targets"]))
 
 
 if __name__ == "__main__":

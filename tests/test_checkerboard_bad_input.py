@@ -11,8 +11,9 @@ import sys
 import pytest
 
 from rank1_lattice import ParameterError, cli, limits
+from rank1_lattice.checkerboard import compare, samplers
 from rank1_lattice.checkerboard.render import Prepared
-from rank1_lattice.checkerboard.scene import validate
+from rank1_lattice.checkerboard.scene import scene_from_dict, validate
 from checkerboard_helpers import camera_matrix, ground_scene, plane_matrix
 
 GOOD = ground_scene((32, 16))
@@ -136,12 +137,29 @@ def test_python_m_rank1_lattice_runs_the_comparison(scene_json, tmp_path):
     assert result.returncode == 0, result.stderr
     records = [json.loads(line) for line in result.stdout.splitlines()]
     summary = json.loads((out_dir / "comparison.json").read_text())
-    assert set(summary["results"]) == {"jittered", "mmd", "anisotropic", "random", "mmd-shift"}
+    assert set(summary["results"]) == set(samplers.SAMPLERS)
     for name, rows in summary["results"].items():
         assert [r["spp"] for r in rows] == [4, 16]
-        for r in rows:
-            assert os.path.isfile(r["image"]) and math.isfinite(r["error"]) and r["seconds"] > 0
+        for r in rows:                       # stored relative to the folder
+            assert r["image"] == f"{name}_{r['spp']}.exr"
+            assert (out_dir / r["image"]).is_file() and math.isfinite(r["error"]) and r["seconds"] > 0
     assert records[-1]["json"] == str(out_dir / "comparison.json")
     for key in ("sheet", "error_vs_spp", "error_vs_time"):
-        assert os.path.isfile(summary[key])
-    assert os.path.isfile(summary["reference"]["path"])
+        assert not os.path.isabs(summary[key]) and (out_dir / summary[key]).is_file()
+    assert (out_dir / summary["reference"]["path"]).is_file() and "cache_path" not in summary["reference"]
+    index = (out_dir / "index.md").read_text()
+    assert all((out_dir / link).is_file() for link in re.findall(r"\]\(([^)]+)\)", index))
+
+
+def test_without_exr_only_pictures_and_numbers_are_written_and_linked(scene_json, tmp_path):
+    out_dir = tmp_path / "out"
+    summary = compare.comparison(scene_from_dict(json.loads(open(scene_json(GOOD)).read())), str(out_dir), [4],
+                                 ["mmd", "footprint"], reference_spp=256, cache_dir=str(tmp_path / "cache"),
+                                 images=False)
+    written = sorted(p.name for p in out_dir.iterdir())
+    assert written == ["comparison.json", "error_vs_spp.png", "error_vs_time.png", "index.md", "sheet_4spp.png"]
+    stored = json.loads((out_dir / "comparison.json").read_text())
+    assert [r["image"] for rs in stored["results"].values() for r in rs] == [None, None]
+    assert stored["reference"]["path"] is None and summary["results"]["footprint"][0]["anisotropic_pixels"] >= 0
+    index = (out_dir / "index.md").read_text()
+    assert ".exr" not in index and all((out_dir / link).is_file() for link in re.findall(r"\]\(([^)]+)\)", index))

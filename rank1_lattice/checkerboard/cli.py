@@ -46,6 +46,9 @@ def add_commands(subparsers, common):
                         help="comma-separated, among " + ", ".join(samplers.SAMPLERS))
     parser.add_argument("--threshold", type=real("--threshold", 0.0), default=compare.DEFAULT_THRESHOLD,
                         help="distance beyond which anisotropic lattices are used (default %(default)s)")
+    parser.add_argument("--ratio-bound", type=real("--ratio-bound", 1.0), default=samplers.DEFAULT_RATIO_BOUND,
+                        help="footprint sampler: smallest footprint axis ratio that gets an anisotropic lattice "
+                             "(default %(default)s: every pixel whose footprint is not round)")
     parser.add_argument("--width", type=real("--width", 0.0, 1.0), default=0.0,
                         help="spectrum width w of the anisotropic search, 0 (most anisotropic, the paper) to 1")
     parser.add_argument("--reference-spp", type=positive_int("--reference-spp", 2, samplers.MAX_SPP),
@@ -55,6 +58,8 @@ def add_commands(subparsers, common):
     parser.add_argument("--no-cycles", action="store_true", help="skip the Cycles peer")
     parser.add_argument("--no-centre", action="store_true",
                         help="use the lattices uncentred, as the paper writes them")
+    parser.add_argument("--no-exr", action="store_true",
+                        help="write only the pictures and the numbers, no OpenEXR images")
     parser.add_argument("--overwrite", action="store_true", help="replace existing output files")
     parser.set_defaults(handler=run)
 
@@ -84,7 +89,7 @@ def run(args):
     summary = run_interruptible(
         compare.comparison, scene, args.out, args.spp, args.samplers, args.threshold, args.reference_spp,
         args.cache, blend, args.seed, args.overwrite, report=records.append, centre=not args.no_centre,
-        width=args.width)
+        width=args.width, ratio_bound=args.ratio_bound, images=not args.no_exr)
     for warning in scene.unsupported:
         yield {"warning": warning}
     yield from records

@@ -8,7 +8,9 @@ output folder: all images (OpenEXR, linear float), the reference, a sheet
 with magnified crops under the horizon, the error-against-N and
 error-against-time plots, and comparison.json with every number.  No
 existing file is replaced unless overwrite is set; this is checked before
-anything is rendered.
+anything is rendered.  comparison.json stores every path relative to its
+folder; with images=False no EXR is written (committed bench results hold
+only the pictures and the numbers).
 """
 import json
 import math
@@ -64,15 +66,17 @@ def _paths(out_dir, names, spp_list, reference_spp, sheet_spp, with_cycles):
             "index": os.path.join(out_dir, "index.md")}
 
 
-def _all_paths(paths):
-    yield from (p for per_n in paths["images"].values() for p in per_n.values())
-    yield from (paths[key] for key in ("reference", "sheet", "error_vs_spp", "error_vs_time", "json", "index"))
+def _all_paths(paths, images=True):
+    if images:
+        yield from (p for per_n in paths["images"].values() for p in per_n.values())
+        yield paths["reference"]
+    yield from (paths[key] for key in ("sheet", "error_vs_spp", "error_vs_time", "json", "index"))
 
 
-def _prepare_out(out_dir, paths, overwrite):
+def _prepare_out(out_dir, paths, overwrite, images=True):
     if os.path.exists(out_dir) and not os.path.isdir(out_dir):
         raise ParameterError(f"--out must be a folder, got the file {out_dir}")
-    existing = [p for p in _all_paths(paths) if os.path.exists(p)]
+    existing = [p for p in _all_paths(paths, images) if os.path.exists(p)]
     if existing and not overwrite:
         raise ParameterError(f"output folder: {existing[0]} exists (and {len(existing) - 1} more); "
                              f"pass --overwrite (in Blender: tick Overwrite) or choose another folder")
@@ -110,14 +114,17 @@ def sheet(entries, prepared):
 
 def comparison(scene, out_dir, spp_list=DEFAULT_SPP, names=samplers.SAMPLERS, threshold=DEFAULT_THRESHOLD,
                reference_spp=None, cache_dir=None, blend_path=None, seed=0, overwrite=False,
-               sheet_spp=16, control=None, report=None, centre=True, width=0.0):
-    """Run the comparison; returns the dict written to comparison.json.
+               sheet_spp=16, control=None, report=None, centre=True, width=0.0,
+               ratio_bound=samplers.DEFAULT_RATIO_BOUND, images=True):
+    """Run the comparison; returns the dict written to comparison.json, with absolute paths.
 
     blend_path: the .blend Cycles renders (None: no Cycles peer).
+    ratio_bound: the footprint sampler's smallest axis ratio; images: write the EXRs.
     report(record): called after each image with a small dict (progress).
     """
     spp_list = check_spp_list(spp_list)
     threshold = samplers.check_threshold(threshold, "--threshold")
+    ratio_bound = samplers.check_ratio_bound(ratio_bound, "--ratio-bound")
     if not 0.0 <= width <= 1.0:                   # also refuses NaN
         raise ParameterError(f"--width must be a number in [0, 1], got {width!r}")
     for name in names:
@@ -128,7 +135,7 @@ def comparison(scene, out_dir, spp_list=DEFAULT_SPP, names=samplers.SAMPLERS, th
     prepared = Prepared(scene)
     out_dir = os.path.abspath(out_dir)
     paths = _paths(out_dir, names, spp_list, reference_spp, sheet_spp, blend_path is not None)
-    _prepare_out(out_dir, paths, overwrite)
+    _prepare_out(out_dir, paths, overwrite, images)
     report = report or (lambda record: None)
 
     def check_cancel():
@@ -136,7 +143,8 @@ def comparison(scene, out_dir, spp_list=DEFAULT_SPP, names=samplers.SAMPLERS, th
             raise Cancelled("comparison cancelled")
 
     ref_image, ref_info = reference(prepared, reference_spp, seed, cache_dir, control)
-    write_exr(ref_image, paths["reference"], overwrite)
+    if images:
+        write_exr(ref_image, paths["reference"], overwrite)
     report({"reference_spp": reference_spp, "seconds": ref_info["seconds"], "cached": ref_info["cached"]})
     results = {}
     sheet_images = []
@@ -145,15 +153,16 @@ def comparison(scene, out_dir, spp_list=DEFAULT_SPP, names=samplers.SAMPLERS, th
         for n in spp_list:
             check_cancel()
             start = time.perf_counter()
-            pattern = samplers.make(name, n, seed, prepared.centre, threshold, centre=centre, width=width)
+            pattern = samplers.make(name, n, seed, prepared.centre, threshold, centre=centre, width=width,
+                                    ratio_bound=ratio_bound)
             setup = time.perf_counter() - start
             start = time.perf_counter()
             image = render(prepared, pattern, control)
             seconds = time.perf_counter() - start
-            path = write_exr(image, paths["images"][name][n], overwrite)
+            path = write_exr(image, paths["images"][name][n], overwrite) if images else None
             record = {"sampler": name, "spp": n, "error": rmse(image, ref_image), "seconds": seconds,
                       "setup_seconds": setup, "image": path}
-            if name == "anisotropic":
+            if name in samplers.PER_PIXEL:
                 record["anisotropic_pixels"] = pattern.anisotropic_fraction
                 record["lattices"] = pattern.generators
             results[name].append(record)
@@ -163,17 +172,19 @@ def comparison(scene, out_dir, spp_list=DEFAULT_SPP, names=samplers.SAMPLERS, th
     cycles_info = None
     if blend_path is not None:
         check_cancel()
-        cycles_info = _cycles(blend_path, prepared, spp_list, paths, ref_image, overwrite, control)
+        cycles_info = _cycles(blend_path, prepared, spp_list, paths, ref_image, overwrite, control, images)
         results["cycles"] = cycles_info.pop("results")
         for record in results["cycles"]:
+            pixels = record.pop("pixels")
             report(record)
             if record["spp"] == sheet_spp:
-                sheet_images.append((f"cycles, {record['spp']} spp", read_exr(record["image"])))
+                sheet_images.append((f"cycles, {record['spp']} spp", pixels))
     sheet_images.append((f"reference, jittered {reference_spp} spp", ref_image))
     write_display_png(sheet(sheet_images, prepared), paths["sheet"], overwrite)
-    series = [(name, [r["spp"] for r in rs], [r["error"] for r in rs]) for name, rs in results.items()]
+    label = {**samplers.LABELS, "cycles": "Cycles"}
+    series = [(label[name], [r["spp"] for r in rs], [r["error"] for r in rs]) for name, rs in results.items()]
     _plot(series, paths["error_vs_spp"], overwrite, "L2 error against samples per pixel", "samples per pixel N")
-    timed = [(name, [r["seconds"] for r in rs], [r["error"] for r in rs]) for name, rs in results.items()]
+    timed = [(label[name], [r["seconds"] for r in rs], [r["error"] for r in rs]) for name, rs in results.items()]
     _plot(timed, paths["error_vs_time"], overwrite, "L2 error against render time", "seconds")
     smallest = min(r["error"] for rs in results.values() for r in rs)
     ratio = smallest / max(ref_info["estimated_error"], 1e-30)
@@ -183,15 +194,15 @@ def comparison(scene, out_dir, spp_list=DEFAULT_SPP, names=samplers.SAMPLERS, th
     summary = {
         "scene_hash": scene.content_hash(), "resolution": list(prepared.scene.resolution),
         "threshold": threshold, "seed": seed, "spp": spp_list, "lattices_centred": centre,
-        "anisotropic_width": width,
+        "anisotropic_width": width, "footprint_ratio_bound": ratio_bound, "labels": label,
         "error": "RMS over all pixels and RGB channels against the reference (linear)",
-        "reference": {**ref_info, "path": paths["reference"], "cache_path": ref_info["path"],
+        "reference": {**ref_info, "path": paths["reference"] if images else None, "cache_path": ref_info["path"],
                       "smallest_error_over_reference_error": ratio, "ten_times_below": ratio >= 10},
         "results": results, "cycles": cycles_info, "unsupported": list(scene.unsupported),
         "sheet": paths["sheet"], "error_vs_spp": paths["error_vs_spp"], "error_vs_time": paths["error_vs_time"],
         "json": paths["json"],
     }
-    _write_json(summary, paths["json"], overwrite)
+    _write_json(_relative(summary, out_dir), paths["json"], overwrite)
     _write_index(summary, paths["index"], overwrite)
     return summary
 
@@ -199,6 +210,21 @@ def comparison(scene, out_dir, spp_list=DEFAULT_SPP, names=samplers.SAMPLERS, th
 def _plot(series, path, overwrite, title, xlabel):
     pixels = line_plot(series, title=title, xlabel=xlabel, ylabel="L2 error (RMSE)")
     write_display_png(pixels, path, overwrite)
+
+
+def _relative(summary, out_dir):
+    """The summary as stored: paths relative to the output folder, nothing of this machine's."""
+    def rel(path):
+        return None if path is None else os.path.relpath(path, out_dir)
+    stored = json.loads(json.dumps(summary))
+    for rows in stored["results"].values():
+        for row in rows:
+            row["image"] = rel(row["image"])
+    stored["reference"]["path"] = rel(stored["reference"]["path"])
+    del stored["reference"]["cache_path"]
+    for key in ("sheet", "error_vs_spp", "error_vs_time", "json"):
+        stored[key] = rel(stored[key])
+    return stored
 
 
 def _write_json(data, path, overwrite):
@@ -215,34 +241,37 @@ def _write_index(summary, path, overwrite):
              f"Resolution {summary['resolution'][0]} x {summary['resolution'][1]}; error = {summary['error']}; "
              f"reference: jittered {ref['spp']} spp, its own estimated error {ref['estimated_error']:.2e} "
              f"(smallest error / reference error = {ref['smallest_error_over_reference_error']:.1f}). "
-             f"Anisotropic lattices (width {summary['anisotropic_width']:g}) beyond distance {summary['threshold']:g}; lattices "
+             f"Footprint lattices where the axis ratio is at least {summary['footprint_ratio_bound']:g}; the paper's "
+             f"anisotropic lattices (width {summary['anisotropic_width']:g}) beyond distance {summary['threshold']:g}; lattices "
              f"{'centred' if summary['lattices_centred'] else 'uncentred'}.", "",
              f"![sheet]({name(summary['sheet'])})", "",
              f"![error against N]({name(summary['error_vs_spp'])}) ![error against time]({name(summary['error_vs_time'])})",
              "", "| sampler | spp | L2 error | seconds | image |", "|---|---:|---:|---:|---|"]
     for sampler, rows in summary["results"].items():
         for r in rows:
-            lines.append(f"| {sampler} | {r['spp']} | {r['error']:.5f} | {r['seconds']:.3f} | [{name(r['image'])}]({name(r['image'])}) |")
+            link = f"[{name(r['image'])}]({name(r['image'])})" if r["image"] else "not written"
+            lines.append(f"| {summary['labels'][sampler]} | {r['spp']} | {r['error']:.5f} | {r['seconds']:.3f} | {link} |")
     lines += ["", f"All numbers: [{name(summary['json'])}]({name(summary['json'])})"]
     with atomic_output(path, overwrite, suffix=".md") as tmp:
         with open(tmp, "w") as stream:
             stream.write("\n".join(lines) + "\n")
 
 
-def _cycles(blend_path, prepared, spp_list, paths, ref_image, overwrite, control=None):
+def _cycles(blend_path, prepared, spp_list, paths, ref_image, overwrite, control=None, images=True):
     with tempfile.TemporaryDirectory(prefix=".rank1-cycles-", dir=os.path.dirname(paths["json"])) as folder:
         answer = bpy_process.render_cycles(blend_path, folder, prepared.scene.resolution, spp_list, control)
         results = []
         for item in answer["results"]:
-            target = paths["images"]["cycles"][item["spp"]]
-            if os.path.exists(target) and not overwrite:
-                raise ParameterError(f"--out: {target} appeared while rendering; not replaced")
-            shutil.move(item["image"], target)
-            image = read_exr(target)
+            target = paths["images"]["cycles"][item["spp"]] if images else None
+            if target is not None:
+                if os.path.exists(target) and not overwrite:
+                    raise ParameterError(f"--out: {target} appeared while rendering; not replaced")
+                shutil.move(item["image"], target)
+            image = read_exr(target or item["image"])
             if image.shape != ref_image.shape:
                 raise ParameterError(f"Cycles rendered {image.shape[1]}x{image.shape[0]}, expected "
                                      f"{ref_image.shape[1]}x{ref_image.shape[0]}")
             results.append({"sampler": "cycles", "spp": item["spp"], "error": rmse(image, ref_image),
-                            "seconds": item["seconds"], "image": target})
+                            "seconds": item["seconds"], "image": target, "pixels": image})
     return {"blender": answer["blender"], "sampling_pattern": answer.get("sampling_pattern"), "results": results,
             "settings": "CPU, box pixel filter width 1, no denoising, no adaptive sampling, seed 0, Standard view"}
