@@ -22,8 +22,8 @@ def load_oiio(feature="this feature"):
     except ImportError:
         where = f"Blender {bpy.app.version_string}" if bpy is not None else "this Python"
         raise MissingFeature(f"{feature} needs OpenImageIO, which {where} does not provide "
-                             "(Blender 4.5 and later ship it; for plain Python: pip install openimageio)"
-                             ) from None
+                             "(the bpy module ships it from 4.5 on; Debian: apt install python3-openimageio; "
+                             "plain Python: pip install openimageio)") from None
     return OpenImageIO
 
 

@@ -23,6 +23,37 @@ def test_install_enable_use_disable_remove(tmp_path):
     assert "disabled and removed the extension" in stdout
 
 
+FEATURES = os.path.join(os.path.dirname(os.path.abspath(__file__)), "extension_features_checks.py")
+FEATURE_CHECKS = ["nothing_beside_bpy", "installed", "matplotlib_from_the_extension", "plot_has_text",
+                  "openimageio_where_blender_ships_it", "bake_without_openimageio_is_one_line"]
+
+
+@pytest.fixture(scope="module")
+def features(tmp_path_factory):
+    """extension_features_checks.py once per module: {check: (passed, detail)}."""
+    import re
+    import subprocess
+    from blender_run import blender_argv
+    pytest.importorskip("bpy") if not os.environ.get("RANK1_BLENDER") else None
+    env = private_user_env(tmp_path_factory.mktemp("features"))
+    env.pop("PYTHONPATH", None)
+    run = subprocess.run(blender_argv(FEATURES, os.path.abspath(ZIP)), env=env, capture_output=True, text=True,
+                         timeout=600, cwd=env["HOME"])
+    output = run.stdout + run.stderr
+    for name, value in re.findall(r"^RANK1 MEASURED (\w+) (\S+)$", output, re.M):
+        print(f"{name} = {value}")
+    return {name: (verdict == "PASS", detail or output[-2000:])
+            for verdict, name, detail in re.findall(r"^RANK1 (PASS|FAIL) (\w+)(?:: (.*))?$", output, re.M)}, output
+
+
+@pytest.mark.skipif(not ZIP, reason="needs the extension zip: run `make test-extension`")
+@pytest.mark.parametrize("name", FEATURE_CHECKS)
+def test_installed_zip_feature(features, name):
+    found, output = features
+    assert name in found, output[-3000:]
+    assert found[name][0], found[name][1]
+
+
 @pytest.mark.skipif(not ZIP, reason="needs the extension zip: run `make test-extension`")
 def test_zip_holds_the_add_on_manifest_and_wheels_only():
     import zipfile
