@@ -19,10 +19,16 @@ $(EXT_ZIP): blender_manifest.toml tools/stage_extension.py tools/extension_requi
 	for zip in dist/rank1_lattice-$(EXT_VERSION)-*.zip; do $(PY53) $(BLENDER_EXT) validate $$zip; done
 	@ls -l dist/rank1_lattice-$(EXT_VERSION)-*.zip
 
-# Install the zip into a throw-away user repository, in both Blenders.
-test-extension: $(SETUP) $(EXT_ZIP)
+# Install the zip into a throw-away user repository and use every operator:
+# in both dev Blenders, and in clean ones with nothing but bpy (as a user has
+# it): the manifest's minimum 4.2, the current LTS 4.5 and 5.3.
+test-extension: $(SETUP) $(EXT_ZIP) $(addsuffix /.ready,$(CLEAN_VENVS))
 	RANK1_EXTENSION_ZIP=$(EXT_ZIP) $(PY53) -m pytest -q tests/test_extension_install.py
 	RANK1_EXTENSION_ZIP=$(EXT_ZIP) $(PY50) -m pytest -q tests/test_extension_install.py
+	for venv in $(CLEAN_VENVS); do \
+	  echo "== $$venv (clean)"; \
+	  RANK1_CLEAN=1 RANK1_EXTENSION_ZIP=$(EXT_ZIP) $$venv/bin/python -m pytest -q tests/test_extension_install.py || exit 1; \
+	done
 
 demo-extension: $(SETUP) $(EXT_ZIP)
 	rm -rf $(EXT_DEMO) && mkdir -p $(EXT_DEMO)
