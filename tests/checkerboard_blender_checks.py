@@ -1,15 +1,20 @@
-"""Run inside Blender (bpy) by test_checkerboard_blender.py: one check per argument.
+"""Run inside Blender (bpy) by test_checkerboard_blender.py: the named checks given.
 
     python tests/checkerboard_blender_checks.py SCENE.blend OUT_DIR CHECK...
-Prints "PASS <check>" for each check that passed, "FAIL <check>" and the traceback otherwise.
+Prints "PASS <check>" or "FAIL <check>" and its traceback (tests/blender_harness.py).
 """
 import os
 import sys
+import tempfile
 
-sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))                     # tests/
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))    # the repository
 
 import bpy  # noqa: E402
 import numpy as np  # noqa: E402
+
+import blender_standin as standin  # noqa: E402
+from blender_harness import check, run  # noqa: E402
 
 import rank1_lattice  # noqa: E402
 from rank1_lattice.blender import from_blender  # noqa: E402
@@ -39,6 +44,7 @@ def snapshot(scene):
             tuple(getattr(scene.rank1_checkerboard, k) for k in ("sampler", "samples", "threshold", "output")))
 
 
+@check
 def check_reader():
     scene = open_scene()
     d = description(scene)
@@ -53,6 +59,7 @@ def check_reader():
     assert any(item.startswith("Point (LIGHT)") for item in listed), listed
 
 
+@check
 def check_generated_coordinates():
     """Generated coordinates follow Cycles' mesh_texture_space formula."""
     scene = open_scene()
@@ -68,6 +75,7 @@ def check_generated_coordinates():
     assert np.allclose((m[:3, :3] @ corner + m[:3, 3])[size != 0], 1.0)
 
 
+@check
 def check_engine_matches_numpy():
     scene = open_scene()
     scene.render.engine = 'RANK1_CHECKERBOARD'
@@ -88,6 +96,7 @@ def check_engine_matches_numpy():
     assert not np.array_equal(results["mmd"], results["anisotropic"])
 
 
+@check
 def check_engine_reports():
     """F12 warns about what it does not render and refuses a bad scene with an error."""
     scene = open_scene()
@@ -107,6 +116,7 @@ def check_engine_reports():
     assert snapshot(scene) == before
 
 
+@check
 def check_operator_refuses_bad_scenes():
     scene = open_scene()
     camera = scene.camera
@@ -132,7 +142,9 @@ def check_operator_refuses_bad_scenes():
         assert snapshot(scene) == before and len(bpy.data.images) == images
 
 
+@check
 def check_operator_comparison():
+    """execute(): the whole comparison; the scene is unchanged; the sheet and plots are loaded and kept."""
     scene = open_scene()
     settings = scene.rank1_checkerboard
     settings.comparison_samples, settings.reference_samples, settings.use_cycles = "4,16", 256, False
@@ -142,70 +154,51 @@ def check_operator_comparison():
     assert snapshot(scene) == before
     names = {image.name for image in bpy.data.images}
     assert {"sheet_16spp.png", "error_vs_spp.png", "error_vs_time.png"} <= names, names
+    for name in ("sheet_16spp.png", "error_vs_spp.png", "error_vs_time.png"):
+        assert bpy.data.images[name].users >= 1, f"{name} is loaded with no user (it would vanish)"
     assert os.path.isfile(os.path.join(OUT, "comparison", "comparison.json"))
 
 
-class _WindowManager:
-    """Just what the modal operator calls, for running it without a window."""
-    windows = ()
-
-    def __init__(self):
-        self.progress, self.removed = [], []
-
-    def event_timer_add(self, step, window=None):
-        return "timer"
-
-    def event_timer_remove(self, timer):
-        self.removed.append(timer)
-
-    def modal_handler_add(self, op):
-        pass
-
-    def progress_begin(self, low, high):
-        self.progress.append(("begin", high))
-
-    def progress_update(self, value):
-        self.progress.append(value)
-
-    def progress_end(self):
-        self.progress.append("end")
+def _temporary_blends():
+    return {name for name in os.listdir(tempfile.gettempdir()) if name.startswith("rank1-checkerboard-")}
 
 
-def _run_modal(cancel_after=None):
-    import time
-    import types
+@check
+def check_operator_refuses_existing_outputs_in_ui_words():
+    """Files of an earlier comparison in the Output Folder: the error names Overwrite as the panel
+    does (not the CLI's --overwrite), and no temporary .blend is saved before that check."""
+    scene = open_scene()
+    settings = scene.rank1_checkerboard
+    settings.comparison_samples, settings.reference_samples, settings.use_cycles = "4,16", 256, True
+    settings.output = os.path.join(OUT, "existing")
+    os.makedirs(settings.output, exist_ok=True)
+    with open(os.path.join(settings.output, "comparison.json"), "w") as stream:
+        stream.write("{}")
+    temporary = _temporary_blends()
+    try:
+        bpy.ops.rank1.checkerboard_comparison()
+    except RuntimeError as error:
+        assert "enable Overwrite" in str(error) and "--overwrite" not in str(error), str(error)
+    else:
+        raise AssertionError("an existing comparison.json was not refused")
+    assert _temporary_blends() == temporary, "a temporary .blend was saved before the output check"
+    with open(os.path.join(settings.output, "comparison.json")) as stream:
+        assert stream.read() == "{}"
+
+
+def _run_modal(cancel_when=None):
+    """The real operator's invoke/modal on the shared stand-in window manager."""
     from rank1_lattice.blender import checkerboard_ops
-    from rank1_lattice.blender.modal_worker import ModalWorker
-    operator_class = checkerboard_ops.RANK1_OT_checkerboard_comparison
-
-    class Operator(ModalWorker):   # the real operator's methods, without bpy's Operator base
-        invoke, on_progress, on_finish, _prepare = (operator_class.invoke, operator_class.on_progress,
-                                                    operator_class.on_finish, operator_class._prepare)
-
-        def __init__(self):
-            self.reports = []
-
-        def report(self, level, message):
-            self.reports.append((set(level), message))
-
-    wm = _WindowManager()
-    context = types.SimpleNamespace(scene=bpy.context.scene, window=object(), window_manager=wm, workspace=None,
-                                    evaluated_depsgraph_get=bpy.context.evaluated_depsgraph_get)
-    op = Operator()
+    context = standin.window_context(workspace=None)
+    op = standin.operator_standin(checkerboard_ops.RANK1_OT_checkerboard_comparison)()
     assert op.invoke(context, None) == {'RUNNING_MODAL'}
-    tick = types.SimpleNamespace(type='TIMER', value='NOTHING')     # like bpy.types.Event: no timer id
-    for step in range(6000):
-        if step == cancel_after:
-            esc = types.SimpleNamespace(type='ESC', value='PRESS')
-            assert op.modal(context, esc) == {'RUNNING_MODAL'}
-        status = op.modal(context, tick)
-        if status != {'RUNNING_MODAL'}:
-            assert wm.removed == ["timer"] and wm.progress[-1] == "end"
-            return status, op.reports, wm.progress
-        time.sleep(0.01)
-    raise AssertionError("the comparison did not end")
+    status = standin.run_modal(op, context, cancel_when=cancel_when, limit=300)
+    wm = context.window_manager
+    assert wm.removed == wm.timers and wm.progress[-1] == "end"
+    return status, op.reports, wm.progress
 
 
+@check
 def check_operator_modal():
     """Progress while it runs, Esc cancels leaving the scene as it was, then a full run."""
     scene = open_scene()
@@ -214,25 +207,38 @@ def check_operator_modal():
     settings.comparison_samples, settings.reference_samples, settings.use_cycles = "4,16", 1 << 17, False
     settings.output = os.path.join(OUT, "modal")
     before, images = snapshot(scene), len(bpy.data.images)
-    status, reports, _ = _run_modal(cancel_after=1)
+    status, reports, _ = _run_modal(cancel_when=lambda op: True)
     assert status == {'CANCELLED'} and any("cancelled" in text for _, text in reports), reports
     assert snapshot(scene) == before and len(bpy.data.images) == images
     settings.reference_samples, settings.overwrite = 64, True
     status, reports, progress = _run_modal()
     assert status == {'FINISHED'}, reports
-    counts = [p for p in progress if isinstance(p, int)]
-    assert counts == sorted(counts) and counts[-1] > 0, progress
+    fractions = [p for p in progress if isinstance(p, float)]
+    assert fractions == sorted(fractions) and 0 < fractions[-1] <= 1, progress
     assert os.path.isfile(os.path.join(OUT, "modal", "comparison.json"))
 
 
+@check
+def check_operator_modal_esc_stops_cycles():
+    """Esc while Cycles renders the peer: its Blender process is terminated, the comparison
+    ends cancelled and writes no summary (without the terminate it would run to the end)."""
+    scene = open_scene()
+    settings = scene.rank1_checkerboard
+    settings.comparison_samples, settings.reference_samples, settings.use_cycles = "4", 64, True
+    settings.output, settings.overwrite = os.path.join(OUT, "cycles_cancel"), False
+    phases = []
+
+    def in_cycles(op):
+        phases.append(op.on_progress(None))
+        return phases[-1].startswith("Checkerboard comparison: Cycles")
+    status, reports, _ = _run_modal(cancel_when=in_cycles)
+    assert status == {'CANCELLED'} and any("cancelled" in text for _, text in reports), reports
+    assert phases[0] == "Checkerboard comparison: Reference", phases
+    assert phases[-1] == "Checkerboard comparison: Cycles, 1 to render", phases
+    assert not os.path.exists(os.path.join(settings.output, "comparison.json"))
+    assert not [name for name in os.listdir(settings.output) if name.startswith("cycles_")]
+
+
 if __name__ == "__main__":
-    import traceback
     rank1_lattice.register()
-    for name in ARGS[2:]:
-        try:
-            globals()["check_" + name]()
-        except Exception:                    # report it and go on with the other checks
-            print("FAIL", name, traceback.format_exc(), flush=True)
-        else:
-            print("PASS", name, flush=True)
-    rank1_lattice.unregister()
+    run(ARGS[2:])

@@ -23,6 +23,7 @@ import numpy as np
 import OpenImageIO as oiio
 import pytest
 
+from blender_run import blender_argv
 from rank1_lattice import cli
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -191,14 +192,8 @@ def _cases():
     return cases
 
 
-# Found by this matrix, reported to their owners: an OSError escapes as a traceback.
-KNOWN_BUGS = {}     # (command, a value in its args) -> a reported bug (a strict xfail until fixed)
-
-
 def _param(command, args, names):
-    reason = next((why for (c, value), why in KNOWN_BUGS.items() if c == command and value in args), None)
-    marks = [pytest.mark.xfail(strict=True, reason=reason)] if reason else []
-    return pytest.param(command, args, names, marks=marks, id=f"{command}:{' '.join(args[1:])}")
+    return pytest.param(command, args, names, id=f"{command}:{' '.join(args[1:])}")
 
 
 CASES = _cases()
@@ -257,21 +252,37 @@ def test_bad_input_in_a_real_process(args, names, workspace):
 
 
 # ----------------------------------------------------------------- operators
-def test_bad_operator_input_reports_an_error_and_changes_nothing(tmp_path):
+OPERATORS = ["rank1.search", "rank1.add_point_set", "rank1.bake_lattice_texture", "rank1.checkerboard_comparison"]
+
+
+@pytest.fixture(scope="module")
+def operator_report(tmp_path_factory):
+    """Every operator case, run once in one Blender; the JSON report and the output."""
+    pytest.importorskip("bpy")
+    work = tmp_path_factory.mktemp("bad_operators")
     script = os.path.join(HERE, "blender_scripts", "bad_input_operators.py")
     env = dict(os.environ, PYTHONPATH=ROOT + os.pathsep + os.environ.get("PYTHONPATH", ""))
-    done = subprocess.run([sys.executable, script, str(tmp_path)], capture_output=True, text=True,
+    done = subprocess.run(blender_argv(script, str(work)), capture_output=True, text=True,
                           cwd=ROOT, env=env, timeout=600)
     assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
-    report = json.loads((tmp_path / "report.json").read_text())
-    known = [case for case in report["cases"] if case["known_bug"] and not case["ok"]]
-    if not known:   # Blender prints an operator's traceback; only a reported bug may still do so
-        assert "Traceback" not in done.stderr + done.stdout, done.stderr[-3000:]
-    # every operator the add-on registers is in the matrix
+    return json.loads((work / "report.json").read_text()), done.stdout + done.stderr
+
+
+def test_every_registered_operator_is_in_the_matrix(operator_report):
+    report, _ = operator_report
     assert report["operators"] and set(report["operators"]) == set(report["covered"]), report
-    failures = [case for case in report["cases"] if not case["ok"] and not case["known_bug"]]
+
+
+@pytest.mark.parametrize("operator", OPERATORS)
+def test_bad_operator_input_reports_an_error_and_changes_nothing(operator_report, operator):
+    report, _ = operator_report
+    cases = [case for case in report["cases"] if case["operator"] == operator]
+    assert len(cases) >= 4, [case["case"] for case in cases]
+    failures = [case for case in cases if not case["ok"]]
     assert not failures, json.dumps(failures, indent=1)
-    # a reported bug that is fixed: take it off the list
-    fixed = [case["case"] for case in report["cases"] if case["ok"] and case["known_bug"]]
-    assert not fixed, fixed
-    assert len(report["cases"]) >= 30
+
+
+def test_no_operator_prints_a_traceback(operator_report):
+    _, output = operator_report     # Blender prints an operator's traceback even when it reports
+    assert "Traceback" not in output, output[-3000:]
+    assert len(operator_report[0]["cases"]) >= 30

@@ -6,6 +6,8 @@ import sys
 import numpy as np
 import pytest
 
+from blender_run import run_checks
+
 from rank1_lattice.blender import bpy_process
 from rank1_lattice.checkerboard import samplers
 from rank1_lattice.checkerboard.images import read_exr
@@ -16,21 +18,21 @@ from rank1_lattice.checkerboard.scene import scene_from_dict
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SCENE = os.path.join(ROOT, "sample_scenes", "checkerboard.blend")
 CHECKS = ["reader", "generated_coordinates", "engine_matches_numpy", "engine_reports",
-          "operator_refuses_bad_scenes", "operator_comparison", "operator_modal"]
+          "operator_refuses_bad_scenes", "operator_comparison", "operator_refuses_existing_outputs_in_ui_words",
+          "operator_modal", "operator_modal_esc_stops_cycles"]
 
 
 @pytest.fixture(scope="module")
 def blender_checks(tmp_path_factory):
     out = tmp_path_factory.mktemp("blender")
     env = dict(os.environ, XDG_CACHE_HOME=str(out / "cache"))
-    result = subprocess.run([sys.executable, os.path.join(ROOT, "tests", "checkerboard_blender_checks.py"),
-                             SCENE, str(out), *CHECKS], capture_output=True, text=True, env=env, timeout=300)
-    return result
+    return run_checks(os.path.join(ROOT, "tests", "checkerboard_blender_checks.py"), SCENE, str(out), *CHECKS,
+                      env=env, timeout=600)
 
 
 @pytest.mark.parametrize("check", CHECKS)
 def test_in_blender(blender_checks, check):
-    assert f"PASS {check}" in blender_checks.stdout, blender_checks.stdout[-2000:] + blender_checks.stderr[-3000:]
+    blender_checks.assert_passed(check)
 
 
 def test_engine_warning_lists_the_unsupported_object(blender_checks):

@@ -165,9 +165,9 @@ class RANK1_OT_checkerboard_comparison(ModalWorker, bpy.types.Operator):
         if done == 0:
             phase = "Reference"
         elif done < self._samplers_end:
-            phase = f"Samplers, image {done}/{total - 1}"
+            phase = f"Samplers, image {done}/{self._samplers_end - 1}"     # the one rendering now
         else:
-            phase = "Cycles"
+            phase = f"Cycles, {total - done} to render"
         within = self._control.progress if done < self._samplers_end else 0.0
         self.job.fraction = min(1.0, (done + within) / total)
         return f"Checkerboard comparison: {phase}"

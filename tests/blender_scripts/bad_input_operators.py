@@ -210,7 +210,6 @@ def case_list():
     return cases
 
 
-KNOWN_BUGS = {}   # case name (unique) -> the reported bug; the test expects these to still fail
 
 
 def run_case(operator, name, setup, call, expect):
@@ -232,7 +231,7 @@ def run_case(operator, name, setup, call, expect):
     changed = sorted(key for key in before if before[key] != after.get(key))
     ok = (error_type == "RuntimeError" and message.startswith("Error:") and "Traceback" not in message
           and expect in message and not changed)
-    return {"operator": operator, "case": name, "ok": ok, "known_bug": KNOWN_BUGS.get(name), "message": message.strip()[:2000],
+    return {"operator": operator, "case": name, "ok": ok, "message": message.strip()[:2000],
             "expected": expect, "changed": changed,
             "diff": {key: [before[key], after.get(key)] for key in changed if key != "files"} if changed else {},
             "files": [before["files"], after["files"]] if "files" in changed else None}
@@ -256,7 +255,7 @@ def main():
     with open(os.path.join(WORK, "report.json"), "w") as stream:
         json.dump(report, stream, indent=1)
     for r in results:
-        print(("ok  " if r["ok"] else "KNOWN" if r["known_bug"] else "FAIL"), r["operator"], "|", r["case"], "|", r["message"].splitlines()[0][:160]
+        print(("ok  " if r["ok"] else "FAIL"), r["operator"], "|", r["case"], "|", r["message"].splitlines()[0][:160]
               if r["message"] else "", "| changed:" if r["changed"] else "", ",".join(r["changed"]))
 
 
