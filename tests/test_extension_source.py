@@ -14,6 +14,7 @@ from blender_run import run_checks as run_check_script
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CHECKS = os.path.join(REPO, "tests", "blender_scripts", "extension_checks.py")
 NAMES = ["standins_like_bpy", "registered", "class_names_follow_blender", "settings_have_no_keyframe_dots",
+         "property_ranges_are_the_core_limits",
          "search_methods", "search_aspect", "search_anisotropic", "search_sequences",
          "search_bad_input_keeps_result", "modal_search_shows_progress_and_esc_cancels",
          "modal_search_stores_a_finished_result", "modal_search_stops_when_blender_cancels_it",

@@ -7,7 +7,7 @@ get the nearest ratio with a bounded denominator.
 import math
 from fractions import Fraction
 
-from ..core import MAX_ASPECT
+from ..limits import MAX_ASPECT
 from ..errors import ParameterError
 
 MAX_DENOMINATOR = 1000

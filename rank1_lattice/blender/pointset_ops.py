@@ -12,7 +12,7 @@ from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty, In
 from bpy_extras.object_utils import AddObjectHelper, object_data_add
 
 from .. import core, pointset
-from ..core import MAX_ASPECT
+from ..limits import MAX_ASPECT, MAX_BASE, MAX_N
 from ..errors import USER_ERRORS, ParameterError
 from .aspect import from_settings as aspect_from_settings
 from .panels import vector_prop
@@ -84,7 +84,7 @@ class RANK1_OT_add_point_set(bpy.types.Operator, AddObjectHelper):
     generator: EnumProperty(name="Generator", default='MMD', options={'SKIP_SAVE'}, items=(
         ('MMD', "Max-Min-Distance", "The exact max-min-distance generator for n and the aspect"),
         ('CUSTOM', "Custom", "The generator typed below")))
-    n: IntProperty(name="Points", min=1, max=INT32_MAX, default=1024, options={'SKIP_SAVE'},
+    n: IntProperty(name="Points", min=1, max=min(MAX_N, INT32_MAX), default=1024, options={'SKIP_SAVE'},
                    description="Number of lattice points n")
     g: IntVectorProperty(name="Generator", size=2, min=0, default=(47, 19), options={'SKIP_SAVE'},
                          description="Generator vector g = (g1, g2); gcd(g1, g2, n) must be 1")
@@ -93,7 +93,7 @@ class RANK1_OT_add_point_set(bpy.types.Operator, AddObjectHelper):
     sequence_g: IntVectorProperty(size=2, min=0, default=(47, 19), options={'HIDDEN', 'SKIP_SAVE'})
     count: IntProperty(name="Count", min=1, max=INT32_MAX, default=729, options={'SKIP_SAVE'},
                        description="Number of sequence points (the first count points)")
-    base: IntProperty(name="Base", min=2, max=INT32_MAX, default=3, options={'SKIP_SAVE'},
+    base: IntProperty(name="Base", min=2, max=min(MAX_BASE, INT32_MAX), default=3, options={'SKIP_SAVE'},
                       description="Base b of the radical inverse")
     aspect: IntVectorProperty(name="Aspect", size=2, min=1, max=MAX_ASPECT, default=(1, 1), options={'SKIP_SAVE'},
                               description="Aspect ratio X:Y of the domain, used for the norm and the rectangle")

@@ -2,6 +2,7 @@
 import bpy
 from bpy.props import EnumProperty, IntProperty
 
+from ..limits import MAX_K
 from .properties import METHODS
 
 # The add-on's module: "rank1_lattice" from the source tree,
@@ -16,7 +17,7 @@ class Rank1Preferences(bpy.types.AddonPreferences):
 
     method: EnumProperty(name="Default Method", items=METHODS[1:], default=DEFAULT_METHOD,
                          description="Search method used when a scene's method is Default")
-    k: IntProperty(name="Default Ring Width", min=1, max=1 << 20, default=DEFAULT_K,
+    k: IntProperty(name="Default Ring Width", min=1, max=MAX_K, default=DEFAULT_K,
                    description="Ring width k used when a scene's method is Default")
 
     def draw(self, context):

@@ -10,10 +10,10 @@ import bpy
 from bpy.props import (BoolProperty, EnumProperty, FloatProperty, IntProperty,
                        IntVectorProperty, PointerProperty, StringProperty)
 
-from ..core import MAX_ASPECT
+from ..limits import MAX_ASPECT, MAX_BASE, MAX_K, MAX_M, MAX_N
 from ..texture.pipeline import MIN_N as TEXTURE_MIN_N
 
-INT32_MAX = (1 << 31) - 1
+INT32_MAX = (1 << 31) - 1    # Blender's integer properties are 32-bit
 NOT_ANIMATED = set()      # options for settings nobody animates: no keyframe dots
 
 SEARCH_KINDS = (
@@ -54,11 +54,11 @@ RESULT_KINDS = (('NONE', "None", "No search run yet"),) + SEARCH_KINDS
 class RANK1_PG_settings(bpy.types.PropertyGroup):
     search_kind: EnumProperty(options=NOT_ANIMATED, name="Search", items=SEARCH_KINDS, default='LATTICE',
                               description="Which kind of lattice to search")
-    n: IntProperty(options=NOT_ANIMATED, name="Points", min=1, max=INT32_MAX, default=1024,
+    n: IntProperty(options=NOT_ANIMATED, name="Points", min=1, max=min(MAX_N, INT32_MAX), default=1024,
                    description="Number of lattice points n")
     method: EnumProperty(options=NOT_ANIMATED, name="Method", items=METHODS, default='PREFERENCES',
                          description="Search method")
-    k: IntProperty(options=NOT_ANIMATED, name="Ring Width", min=1, max=1 << 20, default=6,
+    k: IntProperty(options=NOT_ANIMATED, name="Ring Width", min=1, max=MAX_K, default=6,
                    description="Ring width k of the ring and sequence searches")
     aspect_source: EnumProperty(options=NOT_ANIMATED, name="Aspect", items=ASPECT_SOURCES, default='SQUARE',
                                 description="Where the domain's aspect ratio X:Y comes from")
@@ -70,11 +70,11 @@ class RANK1_PG_settings(bpy.types.PropertyGroup):
                          description="Spectrum width w relative to the hexagonal bound (1 is isotropic MMD)")
     anisotropic_method: EnumProperty(options=NOT_ANIMATED, name="Method", items=ANISOTROPIC_METHODS, default='fast',
                                      description="Anisotropic search method")
-    base: IntProperty(options=NOT_ANIMATED, name="Base", min=2, max=INT32_MAX, default=3,
+    base: IntProperty(options=NOT_ANIMATED, name="Base", min=2, max=min(MAX_BASE, INT32_MAX), default=3,
                       description="Base b of the radical inverse")
-    m_min: IntProperty(options=NOT_ANIMATED, name="First m", min=0, max=62, default=1,
+    m_min: IntProperty(options=NOT_ANIMATED, name="First m", min=0, max=MAX_M, default=1,
                        description="Smallest exponent m whose b^m points count in the objective")
-    m_max: IntProperty(options=NOT_ANIMATED, name="Last m", min=1, max=62, default=7,
+    m_max: IntProperty(options=NOT_ANIMATED, name="Last m", min=1, max=MAX_M, default=7,
                        description="Largest exponent m whose b^m points count in the objective")
     sequence_method: EnumProperty(options=NOT_ANIMATED, name="Approach", items=SEQUENCE_METHODS, default='restricted',
                                   description="How candidate generators are chosen")

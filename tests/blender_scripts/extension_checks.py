@@ -150,6 +150,22 @@ def check_settings_have_no_keyframe_dots():
 
 
 @check
+def check_property_ranges_are_the_core_limits():
+    """Blender's ranges come from limits.py (the C module's constants), clipped to 32-bit properties."""
+    limits = sys.modules[MODULES["properties"].__package__.rpartition(".")[0] + ".limits"]
+    props = MODULES["properties"].RANK1_PG_settings.bl_rna.properties
+    int32 = (1 << 31) - 1
+    expected = {"k": limits.MAX_K, "m_min": limits.MAX_M, "m_max": limits.MAX_M, "aspect": limits.MAX_ASPECT,
+                "n": min(limits.MAX_N, int32), "base": min(limits.MAX_BASE, int32)}
+    for name, limit in expected.items():
+        assert props[name].hard_max == limit, (name, props[name].hard_max, limit)
+    point_set = bpy.ops.rank1.add_point_set.get_rna_type().properties
+    assert point_set["aspect"].hard_max == limits.MAX_ASPECT and point_set["n"].hard_max == min(limits.MAX_N, int32)
+    preferences = MODULES["preferences"].Rank1Preferences.bl_rna.properties
+    assert preferences["k"].hard_max == limits.MAX_K
+
+
+@check
 def check_search_methods():
     """rank1.search: exact, exhaustive, default, ring, korobov against brute force"""
     settings = bpy.context.scene.rank1
