@@ -6,7 +6,7 @@ Quality (checkerboard_heldout.md/.json): every sampler at N = 4..256 on the
 generated held-out scenes (checkerboard/heldout.py) and on the bundled
 scene (the only one anything was tuned on), each against its own jittered
 reference; the footprint sampler's targets (at most 1.05 x the best other
-sampler at every N; log-log slope from 64 to 256 at least as steep as the
+sampler at every N, the paper's anisotropic rule counted among the others; log-log slope from 64 to 256 at least as steep as the
 jittered grid's) are measured and reported, never asserted.  Cycles is not
 in this table: it needs a .blend per scene and 10-90x the time.
 
@@ -43,7 +43,8 @@ from rank1_lattice.checkerboard.render import Prepared, render  # noqa: E402
 from rank1_lattice.checkerboard.scene import plane_geometry, scene_from_dict  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-SCENE = os.path.join(ROOT, "sample_scenes", "checkerboard.blend")
+# Built by `make bench-checkerboard` from sample_scenes/build_checkerboard_scene.py.
+SCENE = os.environ.get("RANK1_CHECKERBOARD_SCENE") or os.path.join(ROOT, "build", "sample_scenes", "bpy53", "checkerboard.blend")
 RESOLUTION = (512, 256)
 SPP = 16
 REFERENCE_SPP = 4096
@@ -75,7 +76,7 @@ def scene_quality(scene):
             errors[name].append(rmse(render(prepared, pattern), ref))
             if name in samplers.PER_PIXEL:
                 anisotropic[name] = pattern.anisotropic_fraction
-    others = [name for name in samplers.SAMPLERS if name != "footprint"]
+    others = [name for name in samplers.SAMPLERS if not name.startswith("footprint")]   # the paper's rule included
     best = [min(errors[name][i] for name in others) for i in range(len(QUALITY_SPP))]
     ratio = [f / b for f, b in zip(errors["footprint"], best)]
     ratios = prepared.centre.footprints.ratio
@@ -90,7 +91,7 @@ def scene_quality(scene):
 
 
 def quality(bundled_scene, out_dir):
-    scenes = [("bundled", "sample_scenes/checkerboard.blend (tuned on)", bundled_scene.with_resolution(QUALITY_RESOLUTION))]
+    scenes = [("bundled", "sample_scenes/build_checkerboard_scene.py (tuned on)", bundled_scene.with_resolution(QUALITY_RESOLUTION))]
     scenes += heldout_scenes(resolution=QUALITY_RESOLUTION)
     start = time.perf_counter()
     results = {}

@@ -8,10 +8,11 @@ import pytest
 
 import oracle
 import rank1_lattice as rl
-from rank1_lattice.checkerboard import samplers
+from rank1_lattice.checkerboard import edges, samplers
 from rank1_lattice.checkerboard.footprint import axes_of, footprint_form, scene_footprints, texture_jacobian
 from rank1_lattice.checkerboard.heldout import heldout_scenes
-from rank1_lattice.checkerboard.projected_lattice import (FORM_SCALE, MAX_RATIO_BIN, hnf_lattices, integer_form,
+from rank1_lattice.checkerboard.projected_lattice import (FORM_SCALE, MAX_RATIO_BIN, direction_bin, hnf_lattices,
+                                                          integer_form,
                                                           projected_lattice, ratio_bin, reduced_min_norm_sq)
 from rank1_lattice.checkerboard.projection import PlaneMap, View
 from rank1_lattice.checkerboard.render import Prepared
@@ -148,10 +149,10 @@ def test_each_key_is_searched_once_and_the_pattern_is_deterministic():
     _, _, scene = heldout_scenes(2, resolution=(32, 16))[1]
     prepared = Prepared(scene)
     projected_lattice.cache_clear()
-    first = samplers.make("footprint", 16, 0, prepared.centre)
+    first = samplers.make("footprint-isotropic", 16, 0, prepared.centre)
     misses = projected_lattice.cache_info().misses
     assert misses == first.used == len(np.unique(samplers.footprint_choice(prepared.centre.footprints, 1.0))) - 1
-    second = samplers.make("footprint", 16, 0, prepared.centre)
+    second = samplers.make("footprint-isotropic", 16, 0, prepared.centre)
     assert projected_lattice.cache_info().misses == misses
     np.testing.assert_array_equal(first.offsets(0, 512), second.offsets(0, 512))
     assert first.generators == second.generators
@@ -161,7 +162,7 @@ def test_each_key_is_searched_once_and_the_pattern_is_deterministic():
 def test_footprint_pixels_use_their_keys_lattice_centred():
     _, _, scene = heldout_scenes(1, resolution=(24, 12))[0]
     prepared = Prepared(scene)
-    pattern = samplers.make("footprint", 25, 0, prepared.centre)
+    pattern = samplers.make("footprint-isotropic", 25, 0, prepared.centre)
     keys = samplers.footprint_choice(prepared.centre.footprints, 1.0).ravel()
     offsets = pattern.offsets(0, keys.size)
     mmd = samplers.lattice_points(25, rl.search(25).g)
@@ -171,3 +172,71 @@ def test_footprint_pixels_use_their_keys_lattice_centred():
         else:
             expected = samplers.lattice_points(25, projected_lattice(25, *divmod(int(keys[pixel]), MAX_RATIO_BIN + 1)).g)
         np.testing.assert_allclose(offsets[:, pixel].T, expected, atol=1e-7)
+
+
+# ----------------------------------------------------------------- the edge score
+def area_below(normal, c, grid=1500):
+    """Area of {u in the unit square: normal·u <= c}, by a fine midpoint grid (independent)."""
+    u = (np.arange(grid) + 0.5) / grid
+    x, y = np.meshgrid(u, u)
+    projected = normal[0] * x + normal[1] * y
+    return np.array([(projected <= value).mean() for value in np.atleast_1d(c)])
+
+
+@pytest.mark.parametrize("normal", [(1.0, 0.0), (0.0, -2.0), (0.6, 0.8), (-0.3, 0.95), (3.0, -1.0)])
+def test_the_trapezoid_is_the_projected_area(normal):
+    normal = np.array(normal)
+    unit = normal / np.linalg.norm(normal)
+    shift = -min(unit[0], 0.0) - min(unit[1], 0.0)
+    c = np.linspace(-0.1, 1.5, 23)
+    expected = area_below(unit, c - shift)
+    np.testing.assert_allclose(edges.trapezoid_cdf(c, abs(unit[0]), abs(unit[1])), expected, atol=2e-3)
+
+
+def test_projection_discrepancy_against_a_dense_scan():
+    rng = np.random.default_rng(5)
+    points = rng.random((20, 2))
+    normals = rng.normal(size=(6, 2))
+    got = edges.projection_discrepancy(points, normals)
+    for normal, value in zip(normals, got):
+        unit = normal / np.linalg.norm(normal)
+        t = points @ unit
+        c = np.sort(np.concatenate([t, t - 1e-9]))
+        empirical = np.array([(t <= v).mean() for v in c])
+        assert value == pytest.approx(np.abs(empirical - area_below(unit, c)).max(), abs=3e-3)
+
+
+def test_a_line_of_points_measures_edges_across_it_and_not_along_it():
+    line = samplers.lattice_points(16, (0, 1))                # x = 1/2, y = (i + 1/2)/16
+    across, along = edges.projection_discrepancy(line, np.array([[0.0, 1.0], [1.0, 0.0]]))
+    assert across == pytest.approx(1 / 32) and along == pytest.approx(0.5)
+    jacobian = np.array([[[0.0, 3.0], [0.0, 0.0], [0.0, 0.0]]])   # edges of one family, normal along y
+    assert edges.edge_score(line, jacobian)[0] == pytest.approx(3.0 / 32 ** 2)
+    assert edges.edge_score(line, 2 * jacobian)[0] == pytest.approx(2 * edges.edge_score(line, jacobian)[0])
+
+
+def test_the_footprint_sampler_picks_the_lowest_scoring_candidate():
+    _, _, scene = heldout_scenes(2, resolution=(32, 16))[1]
+    prepared = Prepared(scene)
+    n = 16
+    pattern = samplers.make("footprint", n, 0, prepared.centre)
+    footprints = prepared.centre.footprints
+    keys = samplers.footprint_choice(footprints, 1.0).ravel()
+    directions = direction_bin(np.nan_to_num(footprints.major)).ravel()
+    jacobians = footprints.jacobian.reshape(-1, 3, 2)
+    offsets = pattern.offsets(0, keys.size)
+    checked = 0
+    for pixel in np.flatnonzero(keys >= 0)[::5]:
+        size = np.abs(jacobians[pixel]).max()
+        rounded = np.rint(jacobians[pixel] / size * samplers.EDGE_QUANTUM)[None]
+        candidates = [rl.search(n).g, projected_lattice(n, *divmod(int(keys[pixel]), MAX_RATIO_BIN + 1)).g,
+                      rl.anisotropic_search(n, 0.0, angle=directions[pixel] * 2.0).g]
+        scores = [edges.edge_score(samplers.lattice_points(n, g), rounded)[0] for g in candidates]
+        chosen = offsets[:, pixel].T
+        chosen_score = edges.edge_score(chosen.astype(np.float64), rounded)[0]
+        assert chosen_score == pytest.approx(min(scores), rel=1e-5)
+        checked += 1
+    assert checked > 10
+    again = samplers.make("footprint", n, 0, prepared.centre)
+    np.testing.assert_array_equal(again.offsets(0, keys.size), offsets)
+    assert again.generators == pattern.generators

@@ -111,7 +111,7 @@ def test_bad_thresholds_are_refused(value):
 
 
 def test_unknown_sampler_is_refused():
-    with pytest.raises(ParameterError, match="sampler must be one of footprint, anisotropic, mmd"):
+    with pytest.raises(ParameterError, match="sampler must be one of footprint, footprint-isotropic, anisotropic, mmd"):
         samplers.make("sobol", 16)
 
 

@@ -31,11 +31,13 @@ from .scene import plane_geometry
 @dataclasses.dataclass(frozen=True)
 class Footprints:
     """Per pixel centre (rows bottom-up): the form M = JᵀJ (height, width, 2, 2),
-    the unit major axis on the image (height, width, 2) and the axis ratio
-    (>= 1; inf where the plane is edge-on, nan on a miss)."""
+    the unit major axis on the image (height, width, 2), the axis ratio
+    (>= 1; inf where the plane is edge-on, nan on a miss) and J itself
+    (height, width, 3, 2; nan on a miss)."""
     form: np.ndarray
     major: np.ndarray
     ratio: np.ndarray
+    jacobian: np.ndarray = None
 
 
 def texture_jacobian(view, plane, sx, sy):
@@ -76,13 +78,14 @@ def pixel_footprints(view, planes, plane_index):
     """Footprints at every pixel centre, given the plane each centre ray hits (-1: miss)."""
     width, height = view.resolution
     sy, sx = np.mgrid[0:height, 0:width] + 0.5
-    form = np.full((height, width, 2, 2), np.nan)
+    jacobian = np.full((height, width, 3, 2), np.nan)
     for index, plane in enumerate(planes):
         hit = plane_index == index
         if hit.any():
-            form[hit] = footprint_form(texture_jacobian(view, plane, sx[hit], sy[hit]))
+            jacobian[hit] = texture_jacobian(view, plane, sx[hit], sy[hit])
+    form = footprint_form(jacobian)
     major, ratio = axes_of(form)
-    return Footprints(form, major, ratio)
+    return Footprints(form, major, ratio, jacobian)
 
 
 def scene_footprints(scene):

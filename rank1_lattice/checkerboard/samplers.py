@@ -9,10 +9,15 @@ contiguous).  The box filter is the plain mean over them.
 - random: N uniform points.
 - mmd: the same maximized-minimum-distance rank-1 lattice in every pixel.
 - mmd-shift: that lattice with a random toroidal shift per pixel.
-- footprint: per pixel, the lattice whose image on the plane is most
-  isotropic for the pixel's footprint (footprint.py, projected_lattice.py),
-  where the footprint's axis ratio is at least `ratio_bound`; the MMD
-  lattice elsewhere.  Its width follows the footprint.
+- footprint-isotropic: per pixel, the lattice whose image on the plane is
+  most isotropic for the pixel's footprint (footprint.py,
+  projected_lattice.py), where the footprint's axis ratio is at least
+  `ratio_bound`; the MMD lattice elsewhere.  Its width follows the footprint.
+- footprint: per pixel, of three candidates (the MMD lattice, the
+  footprint-isotropic lattice and the paper's w = 0 lattice along the
+  footprint's major axis) the one that integrates the pixel's checker
+  edges best (edges.py: the discrepancy of its projections onto the
+  edges' normals).  Pixels whose axis ratio is below `ratio_bound` get MMD.
 - anisotropic: the paper's rule (Section 5.1): per pixel, the anisotropic
   lattice of width `width` (the paper fixes 0) for the direction of the
   surface normal projected onto the image plane, where the centre ray's hit
@@ -35,6 +40,7 @@ import numpy as np
 
 from .. import core
 from ..errors import ParameterError
+from .edges import edge_score
 from .footprint import Footprints
 from .projected_lattice import MAX_RATIO_BIN, direction_bin, projected_lattice, ratio_bin
 
@@ -42,8 +48,12 @@ from .projected_lattice import MAX_RATIO_BIN, direction_bin, projected_lattice, 
 # comparison and the render engine's menu all read it.
 SAMPLER_INFO = (
     ("footprint", "Anisotropic Lattice (Footprint)",
-     "Per pixel, the rank-1 lattice that is most isotropic on the surface for the pixel's footprint (ray "
-     "differentials) where its axis ratio is at least the bound; MMD lattice elsewhere"),
+     "Per pixel, of the MMD lattice, the lattice most isotropic on the surface and the paper's w = 0 lattice "
+     "along the pixel's footprint (ray differentials), the one whose projections onto the checker's edge "
+     "normals are spread most evenly"),
+    ("footprint-isotropic", "Isotropic on the Surface (Footprint)",
+     "Per pixel, the rank-1 lattice that is most isotropic on the surface for the pixel's footprint where its "
+     "axis ratio is at least the bound; MMD lattice elsewhere"),
     ("anisotropic", "Anisotropic Lattice (Paper, w = 0)",
      "The paper's rule: per pixel, the anisotropic rank-1 lattice of the spectrum width (0 in the paper) for "
      "the projected surface normal beyond the distance threshold; MMD lattice elsewhere"),
@@ -54,7 +64,8 @@ SAMPLER_INFO = (
 )
 SAMPLERS = tuple(name for name, _, _ in SAMPLER_INFO)
 LABELS = {name: label for name, label, _ in SAMPLER_INFO}
-PER_PIXEL = ("footprint", "anisotropic")      # samplers that read the pixel centres
+PER_PIXEL = ("footprint", "footprint-isotropic", "anisotropic")      # samplers that read the pixel centres
+EDGE_QUANTUM = 32           # the footprint sampler compares Jacobians rounded to 1/32 of their largest row
 DEFAULT_DIRECTION_BINS = 90
 DEFAULT_RATIO_BOUND = 1.0
 MAX_SPP = 1 << 20
@@ -201,18 +212,75 @@ def footprint_choice(footprints, ratio_bound, bins=DEFAULT_DIRECTION_BINS):
     return np.where(usable, key, -1)
 
 
-def _table(n, choice, lattice_of, centre, describe):
-    """A LatticeTable: row 0 the MMD lattice, then one row per distinct key in `choice`."""
+def _lattice_table(n, entries, rows, centre):
+    """A LatticeTable from entries [(g, info)] (entries[0]: the MMD lattice) and each pixel's entry."""
+    used = np.unique(np.concatenate([[0], rows]))
+    compact = np.zeros(len(entries), dtype=np.int64)
+    compact[used] = np.arange(len(used))
+    rows = compact[rows]
+    counts = np.bincount(rows, minlength=len(used))
+    table = np.stack([lattice_points(n, entries[k][0], centre) for k in used])
+    generators = [{**entries[k][1], "g": list(entries[k][0]), "pixels": int(count)}
+                  for k, count in zip(used[1:], counts[1:])]
+    return LatticeTable(table, rows, generators)
+
+
+def _keyed_entries(n, choice, lattice_of, describe):
+    """Entries and per-pixel rows for a choice of cache keys per pixel (-1: MMD)."""
     choice = choice.ravel()
-    used = np.unique(choice[choice >= 0])
-    lattices = [lattice_of(int(key)) for key in used]
-    table = [lattice_points(n, mmd_lattice(n).g, centre)] + [lattice_points(n, lat.g, centre) for lat in lattices]
-    row = np.zeros(choice.size, dtype=np.int64)
-    usable = choice >= 0
-    row[usable] = np.searchsorted(used, choice[usable]) + 1
-    counts = np.bincount(row, minlength=len(table))[1:]
-    generators = [{**describe(lat), "g": list(lat.g), "pixels": int(count)} for lat, count in zip(lattices, counts)]
-    return LatticeTable(np.stack(table), row, generators)
+    keys, inverse = np.unique(choice, return_inverse=True)
+    entries = [(mmd_lattice(n).g, {})]
+    key_row = np.zeros(len(keys), dtype=np.int64)
+    for i, key in enumerate(keys):
+        if key >= 0:
+            lattice = lattice_of(int(key))
+            entries.append((lattice.g, describe(lattice)))
+            key_row[i] = len(entries) - 1
+    return entries, key_row[inverse]
+
+
+def _isotropic_key(n, key, bins):
+    return projected_lattice(n, *divmod(key, MAX_RATIO_BIN + 1), bins)
+
+
+def _describe_isotropic(lattice):
+    return {"kind": "isotropic on the surface", "angle": lattice.angle, "ratio": lattice.ratio,
+            "isotropy": lattice.isotropy}
+
+
+def _footprint_pattern(n, centres, ratio_bound, bins, centre):
+    """Per pixel the candidate (MMD, isotropic on the surface, paper's w = 0 along the major axis)
+    with the lowest edge score; each distinct (candidates, rounded Jacobian) is scored once."""
+    footprints = centres.footprints
+    iso_key = footprint_choice(footprints, ratio_bound, bins).ravel()
+    usable = iso_key >= 0
+    entries, iso_row = _keyed_entries(n, iso_key, lambda key: _isotropic_key(n, key, bins), _describe_isotropic)
+    line_key = np.where(usable, direction_bin(np.nan_to_num(footprints.major), bins).ravel(), -1)
+    line_entries, line_row = _keyed_entries(
+        n, line_key, lambda key: anisotropic_lattice(n, key * 180.0 / bins, 0.0),
+        lambda lat: {"kind": "paper, w = 0", "angle": math.degrees(math.atan2(lat.direction[1], lat.direction[0]))
+                     % 180.0})
+    offset = len(entries) - 1
+    entries += line_entries[1:]
+    line_row = np.where(line_row > 0, line_row + offset, 0)
+    candidates = np.stack([np.zeros_like(iso_row), iso_row, line_row], axis=1)       # (P, 3) entry rows
+    rows = np.zeros(len(iso_key), dtype=np.int64)
+    if usable.any():
+        jacobian = footprints.jacobian.reshape(-1, 3, 2)[usable]
+        size = np.abs(jacobian).max(axis=(1, 2), keepdims=True)
+        rounded = np.rint(jacobian / size * EDGE_QUANTUM).astype(np.int64)
+        combos, inverse = np.unique(np.concatenate([candidates[usable], rounded.reshape(-1, 6)], axis=1),
+                                    axis=0, return_inverse=True)
+        inverse = inverse.ravel()
+        combo_rows, combo_jacobians = combos[:, :3], combos[:, 3:].reshape(-1, 3, 2).astype(np.float64)
+        scores = np.full(combo_rows.shape, np.inf)
+        for entry in np.unique(combo_rows):
+            points = lattice_points(n, entries[entry][0], centre)
+            where = np.nonzero(combo_rows == entry)
+            scores[where] = edge_score(points, combo_jacobians[where[0]])
+        best = np.argmin(scores, axis=1)                      # ties: MMD, then isotropic, then the paper's
+        rows[usable] = combo_rows[np.arange(len(combos)), best][inverse]
+    return _lattice_table(n, entries, rows, centre)
 
 
 def make(name, n, seed=0, pixel_centres=None, threshold=None, bins=DEFAULT_DIRECTION_BINS, centre=True,
@@ -235,12 +303,16 @@ def make(name, n, seed=0, pixel_centres=None, threshold=None, bins=DEFAULT_DIREC
     if name in PER_PIXEL and not isinstance(pixel_centres, PixelCentres):
         raise ParameterError(f"sampler {name!r} needs the pixel centres of the scene (render.Prepared.centre)")
     if name == "footprint":
+        return _footprint_pattern(n, pixel_centres, check_ratio_bound(ratio_bound), bins, centre)
+    if name == "footprint-isotropic":
         choice = footprint_choice(pixel_centres.footprints, check_ratio_bound(ratio_bound), bins)
-        return _table(n, choice, lambda key: projected_lattice(n, *divmod(key, MAX_RATIO_BIN + 1), bins), centre,
-                      lambda lat: {"angle": lat.angle, "ratio": lat.ratio, "isotropy": lat.isotropy})
+        entries, rows = _keyed_entries(n, choice, lambda key: _isotropic_key(n, key, bins), _describe_isotropic)
+        return _lattice_table(n, entries, rows, centre)
     if name == "anisotropic":
         choice = anisotropic_choice(pixel_centres.distance, pixel_centres.direction, check_threshold(threshold), bins)
-        return _table(n, choice, lambda key: anisotropic_lattice(n, key * 180.0 / bins, width), centre,
-                      lambda lat: {"angle": math.degrees(math.atan2(lat.direction[1], lat.direction[0])) % 180.0,
-                                   "min_dist_sq": lat.min_dist_sq})
+        entries, rows = _keyed_entries(
+            n, choice, lambda key: anisotropic_lattice(n, key * 180.0 / bins, width),
+            lambda lat: {"angle": math.degrees(math.atan2(lat.direction[1], lat.direction[0])) % 180.0,
+                         "min_dist_sq": lat.min_dist_sq})
+        return _lattice_table(n, entries, rows, centre)
     raise ParameterError(f"sampler must be one of {', '.join(SAMPLERS)}, got {name!r}")
