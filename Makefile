@@ -16,6 +16,8 @@ WHEEL_DIR := build/wheels
 CORE_STAMP := build/core.stamp
 SETUP := $(VENV53)/.core $(VENV50)/.core
 DEMO_OUT ?= demo_output
+# Built from sample_scenes/build_checkerboard_scene.py by bpy 5.3 (mk/sample_scenes.mk).
+CHECKERBOARD_SCENE := build/sample_scenes/bpy53/checkerboard.blend
 BENCH_OUT ?= bench/results
 
 # Scripts and tests import the add-on from this checkout.

@@ -1,8 +1,12 @@
-"""Build sample_scenes/checkerboard.blend: the paper's infinite checkerboard.
+"""Build checkerboard.blend: the paper's infinite checkerboard.
 
-    .venv/bpy50/bin/python sample_scenes/build_checkerboard_scene.py sample_scenes/checkerboard.blend
+    python sample_scenes/build_checkerboard_scene.py OUT.blend              (the bpy module)
+    blender -b --factory-startup --python sample_scenes/build_checkerboard_scene.py -- OUT.blend
 
-(built with Blender 5.0 so that 5.0 and later both open it).  A camera 1
+Every Blender builds its own copy, in its own file format (a .blend from a
+newer Blender does not open in an older one): `make` writes
+build/sample_scenes/bpy53/checkerboard.blend, tests use tests/scenes.py.
+The description below is the scene, in words.  A camera 1
 unit above a checker plane looks slightly down and across it; the horizon
 sits in the upper quarter of a 512 x 256 image.  The plane's material is a
 Checker Texture on Object coordinates into an Emission shader, so the
@@ -110,4 +114,6 @@ def build(path):
 
 if __name__ == "__main__":
     argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else sys.argv[1:]
-    build(argv[0] if argv else "sample_scenes/checkerboard.blend")
+    if len(argv) != 1:
+        sys.exit("usage: build_checkerboard_scene.py OUT.blend")
+    build(argv[0])
