@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from blender_run import run_checks
+from scenes import scene_path
 
 from rank1_lattice.blender import bpy_process
 from rank1_lattice.checkerboard import samplers
@@ -16,7 +17,7 @@ from rank1_lattice.checkerboard.render import Prepared, render
 from rank1_lattice.checkerboard.scene import scene_from_dict
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-SCENE = os.path.join(ROOT, "sample_scenes", "checkerboard.blend")
+SCENE = scene_path("checkerboard")      # built by this Blender from sample_scenes/build_checkerboard_scene.py
 CHECKS = ["reader", "generated_coordinates", "engine_matches_numpy", "engine_reports",
           "operator_refuses_bad_scenes", "operator_comparison", "operator_refuses_existing_outputs_in_ui_words",
           "operator_modal", "operator_modal_esc_stops_cycles"]
