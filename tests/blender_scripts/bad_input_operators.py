@@ -207,6 +207,23 @@ def case_list():
     def huge(scene):
         scene.render.resolution_x = scene.render.resolution_y = 1 << 16
     checker("render over the memory budget", "memory budget", scene_change=huge)
+
+    def plane_active(scene):
+        bpy.context.view_layer.objects.active = bpy.data.objects["Checker Plane"]
+
+    def scatter(name, expect, **kwargs):
+        cases.append(("rank1.scatter", name, plane_active, lambda: bpy.ops.rank1.scatter(**kwargs), expect))
+
+    scatter("UV placement on a mesh without UVs", "uv map", placement='UV')
+    scatter("UV map that does not exist", "uv map", placement='UV', uv_map="nope")
+    scatter("count over the memory budget", "memory budget", count=INT32_MAX)
+
+    def node_points(name, expect, **kwargs):
+        cases.append(("rank1.add_lattice_points", name, lambda scene: None,
+                      lambda: bpy.ops.rank1.add_lattice_points(**kwargs), expect))
+
+    node_points("node lattice gcd(g, n) != 1", "gcd", n=4, g=(2, 2))
+    node_points("node lattice g = (0, 0)", "gcd", n=10, g=(0, 0))
     return cases
 
 
@@ -240,7 +257,7 @@ def run_case(operator, name, setup, call, expect):
 def main():
     prepare_workdir()
     rank1_lattice.register()
-    bpy.ops.wm.open_mainfile(filepath=os.path.join(ROOT, "sample_scenes", "checkerboard.blend"))
+    bpy.ops.wm.open_mainfile(filepath=os.environ["RANK1_CHECKERBOARD_SCENE"])   # test_bad_input_matrix.py builds it
     scene = bpy.context.scene
     scene.render.resolution_x, scene.render.resolution_y, scene.render.resolution_percentage = 16, 12, 100
     bpy.ops.wm.save_as_mainfile(filepath=os.path.join(WORK, "scene.blend"))
