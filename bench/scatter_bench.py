@@ -287,7 +287,8 @@ def time_big(big_count, repeats):
 
 
 def render_picture(path, count):
-    """The three distributions on one UV sphere each, side by side (Cycles, CPU)."""
+    """The three distributions side by side (Cycles, CPU): a plane facing the camera on top,
+    a UV sphere below, each at the same density of `count` points per sphere."""
     bpy.ops.wm.read_factory_settings(use_empty=True)
     scene = bpy.context.scene
     dot = bpy.data.meshes.new("dot")
@@ -296,45 +297,55 @@ def render_picture(path, count):
     bmesh.ops.create_icosphere(shape, subdivisions=1, radius=1.0)
     shape.to_mesh(dot)
     shape.free()
-    spacing = math.sqrt(2 * 4 * math.pi / (math.sqrt(3) * count))
     white = bpy.data.materials.new("white")
     dark = bpy.data.materials.new("dark")
     if dark.node_tree is None:
         dark.use_nodes = True          # Blender before 5.0 starts without nodes
     dark.node_tree.nodes["Principled BSDF"].inputs["Base Color"].default_value = (0.9, 0.35, 0.05, 1)
     dot.materials.append(dark)
-    for k, method in enumerate(("rank-1", "Random", "Poisson Disk")):
-        bpy.ops.mesh.primitive_uv_sphere_add(segments=64, ring_count=32, radius=1, location=(2.4 * k, 0, 0))
-        sphere = bpy.context.active_object
-        bpy.ops.object.shade_smooth()
-        sphere.data.materials.append(white)
-        if k == 0:
-            points, _, _ = rank1_points(sphere, count, "UV")
-            points = points - np.array(sphere.location)
-        elif k == 1:
-            points, _ = blender_points(sphere, 'RANDOM', count / (4 * math.pi))
-        else:
-            points, _ = poisson_points(sphere, count, 4 * math.pi)
-        world = points + np.array(sphere.location)
-        mesh = bpy.data.meshes.new(method)
-        mesh.vertices.add(len(world))
-        mesh.vertices.foreach_set("co", world.astype(np.float32).ravel())
-        holder = bpy.data.objects.new(method, mesh)
-        scene.collection.objects.link(holder)
-        holder.instance_type = 'VERTS'
-        marker = bpy.data.objects.new(f"dot {method}", dot)
-        marker.scale = (0.22 * spacing,) * 3
-        marker.parent = holder
-        scene.collection.objects.link(marker)
+    density = count / (4 * math.pi)
+    for row, (shape_name, z) in enumerate((("plane", 1.3), ("sphere", -1.3))):
+        for k, method in enumerate(("rank-1", "Random", "Poisson Disk")):
+            location = (2.4 * k, 0, z)
+            if shape_name == "plane":
+                bpy.ops.mesh.primitive_grid_add(x_subdivisions=16, y_subdivisions=16, size=2, location=location,
+                                                rotation=(math.pi / 2, 0, 0))
+                area = 4.0
+            else:
+                bpy.ops.mesh.primitive_uv_sphere_add(segments=64, ring_count=32, radius=1, location=location)
+                bpy.ops.object.shade_smooth()
+                area = 4 * math.pi
+            surface_obj = bpy.context.active_object
+            surface_obj.data.materials.append(white)
+            n = round(density * area)
+            if k == 0:
+                points, _, _ = rank1_points(surface_obj, n, "UV")
+            elif k == 1:
+                points, _ = blender_points(surface_obj, 'RANDOM', density)
+            else:
+                points, _ = poisson_points(surface_obj, n, area)
+            # Object-space points to world space (the source's transform).
+            matrix = np.array(surface_obj.matrix_world)
+            world = points @ matrix[:3, :3].T + matrix[:3, 3]
+            mesh = bpy.data.meshes.new(f"{method} {shape_name}")
+            mesh.vertices.add(len(world))
+            mesh.vertices.foreach_set("co", world.astype(np.float32).ravel())
+            holder = bpy.data.objects.new(mesh.name, mesh)
+            scene.collection.objects.link(holder)
+            holder.instance_type = 'VERTS'
+            marker = bpy.data.objects.new(f"dot {mesh.name}", dot)
+            marker.scale = (0.22 * math.sqrt(2 / (math.sqrt(3) * density)),) * 3
+            marker.parent = holder
+            scene.collection.objects.link(marker)
     camera = bpy.data.objects.new("camera", bpy.data.cameras.new("camera"))
     camera.data.type = 'ORTHO'
     camera.data.ortho_scale = 7.4
-    camera.location = (2.4, -10, 3.0)
-    camera.rotation_euler = (math.radians(73), 0, 0)
+    camera.location = (2.4, -10, 0)
+    camera.rotation_euler = (math.pi / 2, 0, 0)
     scene.collection.objects.link(camera)
     scene.camera = camera
     sun = bpy.data.objects.new("sun", bpy.data.lights.new("sun", 'SUN'))
-    sun.rotation_euler = (math.radians(40), math.radians(20), math.radians(-30))
+    sun.rotation_euler = (math.radians(60), math.radians(15), math.radians(-25))
     scene.collection.objects.link(sun)
     scene.world = bpy.data.worlds.new("world")
     scene.world.color = (0.6, 0.6, 0.65)
@@ -342,7 +353,7 @@ def render_picture(path, count):
     scene.cycles.device = 'CPU'
     scene.cycles.samples = 16
     scene.cycles.use_denoising = False
-    scene.render.resolution_x, scene.render.resolution_y = 960, 340
+    scene.render.resolution_x, scene.render.resolution_y = 960, 700
     scene.render.filepath = path
     scene.render.image_settings.file_format = 'PNG'
     bpy.ops.render.render(write_still=True)
@@ -396,8 +407,9 @@ def markdown(rows, timing, count, picture):
               "UV run by part: " + ", ".join(f"{k} {v:.3f} s" for k, v in t["UV_parts"].items()) + ".", ""]
     if picture:
         lines += ["## Picture", "", f"![rank-1, Random, Poisson Disk]({os.path.basename(picture)})", "",
-                  "Left to right: rank-1 lattice (UV placement), Blender Random, Blender Poisson Disk, "
-                  "the same count on the same UV sphere (Cycles, 16 samples).", ""]
+                  "Left to right: rank-1 lattice (UV placement, exact MMD lattice), Blender Random, Blender "
+                  "Poisson Disk, at the same density on a plane (top) and a UV sphere (bottom; its UV map "
+                  "crowds the poles, so the UV placement does too). Cycles, 16 samples.", ""]
     return "\n".join(lines)
 
 

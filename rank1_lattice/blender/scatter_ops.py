@@ -92,6 +92,7 @@ class RANK1_OT_scatter(bpy.types.Operator):
     normals: EnumProperty(name="Normals", default='FACE', items=(
         ('FACE', "Face", "The normal of the triangle a point lies on"),
         ('SMOOTH', "Smooth", "The mesh's corner normals interpolated at the point")))
+    source_name: StringProperty(options={'HIDDEN', 'SKIP_SAVE'})
     instances: BoolProperty(name="Instances Modifier", default=False,
                             description="Add the Rank-1 Instances node group to the new object")
 
@@ -105,9 +106,12 @@ class RANK1_OT_scatter(bpy.types.Operator):
         layout.use_property_split = True
         layout.prop(self, "placement")
         if self.placement == 'UV':
-            obj = context.active_object
-            if obj is not None and obj.type == 'MESH':
-                layout.prop_search(self, "uv_map", obj.data, "uv_layers")
+            # After execute the new points are active; the UV maps are the source's.
+            source = bpy.data.objects.get(self.source_name)
+            if source is not None and source.type == 'MESH':
+                layout.prop_search(self, "uv_map", source.data, "uv_layers")
+            else:
+                layout.prop(self, "uv_map")
             layout.prop(self, "domain")
             layout.prop(self, "repeat")
         layout.prop(self, "kind")
@@ -137,6 +141,7 @@ class RANK1_OT_scatter(bpy.types.Operator):
 
     def execute(self, context):
         g = tuple(self.g) if self.generator == 'CUSTOM' else None
+        self.source_name = context.active_object.name if context.active_object else ""
         try:
             obj, lattice, points = scatter_object(
                 context, context.active_object, self.count, self.placement, self.kind, g, self.base,
