@@ -158,11 +158,24 @@ def check_instances(sphere, points_obj):
           f"vertex-group density keeps the top ({len(kept)} of {len(position)}, lowest z {kept[:, 2].min():.2f})")
 
 
+def evaluated_pointcloud(obj):
+    """(holder, the point cloud obj's nodes make): Object.evaluated_geometry() where it exists
+    (Blender 4.4+), else the depsgraph's instance of that geometry component (4.2)."""
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    evaluated = obj.evaluated_get(depsgraph)
+    if hasattr(evaluated, "evaluated_geometry"):
+        geometry = evaluated.evaluated_geometry()
+        return geometry, geometry.pointcloud
+    for instance in depsgraph.object_instances:
+        if instance.object.type == 'POINTCLOUD' and instance.parent is not None and instance.parent.original == obj:
+            return depsgraph, instance.object.data
+    return depsgraph, None
+
+
 def check_lattice_points_nodes():
     for n, g in ((1, (0, 0)), (1000, (977, 445)), (4093, (1, 1527)), (65521, (65520, 12345)), (65536, (40503, 1))):
         obj = geometry_nodes.add_lattice_points_object(bpy.context, n, g)
-        geometry = obj.evaluated_get(bpy.context.evaluated_depsgraph_get()).evaluated_geometry()
-        cloud = geometry.pointcloud        # valid while `geometry` lives
+        geometry, cloud = evaluated_pointcloud(obj)     # cloud is valid while `geometry` lives
         i = np.arange(n, dtype=np.int64)
         x, y = attribute(cloud, "lattice_x"), attribute(cloud, "lattice_y")
         exact = np.array_equal(x, (i * g[0]) % n) and np.array_equal(y, (i * g[1]) % n)
@@ -170,8 +183,7 @@ def check_lattice_points_nodes():
         same = np.array_equal(position[:, :2], rank1_lattice.points(n, g).astype(np.float32)) if n > 1 else True
         check(exact and same, f"Rank-1 Lattice Points nodes n={n} g={g}: numerators exact, positions = core (float32)")
     geometry_nodes.set_modifier_inputs(obj.modifiers[0], n=4, g1=(1 << 24) + 1)
-    geometry = obj.evaluated_get(bpy.context.evaluated_depsgraph_get()).evaluated_geometry()
-    cloud = geometry.pointcloud
+    geometry, cloud = evaluated_pointcloud(obj)
     check(cloud is None or len(cloud.points) == 0, "g beyond 2^24 gives no points (refused)")
     try:
         geometry_nodes.check_node_lattice(70000, (1, 3))
