@@ -14,10 +14,25 @@ TICK = types.SimpleNamespace(type='TIMER', value='NOTHING')    # like bpy.types.
 ESC = types.SimpleNamespace(type='ESC', value='PRESS')
 
 
-class WindowManager:
-    windows = ()
+class Area:
+    """An area of a window: its type, its editor's space, and how often it was tagged for redraw."""
 
-    def __init__(self):
+    def __init__(self, area_type, width=800, height=600):
+        self.type, self.width, self.height, self.redraws = area_type, width, height, 0
+        self.spaces = types.SimpleNamespace(active=types.SimpleNamespace(image=None))
+
+    def tag_redraw(self):
+        self.redraws += 1
+
+
+def window(*area_types):
+    """A window whose screen has one Area per type."""
+    return types.SimpleNamespace(screen=types.SimpleNamespace(areas=[Area(t) for t in area_types]))
+
+
+class WindowManager:
+    def __init__(self, windows=()):
+        self.windows = list(windows)
         self.timers, self.removed, self.progress = [], [], []
 
     def event_timer_add(self, step, window=None):
@@ -55,9 +70,10 @@ def check_like_bpy():
             assert name in real.bl_rna.functions or name in real.bl_rna.properties or hasattr(real, name), name
 
 
-def window_context(**extra):
+def window_context(windows=(), **extra):
     """A context as a modal operator sees it in a window, from bpy.context."""
-    values = dict(scene=bpy.context.scene, window=object(), window_manager=WindowManager(), workspace=Workspace(),
+    values = dict(scene=bpy.context.scene, window=object(), window_manager=WindowManager(windows),
+                  workspace=Workspace(),
                   preferences=bpy.context.preferences, active_object=None, region=None,
                   evaluated_depsgraph_get=bpy.context.evaluated_depsgraph_get)
     values.update(extra)

@@ -159,6 +159,20 @@ def check_operator_comparison():
     assert os.path.isfile(os.path.join(OUT, "comparison", "comparison.json"))
 
 
+@check
+def check_operator_shows_the_sheet_in_an_image_editor():
+    """At the end the sheet is shown (and redrawn) in the window's Image Editor."""
+    from rank1_lattice.blender import checkerboard_ops
+    folder = os.path.join(OUT, "comparison")
+    summary = {key: os.path.join(folder, name) for key, name in (
+        ("sheet", "sheet_16spp.png"), ("error_vs_spp", "error_vs_spp.png"), ("error_vs_time", "error_vs_time.png"))}
+    context = standin.window_context(windows=[standin.window('VIEW_3D', 'IMAGE_EDITOR')], window=None)
+    images = checkerboard_ops.open_images(summary, context)
+    editor = context.window_manager.windows[0].screen.areas[1]
+    assert editor.spaces.active is not None and editor.spaces.active.image == images[0] and editor.redraws
+    assert all(image.users >= 1 for image in images)
+
+
 def _temporary_blends():
     return {name for name in os.listdir(tempfile.gettempdir()) if name.startswith("rank1-checkerboard-")}
 

@@ -19,7 +19,8 @@ from rank1_lattice.checkerboard.scene import scene_from_dict
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SCENE = scene_path("checkerboard")      # built by this Blender from sample_scenes/build_checkerboard_scene.py
 CHECKS = ["reader", "generated_coordinates", "engine_matches_numpy", "engine_reports",
-          "operator_refuses_bad_scenes", "operator_comparison", "operator_refuses_existing_outputs_in_ui_words",
+          "operator_refuses_bad_scenes", "operator_comparison", "operator_shows_the_sheet_in_an_image_editor",
+          "operator_refuses_existing_outputs_in_ui_words",
           "operator_modal", "operator_modal_esc_stops_cycles"]
 
 

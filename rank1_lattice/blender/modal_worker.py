@@ -127,8 +127,10 @@ class ModalWorker:
             return {'PASS_THROUGH'}
         if self._thread.is_alive():
             self.job_scene()
+            shown = self.job.fraction
             self.job.fraction = self._control.progress
             text = self.on_progress(context)
+            self.job.fraction = max(shown, self.job.fraction)      # a progress bar never goes back
             if not self._control.cancelled:
                 self.job.text = text
             context.window_manager.progress_update(self.job.fraction)

@@ -305,13 +305,15 @@ def check_modal_search_shows_progress_and_esc_cancels():
 
 @check
 def check_modal_search_stores_a_finished_result():
-    """A short modal search runs to the end and stores its result."""
+    """A short modal search runs to the end, stores its result and redraws the windows."""
     settings = bpy.context.scene.rank1
     settings.search_kind, settings.method, settings.aspect_source, settings.n = 'LATTICE', 'exhaustive', 'SQUARE', 89
-    context = standin.window_context()
+    context = standin.window_context(windows=[standin.window('VIEW_3D', 'PROPERTIES')])
     op = search_standin()
     assert op.invoke(context, None) == {'RUNNING_MODAL'}
     assert standin.run_modal(op, context) == {'FINISHED'} and settings.result_n == "89"
+    # Every area is redrawn at the end, so the Search button is live again without a mouse-over.
+    assert all(area.redraws for area in context.window_manager.windows[0].screen.areas)
     assert int(settings.result_min_dist_sq) == lambda1_sq(89, tuple(int(v) for v in settings.result_g.split(",")))
 
 
