@@ -62,6 +62,10 @@ def reproduce_command(args):
     folder = make_output_folder(args.out)
     for name in OUTPUTS.values():  # refuse before the work, not after it
         check_output_path(os.path.join(folder, name), args.overwrite, "--out")
+    from .texture import compare as texture_compare
+    for path in texture_compare.outputs(os.path.join(folder, TEXTURE_FOLDER), [n for n, _ in texture_compare.SAMPLES]):
+        if os.path.exists(path):
+            check_output_path(path, args.overwrite, "--out")
     for record in reproduce(folder, args.n_max, args.figure4_samples, args.overwrite):
         yield record
 
@@ -80,7 +84,7 @@ def reproduce(folder, n_max=10000, figure4_samples=6000, overwrite=False):
     yield {"section": "2.2", "cases": len(claim), "equal": sum(same for *_, same in claim)}
     plots = _plots(folder, rows, figure4, overwrite)
     from .texture import compare as texture_compare   # OpenImageIO only when reproducing
-    textures = texture_compare.reproduce(os.path.join(folder, TEXTURE_FOLDER))
+    textures = texture_compare.reproduce(os.path.join(folder, TEXTURE_FOLDER), overwrite)
     yield {"section": "5.2", "files": textures["files"]}
     markdown = _markdown(n_max, figure4_samples, stats, figure4, table1, claim, plots)
     markdown += (f"\n## Lattice textures (Section 5.2, Figures 13 and 14)\n\n"

@@ -55,7 +55,7 @@ def test_bake_writes_the_texture_and_reports_every_error_and_ratio(tmp_path, cap
     assert pixels.shape == source.pixels.shape and channels == source.channels
     assert np.mean((pixels.astype(np.float64) - source.pixels) ** 2) == pytest.approx(record["mse"]["lattice"])
     # reading the texture back reconstructs the same image, bit for bit
-    again = reconstruct(texture.geometry, texture.samples, source.width, source.height, "nearest")
+    again = reconstruct(texture.geometry, texture.samples, source.width, source.height, "nearest", pad=texture.pad)
     assert again.tobytes() == pixels.tobytes()
     # the MMD baseline is the exact MMD lattice
     mmd = core.search(4096, "exact")
@@ -173,3 +173,19 @@ def test_python_dash_m_runs_the_command(tmp_path):
                              "--out", str(out), "--json"], cwd=REPO, capture_output=True, text=True, timeout=120)
     assert result.returncode == 0, result.stderr
     assert json.loads(result.stdout.splitlines()[-1])["g"] == list(lattice_texture.load(out).geometry.g)
+
+
+def test_the_margin_removes_the_seam_and_tileable_keeps_the_torus():
+    """A smooth ramp does not tile: on the bare torus its two edges blend; the margin keeps them apart."""
+    ramp = np.linspace(0.1, 0.9, 96, dtype=np.float32)
+    pixels = np.repeat(np.repeat(ramp[None, :, None], 64, axis=0), 3, axis=2)
+    image = image_io.Image(pixels, ("R", "G", "B"), "ramp")
+    bare = pipeline.bake_image(image, 384, "tensor", tileable=True)
+    margin = pipeline.bake_image(image, 384, "tensor")
+    assert bare.texture.pad == (0, 0) and margin.texture.pad[0] > 0
+    assert margin.mse["lattice"] < 0.1 * bare.mse["lattice"]
+    assert margin.mse["lattice"] < margin.mse["plain"]
+    # a periodic source keeps its torus: tileable bakes no margin and tiles without a seam
+    tiled = pipeline.bake_image(image_io.Image(stripes(96, 64, 0.0, period=12), ("R", "G", "B"), "s"), 384,
+                                "tensor", tileable=True)
+    assert tiled.texture.pad == (0, 0) and tiled.ratios["vs_plain"] < 1.0

@@ -7,6 +7,7 @@ import pytest
 
 from texture_helpers import stripes
 
+from rank1_lattice.errors import ParameterError
 from rank1_lattice.texture import compare, image_io
 
 
@@ -30,6 +31,10 @@ def test_comparison_writes_tables_plots_and_consistent_numbers(tmp_path):
         # fit has MMD among its candidates and scores at full resolution here
         assert row["mse"]["nearest"]["fit"] <= row["mse"]["nearest"]["mmd"] * (1 + 1e-9)
         assert set(row["modes"]) == {"paper", "tensor", "fit"}
+        # linear with fitted samples beats cell averages with nearest, for every kind
+        for kind in ("regular", "mmd", "fit"):
+            assert row["mse"]["linear"][kind] < row["mse"]["nearest"][kind]
+        assert row["mse"]["linear"]["fit"] <= row["mse"]["linear"]["mmd"] * 1.05
     for name in ("texture.md", os.path.join(compare.FIGURES, "stripes_mse.png"),
                  os.path.join(compare.FIGURES, "stripes_crops.png")):
         assert (tmp_path / "out" / name).is_file(), name
@@ -38,7 +43,13 @@ def test_comparison_writes_tables_plots_and_consistent_numbers(tmp_path):
     assert summary["paper_claim"] is None       # the wood grain was not among the samples
 
 
-def test_reproduce_hook_exists_and_uses_the_bundled_samples():
-    assert callable(compare.reproduce)
-    for name, path in compare.sample_paths():
-        assert os.path.isfile(path), path
+def test_outputs_are_refused_before_the_work_unless_overwrite(tmp_path):
+    out = tmp_path / "out"
+    (out / compare.FIGURES).mkdir(parents=True)
+    (out / compare.FIGURES / "wood_mse.png").write_bytes(b"mine")
+    with pytest.raises(ParameterError, match="exists"):
+        compare.run(out, samples=[("wood", "/nonexistent.png")], ns=(1024,))   # would fail on reading
+    assert (out / compare.FIGURES / "wood_mse.png").read_bytes() == b"mine"
+    assert [os.path.relpath(p, out) for p in compare.outputs(out, ["wood"])] == [
+        "texture.json", "texture.md", os.path.join(compare.FIGURES, "wood_crops.png"),
+        os.path.join(compare.FIGURES, "wood_mse.png")]

@@ -112,3 +112,21 @@ def test_grid_geometry_is_the_regular_grid(n, width, height):
     assert abs(np.log((w / h) / (width / height))) <= np.log1p(baselines.ASPECT_TOLERANCE)
     points = {tuple(p) for p in geo.points_int().tolist()}
     assert points == {(a * h, b * w) for a in range(w) for b in range(h)}     # n-scaled grid points, once each
+
+
+def test_linear_on_the_grid_lattice_is_periodic_bilinear():
+    geo = baselines.grid_geometry(1000, 96, 80)
+    h, w = geo.g
+    samples = np.random.default_rng(3).random((geo.n, 2)).astype(np.float32)
+    table = np.empty((w, h, 2), np.float32)                       # by grid position (a, b)
+    points = geo.points_int()
+    table[points[:, 0] // h, points[:, 1] // w] = samples
+    u = (np.arange(96) + 0.5) / 96
+    v = (80 - np.arange(80) - 0.5) / 80
+    x, y = u * w, v * h
+    x0, y0 = np.floor(x).astype(int), np.floor(y).astype(int)
+    fx, fy = (x - x0)[None, :, None], (y - y0)[:, None, None]
+    a0, a1, b0, b1 = x0 % w, (x0 + 1) % w, y0 % h, (y0 + 1) % h
+    expected = (table[a0[None, :], b0[:, None]] * (1 - fx) * (1 - fy) + table[a1[None, :], b0[:, None]] * fx * (1 - fy)
+                + table[a0[None, :], b1[:, None]] * (1 - fx) * fy + table[a1[None, :], b1[:, None]] * fx * fy)
+    assert np.allclose(reconstruct(geo, samples, 96, 80, "linear"), expected, atol=1e-6)

@@ -13,7 +13,7 @@ import oracle
 
 from rank1_lattice import core
 from rank1_lattice.errors import ParameterError
-from rank1_lattice.texture import lattice_texture
+from rank1_lattice.texture import baselines, lattice_texture
 from rank1_lattice.texture.geometry import LatticeGeometry
 from rank1_lattice.texture.reconstruct import reconstruct
 from rank1_lattice.texture.shader_lookup import FLOAT32_EXACT, lookup_bound, lookup_constants
@@ -50,7 +50,8 @@ class Float32Shader:
 def emulate(c, file_samples, u, v):
     """(colour per point, shader) for UV arrays, with the file's samples (in file order L)."""
     sh = Float32Shader()
-    u, v = sh._(u - np.floor(u)), sh._(v - np.floor(v))
+    u = sh._(sh._(u - np.floor(u)) * F(c["uv_scale"][0]))
+    v = sh._(sh._(v - np.floor(v)) * F(c["uv_scale"][1]))
     s = sh.mul_add(u, c["s"][0], sh._(v * F(c["s"][1])))
     t = sh.mul_add(u, c["t"][0], sh._(v * F(c["t"][1])))
     fs, ft = np.floor(s), np.floor(t)
@@ -63,6 +64,10 @@ def emulate(c, file_samples, u, v):
         k1 = ((cost_1 + np.minimum(cost_v, 0)) < np.minimum(cost_u, 0)).astype(F)
         k2 = k1 * (cost_v < 0) + (1 - k1) * (cost_u < 0)
         taps = [(k1, k2, F(1.0))]
+    elif c["rectangular"]:
+        us, ut = F(1.0) - rs, F(1.0) - rt
+        taps = [(F(0), F(0), sh._(us * ut)), (F(1), F(0), sh._(rs * ut)), (F(0), F(1), sh._(us * rt)),
+                (F(1), F(1), sh._(rs * rt))]
     else:
         total = sh._(rs + rt)
         upper = F(1.0) - (total < 1.0).astype(F)
@@ -85,6 +90,8 @@ def emulate(c, file_samples, u, v):
 
 
 def geometry_of(result):
+    if isinstance(result, LatticeGeometry):
+        return result
     return LatticeGeometry(result.n, tuple(result.g), tuple(map(tuple, result.basis)), tuple(result.aspect))
 
 
@@ -94,11 +101,12 @@ def file_order(geometry, samples):
     return ordered
 
 
-LATTICES = [core.search(1024, "exact"), core.search(16384, "exact"), core.search(4096, "exact", aspect=(2, 1)),
+GRID = baselines.grid_geometry(16384, 96, 64)           # 157 x 104, a rectangular cell: bilinear
+LATTICES = [GRID, core.search(1024, "exact"), core.search(16384, "exact"), core.search(4096, "exact", aspect=(2, 1)),
             core.anisotropic_search(16384, 0.3, angle=303), core.search(360, "exact", aspect=(4, 3))]
 
 
-@pytest.mark.parametrize("result", LATTICES, ids=lambda r: f"n{r.n}_g{r.g[0]}_{r.g[1]}")
+@pytest.mark.parametrize("result", LATTICES, ids=lambda r: f"n{r.n}_g{r.g[0]}_{r.g[1]}_{r.aspect[0]}x{r.aspect[1]}")
 @pytest.mark.parametrize("method", ["linear", "nearest"])
 def test_float32_lookup_equals_the_reconstruction(result, method):
     geometry = geometry_of(result)

@@ -90,7 +90,7 @@ def check_datablock_bake_writes_both_files_and_loads_the_image_from_its_file():
     made = bpy.data.images[settings.result_image]
     recon_file = os.path.join(WORK, "stripes_reconstruction.exr")
     assert os.path.isfile(recon_file) and bpy.path.abspath(made.filepath) == recon_file, made.filepath
-    expected = reconstruct(texture.geometry, texture.samples, W, H, "linear")
+    expected = reconstruct(texture.geometry, texture.samples, W, H, "linear", pad=texture.pad)
     assert np.abs(image_pixels(made) - expected).max() < 1e-6
     error = np.mean((expected.astype(np.float64) - stripes(W, H)) ** 2)
     assert abs(error - settings.result_mse) < 1e-6 * max(1.0, error)
@@ -220,7 +220,7 @@ def lattice_material_render(method):
     seen_materials.add(material.name)
     rendered = render_material(emission_of(material), f"render_{method}.exr")
     texture = lattice_texture.load(settings.out)
-    expected = reconstruct(texture.geometry, texture.samples, W, H, method)[..., :3]
+    expected = reconstruct(texture.geometry, texture.samples, W, H, method, pad=texture.pad)[..., :3]
     return rendered, expected
 
 
@@ -260,8 +260,9 @@ def check_cycles_renders_the_nearest_reconstruction():
     # the others sit on a Voronoi edge: they show one of the two nearest samples, nearly equally near
     texture = lattice_texture.load(settings.out)
     geometry = texture.geometry
-    nearest, best, second = brute_nearest(geometry.n, geometry.g, geometry.aspect, W, H)
-    runner_up = brute_second(geometry, W, H)
+    px, py = texture.pad                         # the image is the bottom-left W x H of the torus raster
+    nearest, best, second = (a[py:, :W] for a in brute_nearest(geometry.n, geometry.g, geometry.aspect, W + px, H + py))
+    runner_up = brute_second(geometry, W + px, H + py)[py:, :W]
     shows = [np.abs(rendered - texture.samples[i][..., :3]).max(axis=2) < 1e-5 for i in (nearest, runner_up)]
     spacing = min(geometry.dot(b, b) for b in geometry.basis) / geometry.n ** 2
     tie = (second - best) < 0.02 * spacing

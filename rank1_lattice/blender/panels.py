@@ -123,6 +123,7 @@ class RANK1_PT_lattice_texture(bpy.types.Panel):
         else:
             layout.template_ID(settings, "image", open="image.open")
         layout.prop(settings, "n")
+        layout.prop(settings, "tileable")
         for name in ("mode", "method", "prefilter"):
             column = layout.column(align=True)
             column.label(text=settings.bl_rna.properties[name].name)

@@ -128,6 +128,9 @@ class RANK1_PG_texture(bpy.types.PropertyGroup):
                          description="How texels are mixed between lattice points, in the image and the shader")
     prefilter: EnumProperty(options=NOT_ANIMATED, name="Samples", items=TEXTURE_PREFILTERS, default='fit',
                             description="How the texel values are computed from the source")
+    tileable: BoolProperty(options=NOT_ANIMATED, name="Tileable", default=False,
+                           description="The source tiles: the texture repeats without a seam (otherwise the "
+                                       "lattice reaches a little beyond the image's right and top edges)")
     out: StringProperty(options=NOT_ANIMATED, name="Output", subtype='FILE_PATH', default="//lattice_texture.exr",
                         description="The lattice texture, an OpenEXR file; its reconstruction is written "
                                     "beside it as <name>_reconstruction.exr")

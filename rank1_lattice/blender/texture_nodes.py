@@ -3,13 +3,15 @@
 Per shading point the group does what reconstruct() does for a pixel
 (texture/shader_lookup.py has the arithmetic and its float32 limit): basis
 coordinates of the wrapped UV, the cell corner, the kernel's taps (nearest:
-one, linear: three with barycentric weights), and for each tap the lattice
+one, linear: three with barycentric weights, or four bilinear ones on a
+rectangular cell), and for each tap the lattice
 point's texel, read with Closest interpolation from the file image inside
 the group.
 So Cycles and EEVEE show the same picture as `rank1 bake --reconstruct`.
 """
 import bpy
 
+from ..texture.domain import uv_scale
 from ..texture.shader_lookup import lookup_constants
 
 
@@ -91,6 +93,10 @@ def tap_weights(build, c, rs, rt):
         k2 = build.math('ADD', build.math('MULTIPLY', k1, build.math('LESS_THAN', cost_v, 0.0)),
                         build.math('MULTIPLY', build.math('SUBTRACT', 1.0, k1), build.math('LESS_THAN', cost_u, 0.0)))
         return [(k1, k2, None)]
+    if c["rectangular"]:                       # bilinear over a rectangular cell (kernels.taps)
+        us, ut = build.math('SUBTRACT', 1.0, rs), build.math('SUBTRACT', 1.0, rt)
+        return [(0.0, 0.0, build.math('MULTIPLY', us, ut)), (1.0, 0.0, build.math('MULTIPLY', rs, ut)),
+                (0.0, 1.0, build.math('MULTIPLY', us, rt)), (1.0, 1.0, build.math('MULTIPLY', rs, rt))]
     total = build.math('ADD', rs, rt)
     upper = build.math('SUBTRACT', 1.0, build.math('LESS_THAN', total, 1.0))       # s + t >= 1
     other = build.math('SUBTRACT', 1.0, total)                                       # 1 - s - t
@@ -110,7 +116,8 @@ def lookup_group(constants, image, name):
     c = constants
     split = build.nodes.new('ShaderNodeSeparateXYZ')
     build.links.new(inputs.outputs["UV"], split.inputs[0])
-    u, v = build.math('FRACT', split.outputs[0]), build.math('FRACT', split.outputs[1])
+    u = build.math('MULTIPLY', build.math('FRACT', split.outputs[0]), c["uv_scale"][0])
+    v = build.math('MULTIPLY', build.math('FRACT', split.outputs[1]), c["uv_scale"][1])
     s = build.math('MULTIPLY_ADD', u, c["s"][0], build.math('MULTIPLY', v, c["s"][1]))
     t = build.math('MULTIPLY_ADD', u, c["t"][0], build.math('MULTIPLY', v, c["t"][1]))
     fs, ft = build.math('FLOOR', s), build.math('FLOOR', t)
@@ -136,13 +143,15 @@ def lookup_group(constants, image, name):
     return group
 
 
-def lattice_material(texture_path, geometry, method, name):
-    """A material showing the lattice texture file, looked up per shading point from UV.
+def lattice_material(texture_path, texture, name):
+    """A material showing the lattice texture file (a lattice_texture.LatticeTexture written there),
+    looked up per shading point from UV.
 
     ParameterError (before anything is added) where the lattice is past the
     shader's float32 limit.
     """
-    constants = lookup_constants(geometry, method)
+    method = texture.method
+    constants = lookup_constants(texture.geometry, method, uv_scale(texture.source_size, texture.pad))
     image = bpy.data.images.load(texture_path, check_existing=False)
     image.colorspace_settings.name = 'Non-Color'          # the samples are linear values: no transform
     image.alpha_mode = 'CHANNEL_PACKED'                   # colour and alpha read as stored

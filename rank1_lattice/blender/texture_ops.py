@@ -81,11 +81,12 @@ def bake_job(settings):
     if settings.lookup_material and n >= FLOAT32_EXACT:
         raise ParameterError(f"Lattice Material: the shader's float32 lookup needs Points below 2^24 = "
                              f"{FLOAT32_EXACT}, got {n}; turn Lattice Material off or use fewer points")
-    overwrite = settings.overwrite
+    overwrite, tileable = settings.overwrite, settings.tileable
 
     def work(control, report):
         image = image_io.read_image(source, "File") if isinstance(source, str) else source
-        result = pipeline.bake_image(image, n, mode, method, prefilter, control=control, report=report)
+        result = pipeline.bake_image(image, n, mode, method, prefilter, control=control, report=report,
+                                     tileable=tileable)
         if control is not None and control.cancelled:
             raise Cancelled("cancelled")
         lattice_texture.save(result.texture, out, overwrite, "Output")
@@ -142,7 +143,7 @@ def add_results(context, settings, result, name, out):
     warning = None
     if settings.lookup_material:
         try:
-            lattice_material(out, texture.geometry, texture.method, f"{name} Lattice Material {n}")
+            lattice_material(out, texture, f"{name} Lattice Material {n}")
         except ParameterError as error:
             warning = f"no Lattice Material: {error}"
     show_in_image_editor(context, image)

@@ -172,7 +172,7 @@ def nearest_error(pixels, geometry, control=None):
 
 def scoring_pixels(pixels, n):
     """The source box-filtered by 2 or 4 while it keeps >= SCORE_PIXELS_PER_POINT pixels per point."""
-    height, width, _ = pixels.shape
+    height, width = pixels.shape[:2]
     factor = 1
     while (width // (2 * factor)) * (height // (2 * factor)) >= SCORE_PIXELS_PER_POINT * n and factor < 4:
         factor *= 2
@@ -181,14 +181,16 @@ def scoring_pixels(pixels, n):
     return box_down(pixels, max(1, width // factor), max(1, height // factor))
 
 
-def measure(score, geometry, method, prefilter, control=None):
-    """MSE on `score` of the lattice's samples (the prefilter's) under the method's reconstruction."""
+def measure(score, geometry, method, prefilter, control=None, mask=None):
+    """MSE on `score` (where mask > 0) of the lattice's samples (the prefilter's) under the method's
+    reconstruction."""
     if method == "nearest" or prefilter == "average":
         height, width, _ = score.shape
         samples = bake_samples(score, geometry, method, prefilter, control)
-        recon = reconstruct(geometry, samples, width, height, method, control)
-        return float(np.mean((recon - score) ** 2, dtype=np.float64))
-    equations = NormalEquations(geometry, score, method, control)
+        squared = np.mean((reconstruct(geometry, samples, width, height, method, control) - score) ** 2,
+                          axis=2, dtype=np.float64)
+        return float(squared.mean() if mask is None else np.sum(squared * mask) / np.sum(mask))
+    equations = NormalEquations(geometry, score, method, control, mask)
     return equations.error(least_squares(equations, equations.weighted_means(), control))
 
 
@@ -200,7 +202,7 @@ def coarse_pixels(pixels, n):
     return pixels if width == pixels.shape[1] else box_down(pixels, width, height)
 
 
-def fit_parameters(score, n, aspect, sigma, rho, method, prefilter, control=None, report=None):
+def fit_parameters(score, n, aspect, sigma, rho, method, prefilter, control=None, report=None, mask=None):
     """(d, w, geometry, details): the candidate lattice with the smallest measured error.
 
     Stage 1 ranks anisotropic lattices at the structure tensor's directions
@@ -253,7 +255,7 @@ def fit_parameters(score, n, aspect, sigma, rho, method, prefilter, control=None
         if "error" not in candidate:
             if report is not None:
                 report(f"measuring candidate lattices ({done + 1}/{total})", done / total)
-            candidate["error"] = measure(score, candidate["geometry"], method, prefilter, control)
+            candidate["error"] = measure(score, candidate["geometry"], method, prefilter, control, mask)
         return candidate
 
     total = len(finalists) + len(FIT_ANGLES)
@@ -275,15 +277,20 @@ def fit_parameters(score, n, aspect, sigma, rho, method, prefilter, control=None
 
 
 def choose(pixels, n, aspect, mode=DEFAULT_MODE, sigma=st.DEFAULT_SIGMA, rho=st.DEFAULT_RHO,
-           a_max=DEFAULT_A_MAX, method=DEFAULT_METHOD, prefilter=DEFAULT_PREFILTER, control=None, report=None):
-    """The lattice for (H, W, C) linear pixels, as a Choice (details["chosen"]: which kind won in fit mode)."""
+           a_max=DEFAULT_A_MAX, method=DEFAULT_METHOD, prefilter=DEFAULT_PREFILTER, control=None, report=None,
+           mask=None):
+    """The lattice for (H, W, C) linear pixels, as a Choice (details["chosen"]: which kind won in fit mode).
+
+    mask: optional (H, W) weights of the pixels fit mode measures (domain.py's margin has 0)."""
     if mode not in MODES:
         raise ParameterError(f"mode must be one of {', '.join(MODES)}, got {mode!r}")
     if not (math.isfinite(a_max) and a_max >= 1.0):
         raise ParameterError(f"a_max must be a number >= 1, got {a_max!r}")
     score = scoring_pixels(pixels, n)
     if mode == "fit":
-        d, w, geometry, details = fit_parameters(score, n, aspect, sigma, rho, method, prefilter, control, report)
+        score_mask = None if mask is None else scoring_pixels(np.asarray(mask, np.float32)[..., None], n)[..., 0]
+        d, w, geometry, details = fit_parameters(score, n, aspect, sigma, rho, method, prefilter, control, report,
+                                                 score_mask)
         return Choice(mode, d, w, geometry, details)
     if mode == "paper":
         d, w, details = paper_parameters(score, sigma, rho, a_max)

@@ -30,6 +30,9 @@ def add_commands(subparsers, common):
     parser.add_argument("--prefilter", choices=lattice_texture.PREFILTERS, default=lattice_texture.DEFAULT_PREFILTER,
                         help="samples: fit (least squares for the reconstruction) or average (Voronoi-cell "
                              "means) (default %(default)s)")
+    parser.add_argument("--tileable", action="store_true",
+                        help="the source tiles: let the lattice's torus be the image itself (no margin beyond "
+                             "its right and top edges, so the texture repeats without a seam)")
     parser.add_argument("--out", required=True, help="the lattice texture, an .exr file")
     parser.add_argument("--reconstruct", metavar="FILE.exr",
                         help="also write the reconstruction at the source's resolution")
@@ -58,7 +61,7 @@ def bake_command(args):
             raise ParameterError("--reconstruct must differ from --out")
     image = image_io.read_image(args.image)
     result = run_interruptible(pipeline.bake_image, image, args.n, args.mode, args.method, args.prefilter,
-                               args.sigma, args.rho, args.a_max)
+                               args.sigma, args.rho, args.a_max, tileable=args.tileable)
     lattice_texture.save(result.texture, args.out, args.overwrite, "--out")
     record = result.record()
     record["out"] = args.out

@@ -23,7 +23,8 @@ RIDGE = 1e-9              # of the mean diagonal: keeps the system definite wher
 class NormalEquations:
     """A^T A as a stencil over lattice offsets, and A^T b, for one geometry, kernel and image."""
 
-    def __init__(self, geometry, pixels, method, control=None):
+    def __init__(self, geometry, pixels, method, control=None, mask=None):
+        """mask: optional (H, W) pixel weights (0 leaves a pixel out: the padding of domain.py)."""
         height, width, channels = pixels.shape
         n = geometry.n
         low, high = REACH[method]
@@ -33,10 +34,12 @@ class NormalEquations:
         stencil = np.zeros(n * side * side)
         rhs = np.zeros((n, channels))
         flat = pixels.reshape(-1, channels)
+        weight_of = None if mask is None else np.asarray(mask, dtype=np.float64).ravel()
         for r0, r1 in row_chunks(width, height):
             _check_cancel(control)
             cells = CellCoordinates(geometry, width, height, r0, r1)
             values = flat[r0 * width:r1 * width]
+            pixel_weight = 1.0 if weight_of is None else weight_of[r0 * width:r1 * width]
             chunk = [(np.broadcast_to(cells.corner(k1, k2), cells.frac_s.shape).ravel(),
                       np.broadcast_to(np.asarray(k1), cells.frac_s.shape).ravel(),
                       np.broadcast_to(np.asarray(k2), cells.frac_s.shape).ravel(),
@@ -44,6 +47,7 @@ class NormalEquations:
                      for k1, k2, w in taps(cells, method)]
             keys, weights = [], []
             for index_a, k1a, k2a, wa in chunk:
+                wa = wa * pixel_weight
                 for c in range(channels):
                     rhs[:, c] += np.bincount(index_a, weights=wa * values[:, c], minlength=n)
                 for _, k1b, k2b, wb in chunk:
@@ -62,8 +66,10 @@ class NormalEquations:
         self.neighbours = [(base + d1 * i1 + d2 * i2) % n for d1, d2 in self.offsets]
         self.diagonal = self.stencil[:, self.offsets.index((0, 0))].copy()
         self.rhs = rhs
-        self.total = float(np.sum(np.square(flat, dtype=np.float64)))      # b^T b over all channels
-        self.n, self.pixel_count, self.channels = n, width * height, channels
+        squares = np.sum(np.square(flat, dtype=np.float64), axis=1)
+        self.total = float(squares.sum() if weight_of is None else np.dot(squares, weight_of))   # b^T b
+        self.n, self.channels = n, channels
+        self.pixel_count = width * height if weight_of is None else float(weight_of.sum())
 
     def apply(self, x):
         """(A^T A) x for (n, C) x."""
@@ -138,7 +144,7 @@ def _fraction(norm, goal, rhs):
     return float(min(1.0, max(0.0, worst)))
 
 
-def fitted_samples(geometry, pixels, method, start, control=None, report=None):
+def fitted_samples(geometry, pixels, method, start, control=None, report=None, mask=None):
     """Least-squares samples of `method` for (H, W, C) pixels (see least_squares)."""
-    equations = NormalEquations(geometry, pixels, method, control)
+    equations = NormalEquations(geometry, pixels, method, control, mask)
     return least_squares(equations, start, control, report)

@@ -7,7 +7,11 @@ weight; the weights sum to 1.
 
 nearest  1 tap, the nearest corner: the Voronoi cell (the lattice pixel look).
 linear   3 taps, barycentric over the Delaunay triangle: the acute cell split
-         along b1 - b2 into (0, b1, b2) and (b1 + b2, b1, b2).
+         along b1 - b2 into (0, b1, b2) and (b1 + b2, b1, b2).  Where the
+         reduced cell is a rectangle (b1 . b2 = 0, e.g. the regular grid as a
+         rank-1 lattice) its four corners are cocircular, the Delaunay split is
+         arbitrary, and linear is bilinear over the rectangle: 4 taps, the
+         Linear filter of an ordinary image texture.
 
 A separable cubic B-spline in (s, t) (16 taps, least-squares fitted) was
 measured and left out: at 16384 texels it was no better than fitted linear
@@ -30,6 +34,8 @@ def taps(cells, method):
         k1, k2 = cells.nearest_corner()
         return [(k1, k2, 1.0)]
     s, t = cells.frac_s, cells.frac_t
+    if cells.gram[1] == 0.0:           # a rectangular cell (the regular grid): bilinear over it
+        return [(0, 0, (1.0 - s) * (1.0 - t)), (1, 0, s * (1.0 - t)), (0, 1, (1.0 - s) * t), (1, 1, s * t)]
     upper = (s + t >= 1.0).astype(np.int64)
     return [(upper, upper, np.where(upper, s + t - 1.0, 1.0 - s - t)),
             (1, 0, np.where(upper, 1.0 - t, s)),

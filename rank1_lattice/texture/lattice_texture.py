@@ -19,8 +19,9 @@ OpenEXR's own integer attributes are 32-bit):
   rank1:n, rank1:g "g1,g2", rank1:aspect "X,Y", rank1:basis "p1,q1,p2,q2",
   rank1:mode, rank1:d "dx,dy" and rank1:w (float repr, round-trip exact),
   rank1:source, rank1:source_size "W,H", rank1:transfer, rank1:layout,
-  rank1:method (the kernel the samples are for) and rank1:prefilter
-  (files without them are nearest, average).
+  rank1:method (the kernel the samples are for), rank1:prefilter and
+  rank1:pad "px,py" (domain.py; files without them are nearest, average,
+  0,0).
 Geometry and coordinates: see geometry.py (x right, y up, unit torus).
 """
 import dataclasses
@@ -54,6 +55,7 @@ class LatticeTexture:
     transfer: str = "linear"
     method: str = "nearest"        # the reconstruction kernel the samples are made for
     prefilter: str = "average"
+    pad: tuple = (0, 0)            # domain.py: texels beyond the source's right and top edges, in pixels
 
 
 def bake(image, geometry, control=None):
@@ -80,7 +82,7 @@ def bake(image, geometry, control=None):
 
 
 def bake_samples(pixels, geometry, method=DEFAULT_METHOD, prefilter=DEFAULT_PREFILTER, control=None,
-                 report=None):
+                 report=None, mask=None):
     """(n, C) samples of (H, W, C) pixels for `method`: cell averages, least-squares fitted if asked.
 
     report(iteration, fraction) follows the conjugate gradients of the fit.
@@ -90,7 +92,7 @@ def bake_samples(pixels, geometry, method=DEFAULT_METHOD, prefilter=DEFAULT_PREF
     averages = bake(image_io.Image(pixels, (), ""), geometry, control)
     if prefilter == "average" or method == "nearest":     # least squares for nearest is the average
         return averages
-    return fitted_samples(geometry, pixels, method, averages, control, report)
+    return fitted_samples(geometry, pixels, method, averages, control, report, mask)
 
 
 def bilinear_torus(pixels, col, row):
@@ -139,6 +141,7 @@ def metadata(texture):
         "rank1:layout": LAYOUT,
         "rank1:method": texture.method,
         "rank1:prefilter": texture.prefilter,
+        "rank1:pad": _pair_text(texture.pad),
     }
 
 
@@ -189,6 +192,7 @@ def load(path, parameter="FILE"):
                              f"or prefilter {prefilter!r}")
     direction = tuple(float(v) for v in meta.get("rank1:d", "1.0,0.0").split(","))
     size = _ints(meta.get("rank1:source_size", "0,0"), 2, "rank1:source_size")
+    pad = _ints(meta.get("rank1:pad", "0,0"), 2, "rank1:pad")
     return LatticeTexture(geometry, np.ascontiguousarray(samples), channels, meta.get("rank1:mode", ""),
                           direction, float(meta.get("rank1:w", "1.0")), meta.get("rank1:source", ""),
-                          size, meta.get("rank1:transfer", "linear"), method, prefilter)
+                          size, meta.get("rank1:transfer", "linear"), method, prefilter, pad)

@@ -12,7 +12,7 @@ import time
 import numpy as np
 
 from ..errors import Cancelled, ParameterError
-from . import baselines, choose as choose_mod, image_io, structure_tensor as st
+from . import baselines, choose as choose_mod, domain, image_io, structure_tensor as st
 from .geometry import aspect_of
 from .kernels import DEFAULT_METHOD
 from .lattice_texture import DEFAULT_PREFILTER, PREFILTERS, LatticeTexture, bake_samples
@@ -51,7 +51,7 @@ class BakeResult:
         return {
             "n": geometry.n, "g": list(geometry.g), "aspect": list(geometry.aspect),
             "basis": [list(b) for b in geometry.basis], "mode": self.choice.mode, "chosen": self.chosen,
-            "method": self.texture.method, "prefilter": self.texture.prefilter,
+            "method": self.texture.method, "prefilter": self.texture.prefilter, "pad": list(self.texture.pad),
             "d": list(self.choice.direction), "w": self.choice.width,
             "mse": self.mse, **self.ratios, "plain_prefilter": self.plain_prefilter,
             "regular_grid": list(self.grid), "mmd_g": list(self.mmd_g),
@@ -78,8 +78,12 @@ def _step(control, report, text, fraction):
 
 def bake_image(image, n, mode=choose_mod.DEFAULT_MODE, method=DEFAULT_METHOD, prefilter=DEFAULT_PREFILTER,
                sigma=st.DEFAULT_SIGMA, rho=st.DEFAULT_RHO, a_max=choose_mod.DEFAULT_A_MAX, baselines_too=True,
-               control=None, report=None):
-    """Bake an image_io.Image into a lattice texture; see BakeResult."""
+               control=None, report=None, tileable=False):
+    """Bake an image_io.Image into a lattice texture; see BakeResult.
+
+    tileable: the lattice's torus is the image itself (it repeats without a
+    seam); otherwise it has a margin (domain.py).
+    """
     n = check_n(n, image)
     check_method(method)
     if prefilter not in PREFILTERS:
@@ -87,7 +91,9 @@ def bake_image(image, n, mode=choose_mod.DEFAULT_MODE, method=DEFAULT_METHOD, pr
     image_io.check_finite(image)
     pixels = image.pixels
     height, width, _ = pixels.shape
-    aspect = aspect_of(width, height)
+    pad = domain.pad_for(n, width, height, tileable)
+    extended, mask = domain.padded(pixels, pad)
+    aspect = aspect_of(width + pad[0], height + pad[1])
     seconds = {}
     start = time.perf_counter()
 
@@ -97,20 +103,20 @@ def bake_image(image, n, mode=choose_mod.DEFAULT_MODE, method=DEFAULT_METHOD, pr
                                                                           low + (high - low) * fraction))
 
     _step(control, report, f"choosing the lattice ({mode})", 0.0)
-    choice = choose_mod.choose(pixels, n, aspect, mode, sigma, rho, a_max, method, prefilter, control,
-                               stage(0.0, 0.4))
+    choice = choose_mod.choose(extended, n, aspect, mode, sigma, rho, a_max, method, prefilter, control,
+                               stage(0.0, 0.4), mask)
     seconds["choose"] = time.perf_counter() - start
     _step(control, report, "samples", 0.4)
     t = time.perf_counter()
     fitting = stage(0.4, 0.6)
-    samples = bake_samples(pixels, choice.geometry, method, prefilter, control,
-                           None if fitting is None else lambda i, f: fitting(f"fitting samples (step {i})", f))
+    samples = bake_samples(extended, choice.geometry, method, prefilter, control,
+                           None if fitting is None else lambda i, f: fitting(f"fitting samples (step {i})", f), mask)
     seconds["samples"] = time.perf_counter() - t
     texture = LatticeTexture(choice.geometry, samples, image.channels, mode, tuple(choice.direction),
-                             choice.width, image.source, (width, height), image.transfer, method, prefilter)
+                             choice.width, image.source, (width, height), image.transfer, method, prefilter, pad)
     _step(control, report, f"reconstructing ({method})", 0.6)
     t = time.perf_counter()
-    recon = reconstruct(choice.geometry, samples, width, height, method, control)
+    recon = reconstruct(choice.geometry, samples, width, height, method, control, pad)
     seconds["reconstruct"] = time.perf_counter() - t
     mse = {"lattice": _mse(recon, pixels)}
     grid, mmd_g, plain_prefilter = (0, 0), (0, 0), ""
@@ -122,8 +128,8 @@ def bake_image(image, n, mode=choose_mod.DEFAULT_MODE, method=DEFAULT_METHOD, pr
         mse["regular"] = _mse(baselines.regular_grid(pixels, n, method, prefilter)[0], pixels)
         _step(control, report, "baselines: MMD lattice", 0.85)
         mmd = baselines.mmd_geometry(n, aspect, control)
-        mmd_samples = bake_samples(pixels, mmd, method, prefilter, control)
-        mse["mmd"] = _mse(reconstruct(mmd, mmd_samples, width, height, method, control), pixels)
+        mmd_samples = bake_samples(extended, mmd, method, prefilter, control, mask=mask)
+        mse["mmd"] = _mse(reconstruct(mmd, mmd_samples, width, height, method, control, pad), pixels)
         mmd_g = mmd.g
         seconds["baselines"] = time.perf_counter() - t
     seconds["total"] = time.perf_counter() - start

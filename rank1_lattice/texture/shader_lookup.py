@@ -1,8 +1,9 @@
 """What a shader needs to look a lattice texture up from UV, checked for float32 exactness (no bpy).
 
 Blender's shader math is float32.  The node group (blender/texture_nodes.py)
-computes the basis coordinates s = u s_u + v s_v, t = u t_u + v t_v of the
-wrapped UV (acute reduced basis b1, b2), the cell corner (floor s, floor t),
+wraps UV to [0, 1), scales it onto the lattice's torus (domain.py), computes
+the basis coordinates s = u s_u + v s_v, t = u t_u + v t_v of it (acute
+reduced basis b1, b2), the cell corner (floor s, floor t),
 and for each tap (k1, k2) of the kernel (kernels.py) the lattice point
     P = (floor s + k1) b1 + (floor t + k2) b2        (n-scaled integers)
 reduced mod n to (x, y), then its place in the file, L = x + floor(y / d)
@@ -33,8 +34,10 @@ def lookup_bound(geometry):
     return max(reach_s * abs(b1x) + reach_t * abs(b2x), reach_s * abs(b1y) + reach_t * abs(b2y), geometry.n)
 
 
-def lookup_constants(geometry, method):
-    """The shader's constants for a LatticeGeometry, or ParameterError past the 2^24 limit."""
+def lookup_constants(geometry, method, uv_scale=(1.0, 1.0)):
+    """The shader's constants for a LatticeGeometry, or ParameterError past the 2^24 limit.
+
+    uv_scale: texture coordinates -> the lattice's torus (domain.uv_scale; 1, 1 when tileable)."""
     if method not in METHODS:
         raise ParameterError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
     n = geometry.n
@@ -49,7 +52,7 @@ def lookup_constants(geometry, method):
     g11, g12, g22 = (float(geometry.dot(a, b)) for a, b in (((b1x, b1y), (b1x, b1y)), ((b1x, b1y), (b2x, b2y)),
                                                             ((b2x, b2y), (b2x, b2y))))
     rows, width = sample_layout(n)
-    return {"method": method, "n": n, "bound": bound, "b1": (b1x, b1y), "b2": (b2x, b2y),
+    return {"method": method, "n": n, "uv_scale": tuple(float(v) for v in uv_scale), "bound": bound, "b1": (b1x, b1y), "b2": (b2x, b2y),
             "s": (sign * b2y, -sign * b2x), "t": (-sign * b1y, sign * b1x),
-            "d": n // math.gcd(geometry.g[0], n), "width": width, "rows": rows,
+            "d": n // math.gcd(geometry.g[0], n), "width": width, "rows": rows, "rectangular": g12 == 0.0,
             "g11": 1.0, "g12": g12 / g11, "g22": g22 / g11}      # costs are only compared: any scale
