@@ -68,14 +68,19 @@ def scene_quality(scene):
     """Errors of every sampler at every N (and what the footprint rule chose) on one scene."""
     prepared = Prepared(scene)
     ref, info = reference(prepared, QUALITY_REFERENCE_SPP)
-    errors, anisotropic = {}, {}
+    errors, anisotropic, kinds = {}, {}, []
     for name in samplers.SAMPLERS:
         errors[name] = []
         for n in QUALITY_SPP:
             pattern = samplers.make(name, n, 0, prepared.centre, 4.0)
             errors[name].append(rmse(render(prepared, pattern), ref))
             if name in samplers.PER_PIXEL:
-                anisotropic[name] = pattern.anisotropic_fraction
+                anisotropic.setdefault(name, []).append(pattern.anisotropic_fraction)
+            if name == "footprint":           # which candidate the edge score picked, per pixel
+                chosen = {}
+                for lattice in pattern.generators:
+                    chosen[lattice["kind"]] = chosen.get(lattice["kind"], 0) + lattice["pixels"] / pattern.index.size
+                kinds.append(chosen)
     others = [name for name in samplers.SAMPLERS if not name.startswith("footprint")]   # the paper's rule included
     best = [min(errors[name][i] for name in others) for i in range(len(QUALITY_SPP))]
     ratio = [f / b for f, b in zip(errors["footprint"], best)]
@@ -84,7 +89,7 @@ def scene_quality(scene):
     return {"errors": errors, "best_other": best, "footprint_over_best": ratio,
             "best_other_name": [min(others, key=lambda name: errors[name][i]) for i in range(len(QUALITY_SPP))],
             "slope_64_256": {name: slope(errors[name], list(QUALITY_SPP)) for name in samplers.SAMPLERS},
-            "anisotropic_pixels": anisotropic, "hit_pixels": float(hit.mean()),
+            "anisotropic_pixels": anisotropic, "footprint_kinds": kinds, "hit_pixels": float(hit.mean()),
             "median_axis_ratio": float(np.median(ratios[hit])) if hit.any() else None,
             "reference_error": info["estimated_error"],
             "reference_below_smallest": min(min(e) for e in errors.values()) / max(info["estimated_error"], 1e-30)}
@@ -140,11 +145,15 @@ def quality_markdown(data):
     lines += ["## Median over the held-out scenes", ""] + table(data["heldout_median"]) + [""]
     for name, r in data["scenes"].items():
         fraction = r["anisotropic_pixels"]
+        chosen = [", ".join(f"{kind} {100 * share:.0f}%" for kind, share in sorted(r["footprint_kinds"][i].items()))
+                  or "MMD everywhere" for i in range(len(spp))]
         lines += [f"## {name}: {r['summary']}", "",
                   f"Plane in {100 * r['hit_pixels']:.0f}% of the pixels, median footprint axis ratio "
-                  f"{r['median_axis_ratio'] or float('nan'):.2f}; anisotropic pixels: footprint rule "
-                  f"{100 * fraction['footprint']:.0f}%, paper's rule {100 * fraction['anisotropic']:.0f}%; reference's "
-                  f"own error {r['reference_error']:.1e} ({r['reference_below_smallest']:.0f}x below the smallest).", ""]
+                  f"{r['median_axis_ratio'] or float('nan'):.2f}. The paper's rule makes "
+                  f"{100 * fraction['anisotropic'][0]:.0f}% of the pixels anisotropic; the footprint sampler's edge "
+                  f"score picks, of all pixels, at N = {spp[2]}: {chosen[2]}; at N = {spp[-1]}: {chosen[-1]} (the rest "
+                  f"MMD). Reference's own error {r['reference_error']:.1e} ({r['reference_below_smallest']:.0f}x "
+                  f"below the smallest error).", ""]
         lines += table(r["errors"], r["footprint_over_best"]) + [""]
     targets = data["targets"]
     lines += ["## Targets (measured)", "",
@@ -200,13 +209,18 @@ def main():
     baseline = best_of(2, lambda: baseline_render(scene, SPP))
     rows = []
     setup = {}
+    start = time.perf_counter()
+    centres = prepared.centre                           # shared by every per-pixel sampler
+    centre_seconds = time.perf_counter() - start
     for name in samplers.SAMPLERS:
         start = time.perf_counter()
-        pattern = samplers.make(name, SPP, 0, prepared.centre, 4.0)
-        setup[name] = time.perf_counter() - start        # lattice searches (first use in this process)
+        pattern = samplers.make(name, SPP, 0, centres, 4.0)
+        setup[name] = time.perf_counter() - start        # first call: lattice searches, cached per process
         seconds = best_of(3, lambda: render(prepared, pattern))
+        again = best_of(3, lambda: samplers.make(name, SPP, 0, centres, 4.0))   # per image, searches cached
         rows.append({"what": f"engine {name}, {SPP} spp", "seconds": seconds, "samples_per_second": samples / seconds,
-                     "speedup_over_baseline": baseline / seconds, "setup_seconds": setup[name]})
+                     "speedup_over_baseline": baseline / seconds, "setup_seconds": setup[name],
+                     "per_image_setup_seconds": again})
     if not args.no_cycles:
         with tempfile.TemporaryDirectory() as folder:
             cycles = bpy_process.render_cycles(SCENE, folder, RESOLUTION, [SPP, SPP])["results"]
@@ -221,7 +235,10 @@ def main():
                  "samples_per_second": samples / SPP * REFERENCE_SPP / ref_seconds,
                  "speedup_over_baseline": baseline / SPP * REFERENCE_SPP / ref_seconds})
     engine16 = next(r for r in rows if r["what"].startswith("engine anisotropic"))
-    footprint16 = next(r for r in rows if r["what"].startswith("engine footprint"))
+    footprint16 = next(r for r in rows if r["what"].startswith("engine footprint,"))
+
+    def per_image(row):
+        return row["seconds"] + row["per_image_setup_seconds"]
     result = {
         "resolution": list(RESOLUTION), "spp": SPP, "cpus": os.cpu_count(), "machine": platform.machine(),
         "python": platform.python_version(),
@@ -230,6 +247,8 @@ def main():
         "rows": rows,
         "targets": {"engine_16spp_seconds": 0.2, "engine_16spp_measured": engine16["seconds"],
                     "footprint_over_anisotropic": footprint16["seconds"] / engine16["seconds"],
+                    "footprint_over_anisotropic_with_setup": per_image(footprint16) / per_image(engine16),
+                    "pixel_centres_seconds": centre_seconds,
                     "footprint_over_anisotropic_target": 1.5,
                     "reference_4096spp_seconds": 30.0, "reference_4096spp_measured": ref_seconds},
     }
@@ -238,16 +257,20 @@ def main():
     lines = [f"# Checkerboard renderer ({RESOLUTION[0]} x {RESOLUTION[1]}, sample scene)", "",
              f"Baseline (same run): {result['baseline']['what']}: {baseline:.3f} s "
              f"({samples / baseline / 1e6:.1f} M samples/s). {os.cpu_count()} CPUs, Python {platform.python_version()}.",
-             "", "| what | seconds | M samples/s | speed-up over baseline | lattice set-up s |", "|---|---:|---:|---:|---:|"]
+             "", "| what | seconds | M samples/s | speed-up over baseline | sampler set-up s, first / again |",
+             "|---|---:|---:|---:|---:|"]
     for row in rows:
-        setup_text = f"{row['setup_seconds']:.3f}" if "setup_seconds" in row else ""
+        setup_text = f"{row['setup_seconds']:.3f} / {row['per_image_setup_seconds']:.3f}" if "setup_seconds" in row else ""
         lines.append(f"| {row['what']} | {row['seconds']:.3f} | {row['samples_per_second'] / 1e6:.1f} | "
                      f"{row['speedup_over_baseline']:.1f}x | {setup_text} |")
     lines += ["", f"Targets of issue 5: {SPP} spp within 0.2 s (measured {engine16['seconds']:.3f} s for the "
                   f"anisotropic sampler); reference at {REFERENCE_SPP} spp within 30 s (measured {ref_seconds:.1f} s).",
               f"Target of issue 14: the footprint sampler renders within 1.5x of the paper's anisotropic sampler "
-              f"(measured {footprint16['seconds'] / engine16['seconds']:.2f}x; its lattice searches, once per "
-              f"process, took {footprint16['setup_seconds']:.2f} s)."]
+              f"(measured: {footprint16['seconds'] / engine16['seconds']:.2f}x for sampling and shading; "
+              f"{per_image(footprint16) / per_image(engine16):.2f}x per image with each sampler's set-up, its lattice "
+              f"searches already cached; the first image also searches: {footprint16['setup_seconds']:.2f} s against "
+              f"{engine16['setup_seconds']:.2f} s). The pixel centres (hits, normals, footprints), shared by the "
+              f"per-pixel samplers, take {centre_seconds:.3f} s per image."]
     write_text(os.path.join(args.out, "checkerboard.md"), "\n".join(lines) + "\n")
     print("\n".join(lines))
     if not args.no_quality:

@@ -65,7 +65,7 @@ SAMPLER_INFO = (
 SAMPLERS = tuple(name for name, _, _ in SAMPLER_INFO)
 LABELS = {name: label for name, label, _ in SAMPLER_INFO}
 PER_PIXEL = ("footprint", "footprint-isotropic", "anisotropic")      # samplers that read the pixel centres
-EDGE_QUANTUM = 32           # the footprint sampler compares Jacobians rounded to 1/32 of their largest row
+EDGE_QUANTUM = 32           # the footprint sampler compares Jacobians rounded to 1/32 of their largest entry
 DEFAULT_DIRECTION_BINS = 90
 DEFAULT_RATIO_BOUND = 1.0
 MAX_SPP = 1 << 20
@@ -255,7 +255,7 @@ def _footprint_pattern(n, centres, ratio_bound, bins, centre):
     iso_key = footprint_choice(footprints, ratio_bound, bins).ravel()
     usable = iso_key >= 0
     entries, iso_row = _keyed_entries(n, iso_key, lambda key: _isotropic_key(n, key, bins), _describe_isotropic)
-    line_key = np.where(usable, direction_bin(np.nan_to_num(footprints.major), bins).ravel(), -1)
+    line_key = np.where(usable, iso_key // (MAX_RATIO_BIN + 1), -1)          # the major axis's direction bin
     line_entries, line_row = _keyed_entries(
         n, line_key, lambda key: anisotropic_lattice(n, key * 180.0 / bins, 0.0),
         lambda lat: {"kind": "paper, w = 0", "angle": math.degrees(math.atan2(lat.direction[1], lat.direction[0]))
@@ -268,18 +268,22 @@ def _footprint_pattern(n, centres, ratio_bound, bins, centre):
     if usable.any():
         jacobian = footprints.jacobian.reshape(-1, 3, 2)[usable]
         size = np.abs(jacobian).max(axis=(1, 2), keepdims=True)
-        rounded = np.rint(jacobian / size * EDGE_QUANTUM).astype(np.int64)
-        combos, inverse = np.unique(np.concatenate([candidates[usable], rounded.reshape(-1, 6)], axis=1),
-                                    axis=0, return_inverse=True)
-        inverse = inverse.ravel()
-        combo_rows, combo_jacobians = combos[:, :3], combos[:, 3:].reshape(-1, 3, 2).astype(np.float64)
+        rounded = np.rint(jacobian / size * EDGE_QUANTUM).astype(np.int64).reshape(-1, 6)
+        # One int64 per pixel: its two cache keys (which fix the candidates) and the rounded J.
+        digits = 2 * EDGE_QUANTUM + 1
+        packed = iso_key[usable] * bins + line_key[usable]
+        for column in range(6):
+            packed = packed * digits + rounded[:, column] + EDGE_QUANTUM
+        _, first, inverse = np.unique(packed, return_index=True, return_inverse=True)
+        combo_rows = candidates[usable][first]
+        combo_jacobians = rounded[first].reshape(-1, 3, 2).astype(np.float64)
         scores = np.full(combo_rows.shape, np.inf)
         for entry in np.unique(combo_rows):
             points = lattice_points(n, entries[entry][0], centre)
             where = np.nonzero(combo_rows == entry)
             scores[where] = edge_score(points, combo_jacobians[where[0]])
         best = np.argmin(scores, axis=1)                      # ties: MMD, then isotropic, then the paper's
-        rows[usable] = combo_rows[np.arange(len(combos)), best][inverse]
+        rows[usable] = combo_rows[np.arange(len(first)), best][inverse.ravel()]
     return _lattice_table(n, entries, rows, centre)
 
 
