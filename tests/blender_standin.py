@@ -55,11 +55,34 @@ class WindowManager:
         self.progress.append("end")
 
 
+class TextLayout:
+    """Just enough of UILayout to read what a status bar draw function shows."""
+
+    def __init__(self):
+        self.texts = []
+        self.ui_units_x = 0
+
+    def row(self, **kwargs):
+        return self
+
+    def label(self, text="", **kwargs):
+        self.texts.append(text)
+
+    def progress(self, text="", factor=0.0, **kwargs):
+        assert 0.0 <= factor <= 1.0
+        self.texts.append(text)
+
+
 class Workspace:
     def __init__(self):
         self.status_texts = []
 
     def status_text_set(self, text):
+        """Records the text, or what a draw function (Blender takes one too) draws now."""
+        if callable(text):
+            header = types.SimpleNamespace(layout=TextLayout())
+            text(header, bpy.context)
+            text = " ".join(header.layout.texts)
         self.status_texts.append(text)
 
 

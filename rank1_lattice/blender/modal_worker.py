@@ -2,8 +2,8 @@
 
 The C core and numpy release the GIL, so a window-manager timer keeps the
 UI alive while the worker runs.  On each tick the operator's progress goes
-to the progress bar (its panel and the window manager's), the status bar
-and a redraw; Esc cancels through the Control; when the worker ends, the
+to its progress bars (in its panel, in the status bar, and the window
+manager's on the cursor) and a redraw; Esc cancels through the Control; when the worker ends, the
 result or the exception it raised is handed to the operator in the main
 thread.  The worker never touches bpy.
 
@@ -51,6 +51,15 @@ def draw_progress(layout, idname):
     return True
 
 
+def status_bar(idname):
+    """A status bar draw function (WorkSpace.status_text_set takes one): the job's progress bar."""
+    def draw(header, context):
+        row = header.layout.row()
+        row.ui_units_x = 18
+        draw_progress(row, idname)
+    return draw
+
+
 def redraw(context, area_types=None):
     """Tag areas (of the given types, or all) for redraw: panels show progress,
     and a button greyed while running is live again without a mouse-over."""
@@ -94,6 +103,7 @@ class ModalWorker:
         self._outcome = {}
         self._thread = threading.Thread(target=self._run, args=(work,), daemon=True)
         self.job = Job(self.bl_idname, context.scene, self._control, self._thread)
+        self._status_bar = status_bar(self.bl_idname)
         _jobs[self.bl_idname] = self.job
         self._thread.start()
         window_manager = context.window_manager
@@ -135,7 +145,7 @@ class ModalWorker:
                 self.job.text = text
             context.window_manager.progress_update(self.job.fraction)
             if context.workspace is not None:
-                context.workspace.status_text_set(f"{self.job.text} {100 * self.job.fraction:.0f}%   Esc: cancel")
+                context.workspace.status_text_set(self._status_bar)      # also redraws the status bar
             redraw(context, self.redraw_areas)
             return {'RUNNING_MODAL'}
         self._end(context)

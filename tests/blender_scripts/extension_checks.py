@@ -298,6 +298,7 @@ def check_modal_search_shows_progress_and_esc_cancels():
     assert scene_state() == before and wm.removed == wm.timers
     assert wm.progress[0] == ("begin", 0.0, 1.0) and wm.progress[-1] == "end"
     assert any(isinstance(value, float) and 0 < value <= 1 for value in wm.progress), wm.progress
+    # The status bar draws a progress bar with "Esc: cancel" while the search runs.
     assert any(text and "Esc: cancel" in text for text in workspace.status_texts)
     assert workspace.status_texts[-1] is None
     assert worker.running("rank1.search") is None and bpy.ops.rank1.search.poll()
@@ -365,6 +366,7 @@ class RecordingLayout:
         self.drawn = drawn
         self.use_property_split = self.use_property_decorate = False
         self.active = True
+        self.ui_units_x = 0
 
     @staticmethod
     def _check(function, kwargs):
@@ -451,12 +453,15 @@ def check_sidebar_shows_a_progress_bar_in_place_of_the_button():
     assert op.invoke(context, None) == {'RUNNING_MODAL'}
     try:
         running = draw(panel)
+        op.modal(context, standin.TICK)
+        in_status_bar = context.workspace.status_texts[-1]
     finally:
         op.modal(context, standin.ESC)
         assert standin.run_modal(op, context) == {'CANCELLED'}
     assert "rank1.search" in idle and "rank1.search" not in running
     (bar,) = [text for text in running if "Esc: cancel" in text]
     assert bar.startswith("Starting") or bar.startswith("Searching"), bar
+    assert "Esc: cancel" in in_status_bar
     assert len(running) == len(draw(panel)), "the panel changes height while searching"
     settings.n = 1024
 
