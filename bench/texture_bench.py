@@ -38,6 +38,7 @@ from rank1_lattice.texture.reconstruct import reconstruct  # noqa: E402
 N = 16384
 SIZE = 1024
 REPEATS = 3
+FIGURE_NS = (1024, 4096, 16384)     # `rank1 reproduce` adds 65536; left out here to keep the bench short
 MAX_WIDTH = 1024          # larger held-out photos are box-filtered to this width first (smaller than 4 n pixels: left out)
 TARGETS = {"oriented_mean_vs_plain": 0.6, "oriented_each_vs_plain": 0.75, "oriented_vs_same": 1.0,
            "other_each_vs_plain": 1.0, "bake_seconds": 2.0, "reconstruct_seconds": 0.3}
@@ -299,8 +300,8 @@ def main():
         table("Tuning set: the three bundled samples (the defaults were chosen on these)", tuning),
         table("Held-out set (generated here, or shipped by installed packages; not tuned on)", held),
         target_text, speed_markdown(speed_result),
-        "## Figures 13 and 14: every mode, both reconstructions, n = 1024 to 65536 (bundled samples)", ""])
-    summary = compare.run(args.out, overwrite=True, extra_markdown=text + "\n")
+        "## Figures 13 and 14: every mode, both reconstructions, n = 1024 to 16384 (bundled samples)", ""])
+    summary = compare.run(args.out, ns=FIGURE_NS, overwrite=True, extra_markdown=text + "\n")
     path = os.path.join(args.out, "texture.json")
     with open(path) as handle:
         data = json.load(handle)

@@ -48,7 +48,7 @@ from ..errors import ParameterError
 from . import structure_tensor as st
 from .baselines import box_down, geometry_of, grid_geometry, mmd_geometry
 from .geometry import cell_map
-from .fit import NormalEquations, least_squares
+from .fit import SCORING_TOLERANCE, NormalEquations, least_squares
 from .kernels import DEFAULT_METHOD
 from .lattice_texture import DEFAULT_PREFILTER, bake_samples
 from .reconstruct import reconstruct
@@ -191,7 +191,8 @@ def measure(score, geometry, method, prefilter, control=None, mask=None):
                           axis=2, dtype=np.float64)
         return float(squared.mean() if mask is None else np.sum(squared * mask) / np.sum(mask))
     equations = NormalEquations(geometry, score, method, control, mask)
-    return equations.error(least_squares(equations, equations.weighted_means(), control))
+    return equations.error(least_squares(equations, equations.weighted_means(), control,
+                                         tolerance=SCORING_TOLERANCE))
 
 
 def coarse_pixels(pixels, n):

@@ -16,6 +16,7 @@ from .geometry import CellCoordinates, _check_cancel, row_chunks
 from .kernels import REACH, taps
 
 TOLERANCE = 1e-6          # stop when every channel's residual is below this fraction of its right side
+SCORING_TOLERANCE = 1e-3  # enough to rank candidate lattices: the error is quadratic in the residual
 MAX_ITERATIONS = 300
 RIDGE = 1e-9              # of the mean diagonal: keeps the system definite where pixels are few
 
@@ -31,7 +32,7 @@ class NormalEquations:
         span = high - low
         side = 2 * span + 1                      # offsets dk in -span..span per axis
         self.offsets = [(d1, d2) for d1 in range(-span, span + 1) for d2 in range(-span, span + 1)]
-        stencil = np.zeros(n * side * side)
+        half = np.zeros(n * side * side)          # H: the pairs of taps a <= b of each pixel
         rhs = np.zeros((n, channels))
         flat = pixels.reshape(-1, channels)
         weight_of = None if mask is None else np.asarray(mask, dtype=np.float64).ravel()
@@ -46,23 +47,27 @@ class NormalEquations:
                       np.broadcast_to(np.asarray(w, dtype=np.float64), cells.frac_s.shape).ravel())
                      for k1, k2, w in taps(cells, method)]
             keys, weights = [], []
-            for index_a, k1a, k2a, wa in chunk:
+            for a, (index_a, k1a, k2a, wa) in enumerate(chunk):
                 wa = wa * pixel_weight
                 for c in range(channels):
                     rhs[:, c] += np.bincount(index_a, weights=wa * values[:, c], minlength=n)
-                for _, k1b, k2b, wb in chunk:
+                for _, k1b, k2b, wb in chunk[a:]:          # one triangle of the symmetric matrix
                     code = (k1b - k1a + span) * side + (k2b - k2a + span)
                     keys.append(index_a * (side * side) + code)
                     weights.append(wa * wb)
-            stencil += np.bincount(np.concatenate(keys), weights=np.concatenate(weights),
-                                   minlength=n * side * side)
-        stencil = stencil.reshape(n, side * side)
-        used = np.flatnonzero(np.any(stencil != 0.0, axis=0))        # offsets that occur at all
-        self.offsets = [self.offsets[k] for k in used]
-        self.stencil = stencil[:, used]
+            half += np.bincount(np.concatenate(keys), weights=np.concatenate(weights), minlength=n * side * side)
+        # A^T A = H + H^T less the diagonal counted twice: entry (j, j + o(d)) = H[j, d] + H[j + o(d), -d]
+        half = half.reshape(n, side * side)
         i1 = geometry.index_of(geometry.acute_basis[0])
         i2 = geometry.index_of(geometry.acute_basis[1])
         base = np.arange(n, dtype=np.int64)
+        stencil = np.empty_like(half)
+        for code, (d1, d2) in enumerate(self.offsets):
+            mirror = (-d1 + span) * side + (-d2 + span)
+            stencil[:, code] = half[:, code] + (half[(base + d1 * i1 + d2 * i2) % n, mirror] if code != mirror else 0.0)
+        used = np.flatnonzero(np.any(stencil != 0.0, axis=0))        # offsets that occur at all
+        self.offsets = [self.offsets[k] for k in used]
+        self.stencil = stencil[:, used]
         self.neighbours = [(base + d1 * i1 + d2 * i2) % n for d1, d2 in self.offsets]
         self.diagonal = self.stencil[:, self.offsets.index((0, 0))].copy()
         self.rhs = rhs
@@ -94,7 +99,7 @@ class NormalEquations:
         return np.where(weight[:, None] > 0.0, self.rhs / np.where(weight > 0.0, weight, 1.0)[:, None], 0.0)
 
 
-def least_squares(equations, start, control=None, report=None):
+def least_squares(equations, start, control=None, report=None, tolerance=TOLERANCE):
     """(n, C) float32 samples minimising ||A x - b||^2, by preconditioned conjugate gradients.
 
     start: the (n, C) values to begin from and to keep where no pixel
@@ -117,7 +122,7 @@ def least_squares(equations, start, control=None, report=None):
     z = residual / diag[:, None]
     direction = z.copy()
     rz = np.sum(residual * z, axis=0)
-    goal = (TOLERANCE * np.linalg.norm(rhs, axis=0)) ** 2
+    goal = (tolerance * np.linalg.norm(rhs, axis=0)) ** 2
     for iteration in range(MAX_ITERATIONS):
         if control is not None and control.cancelled:
             raise Cancelled("cancelled")
