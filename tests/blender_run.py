@@ -13,7 +13,10 @@ def blender_argv(script, *args):
     """The command line that runs `script` with `args` in the selected Blender."""
     binary = os.environ.get("RANK1_BLENDER")
     if binary:
-        return [binary, "-b", "--factory-startup", "--python", script, "--", *args]
+        # As with the bpy module: PYTHONPATH counts (Blender ignores it unless told),
+        # and an exception in the script is a failed exit status.
+        return [binary, "-b", "--factory-startup", "--python-use-system-env", "--python-exit-code", "1",
+                "--python", script, "--", *args]
     return [sys.executable, script, *args]
 
 
