@@ -1,5 +1,6 @@
 """Stand-ins for what a modal operator touches in a window, so the real
-operators' invoke/modal/cancel run inside the bpy module (no window there).
+operators' invoke/modal/cancel run inside the bpy module (no window there),
+and a recording UILayout for drawing panels, menus and redo panels.
 
 One copy for every Blender check script.  The stand-ins offer only what the
 real types offer (check_like_bpy), and record what the operator did: timers
@@ -133,3 +134,68 @@ def run_modal(operator, context, cancel_when=None, limit=60.0):
             return status
         time.sleep(0.01)
     raise AssertionError(f"{type(operator).__name__} did not end within {limit} s")
+
+
+class RecordingLayout:
+    """Stands in for UILayout in draw(): every prop and operator must exist,
+    and every keyword and icon must be one that UILayout takes."""
+
+    def __init__(self, drawn):
+        self.drawn = drawn
+        self.use_property_split = self.use_property_decorate = False
+        self.active = True
+        self.ui_units_x = 0
+
+    @staticmethod
+    def _check(function, kwargs):
+        parameters = bpy.types.UILayout.bl_rna.functions[function].parameters
+        assert set(kwargs) <= set(parameters.keys()), (function, kwargs)
+        if "icon" in kwargs:
+            assert kwargs["icon"] in parameters["icon"].enum_items.keys(), kwargs["icon"]
+
+    def prop(self, data, name, **kwargs):
+        self._check("prop", kwargs)
+        assert name in data.bl_rna.properties, f"{type(data).__name__} has no property {name!r}"
+        self.drawn.append(name)
+        if "text" in kwargs:
+            self.drawn.append(kwargs["text"])
+
+    def operator(self, idname, **kwargs):
+        self._check("operator", kwargs)
+        module, _, name = idname.partition(".")
+        getattr(getattr(bpy.ops, module), name).get_rna_type()      # raises if not registered
+        self.drawn.append(idname)
+
+    def menu(self, menu, **kwargs):
+        self._check("menu", kwargs)
+        assert hasattr(bpy.types, menu), menu
+        self.drawn.append(menu)
+
+    def label(self, **kwargs):
+        self._check("label", kwargs)
+        self.drawn.append(kwargs.get("text", ""))
+
+    def progress(self, **kwargs):
+        self._check("progress", kwargs)
+        assert 0.0 <= kwargs["factor"] <= 1.0
+        self.drawn.append(kwargs.get("text", ""))
+
+    def column(self, **kwargs):
+        self._check("column", kwargs)
+        return self
+
+    def row(self, **kwargs):
+        self._check("row", kwargs)
+        return self
+
+    def separator(self, **kwargs):
+        self._check("separator", kwargs)
+
+
+def draw(panel_or_function, **holder):
+    """What a panel's, menu's or operator's draw() (or a draw function) draws: the names of the
+    properties and operators, and the texts of labels and progress bars, in order."""
+    drawn = []
+    target = types.SimpleNamespace(layout=RecordingLayout(drawn), **holder)
+    getattr(panel_or_function, "draw", panel_or_function)(target, bpy.context)
+    return drawn

@@ -173,6 +173,28 @@ def check_operator_shows_the_sheet_in_an_image_editor():
     assert all(image.users >= 1 for image in images)
 
 
+@check
+def check_comparison_panel_shows_a_progress_bar_in_place_of_the_button():
+    """Render Properties > Comparison: the button, or while the comparison runs its progress bar."""
+    from rank1_lattice.blender import checkerboard_engine, checkerboard_ops
+    scene = open_scene()
+    settings = scene.rank1_checkerboard
+    settings.comparison_samples, settings.reference_samples, settings.use_cycles = "4", 1 << 17, False
+    settings.output, settings.overwrite = os.path.join(OUT, "panel"), True
+    panel = checkerboard_engine.RANK1_PT_checkerboard_comparison
+    idle = standin.draw(panel)
+    context = standin.window_context(workspace=None)
+    op = standin.operator_standin(checkerboard_ops.RANK1_OT_checkerboard_comparison)()
+    assert op.invoke(context, None) == {'RUNNING_MODAL'}
+    try:
+        running = standin.draw(panel)
+    finally:
+        op.modal(context, standin.ESC)
+        assert standin.run_modal(op, context, limit=300) == {'CANCELLED'}
+    assert "rank1.checkerboard_comparison" in idle and "rank1.checkerboard_comparison" not in running
+    assert any("Esc: cancel" in text for text in running) and len(running) == len(idle)
+
+
 def _temporary_blends():
     return {name for name in os.listdir(tempfile.gettempdir()) if name.startswith("rank1-checkerboard-")}
 

@@ -21,7 +21,8 @@ SCENE = scene_path("checkerboard")      # built by this Blender from sample_scen
 CHECKS = ["reader", "generated_coordinates", "engine_matches_numpy", "engine_reports",
           "operator_refuses_bad_scenes", "operator_comparison", "operator_shows_the_sheet_in_an_image_editor",
           "operator_refuses_existing_outputs_in_ui_words",
-          "operator_modal", "operator_modal_esc_stops_cycles"]
+          "operator_modal", "operator_modal_esc_stops_cycles",
+          "comparison_panel_shows_a_progress_bar_in_place_of_the_button"]
 
 
 @pytest.fixture(scope="module")

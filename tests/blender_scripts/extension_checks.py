@@ -31,6 +31,7 @@ import bpy  # noqa: E402
 import numpy as np  # noqa: E402
 
 import blender_standin as standin  # noqa: E402
+from blender_standin import draw  # noqa: E402
 from blender_harness import CHECKS, check, run  # noqa: E402
 
 MODULE_NAMES = ("properties", "preferences", "search_ops", "pointset_ops", "panels", "menus",
@@ -350,75 +351,11 @@ def check_file_saved_mid_search_reopens_with_the_search_button():
     op._thread.join(10)
     assert not op._thread.is_alive() and worker.running("rank1.search") is None
     assert bpy.ops.rank1.search.poll()
-    drawn = []
-    MODULES["panels"].RANK1_PT_search.draw(types.SimpleNamespace(layout=RecordingLayout(drawn)), bpy.context)
+    drawn = draw(MODULES["panels"].RANK1_PT_search)
     assert "rank1.search" in drawn and not any("Esc" in text for text in drawn), drawn
     # The stand-in's own modal loop ends too: the scene it started in is gone.
     assert standin.run_modal(op, context) == {'CANCELLED'}
     bpy.context.scene.rank1.n = 1024
-
-
-class RecordingLayout:
-    """Stands in for UILayout in draw(): every prop and operator must exist,
-    and every keyword and icon must be one that UILayout takes."""
-
-    def __init__(self, drawn):
-        self.drawn = drawn
-        self.use_property_split = self.use_property_decorate = False
-        self.active = True
-        self.ui_units_x = 0
-
-    @staticmethod
-    def _check(function, kwargs):
-        parameters = bpy.types.UILayout.bl_rna.functions[function].parameters
-        assert set(kwargs) <= set(parameters.keys()), (function, kwargs)
-        if "icon" in kwargs:
-            assert kwargs["icon"] in parameters["icon"].enum_items.keys(), kwargs["icon"]
-
-    def prop(self, data, name, **kwargs):
-        self._check("prop", kwargs)
-        assert name in data.bl_rna.properties, f"{type(data).__name__} has no property {name!r}"
-        self.drawn.append(name)
-        if "text" in kwargs:
-            self.drawn.append(kwargs["text"])
-
-    def operator(self, idname, **kwargs):
-        self._check("operator", kwargs)
-        module, _, name = idname.partition(".")
-        getattr(getattr(bpy.ops, module), name).get_rna_type()      # raises if not registered
-        self.drawn.append(idname)
-
-    def menu(self, menu, **kwargs):
-        self._check("menu", kwargs)
-        assert hasattr(bpy.types, menu), menu
-        self.drawn.append(menu)
-
-    def label(self, **kwargs):
-        self._check("label", kwargs)
-        self.drawn.append(kwargs.get("text", ""))
-
-    def progress(self, **kwargs):
-        self._check("progress", kwargs)
-        assert 0.0 <= kwargs["factor"] <= 1.0
-        self.drawn.append(kwargs.get("text", ""))
-
-    def column(self, **kwargs):
-        self._check("column", kwargs)
-        return self
-
-    def row(self, **kwargs):
-        self._check("row", kwargs)
-        return self
-
-    def separator(self, **kwargs):
-        self._check("separator", kwargs)
-
-
-def draw(panel_or_function, **holder):
-    drawn = []
-    target = types.SimpleNamespace(layout=RecordingLayout(drawn), **holder)
-    getattr(panel_or_function, "draw", panel_or_function)(target, bpy.context)
-    return drawn
 
 
 @check
