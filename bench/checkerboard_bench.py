@@ -210,8 +210,11 @@ def main():
     rows = []
     setup = {}
     start = time.perf_counter()
-    centres = prepared.centre                           # shared by every per-pixel sampler
+    centres = prepared.centre                           # hits and normals: every per-pixel sampler
     centre_seconds = time.perf_counter() - start
+    start = time.perf_counter()
+    centres.footprints                                  # the footprint samplers only
+    footprint_seconds = time.perf_counter() - start
     for name in samplers.SAMPLERS:
         start = time.perf_counter()
         pattern = samplers.make(name, SPP, 0, centres, 4.0)
@@ -237,8 +240,8 @@ def main():
     engine16 = next(r for r in rows if r["what"].startswith("engine anisotropic"))
     footprint16 = next(r for r in rows if r["what"].startswith("engine footprint,"))
 
-    def per_image(row):
-        return row["seconds"] + row["per_image_setup_seconds"]
+    def per_image(row, extra=0.0):
+        return row["seconds"] + row["per_image_setup_seconds"] + centre_seconds + extra
     result = {
         "resolution": list(RESOLUTION), "spp": SPP, "cpus": os.cpu_count(), "machine": platform.machine(),
         "python": platform.python_version(),
@@ -247,8 +250,8 @@ def main():
         "rows": rows,
         "targets": {"engine_16spp_seconds": 0.2, "engine_16spp_measured": engine16["seconds"],
                     "footprint_over_anisotropic": footprint16["seconds"] / engine16["seconds"],
-                    "footprint_over_anisotropic_with_setup": per_image(footprint16) / per_image(engine16),
-                    "pixel_centres_seconds": centre_seconds,
+                    "footprint_over_anisotropic_per_image": per_image(footprint16, footprint_seconds) / per_image(engine16),
+                    "pixel_centres_seconds": centre_seconds, "footprints_seconds": footprint_seconds,
                     "footprint_over_anisotropic_target": 1.5,
                     "reference_4096spp_seconds": 30.0, "reference_4096spp_measured": ref_seconds},
     }
@@ -267,10 +270,10 @@ def main():
                   f"anisotropic sampler); reference at {REFERENCE_SPP} spp within 30 s (measured {ref_seconds:.1f} s).",
               f"Target of issue 14: the footprint sampler renders within 1.5x of the paper's anisotropic sampler "
               f"(measured: {footprint16['seconds'] / engine16['seconds']:.2f}x for sampling and shading; "
-              f"{per_image(footprint16) / per_image(engine16):.2f}x per image with each sampler's set-up, its lattice "
-              f"searches already cached; the first image also searches: {footprint16['setup_seconds']:.2f} s against "
-              f"{engine16['setup_seconds']:.2f} s). The pixel centres (hits, normals, footprints), shared by the "
-              f"per-pixel samplers, take {centre_seconds:.3f} s per image."]
+              f"{per_image(footprint16, footprint_seconds) / per_image(engine16):.2f}x per image, counting each "
+              f"sampler's set-up with its lattice searches cached, the pixel-centre hits ({centre_seconds:.3f} s, both) "
+              f"and the footprints ({footprint_seconds:.3f} s, footprint only); the first image also searches: "
+              f"{footprint16['setup_seconds']:.2f} s against {engine16['setup_seconds']:.2f} s)."]
     write_text(os.path.join(args.out, "checkerboard.md"), "\n".join(lines) + "\n")
     print("\n".join(lines))
     if not args.no_quality:

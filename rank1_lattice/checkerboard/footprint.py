@@ -9,7 +9,7 @@ footprint's axes on the image plane, sqrt of its eigenvalues their lengths:
 the larger one's direction is where the pixel is stretched most on the
 plane, and their quotient is the footprint's axis ratio (1: a circle).
 
-J comes from the transfer of ray differentials onto a plane (Igehy 1999):
+J comes from the transfer of ray differentials onto a plane:
 the ray X(s) = O(s) + t(s)·D(s) meets n·(X - P) = 0 at
 t = n·(P - O) / (n·D), so
 
@@ -41,26 +41,39 @@ class Footprints:
 
 
 def texture_jacobian(view, plane, sx, sy):
-    """d(texture x, y, z) / d(sx, sy) at image positions (sx, sy): shape (..., 3, 2)."""
+    """d(texture x, y, z) / d(sx, sy) at image positions (sx, sy): shape (..., 3, 2).
+
+    The rays are affine in s (perspective: D = D0 + sx·dD_x + sy·dD_y from a fixed
+    origin; orthographic: O = O0 + sx·dO_x + sy·dO_y along a fixed D), so each term of
+    T·dX = T·dO + t·T·dD - T·D·(n·dO + t·n·dD) / (n·D) is a few array operations.
+    """
     point, normal, local_from_world = plane_geometry(plane)
     texture = (np.array(plane.texture_matrix, dtype=np.float64) @ local_from_world)[:3, :3] * plane.scale
-    origins, directions = view.rays(sx, sy)
+    sx, sy = np.broadcast_arrays(np.asarray(sx, dtype=np.float64), np.asarray(sy, dtype=np.float64))
     size_x, size_y = view.pixel_size()
-    axes = (view.rotation[:, 0] * size_x, view.rotation[:, 1] * size_y)
-    n_d = directions @ normal
-    t = ((point - origins) @ normal) / n_d
+    axes = (view.rotation[:, 0] * size_x, view.rotation[:, 1] * size_y)     # d(ray)/d(sx), d(ray)/d(sy)
+    origins, directions = view.rays(0.0, 0.0)                                # the ray at s = 0
     columns = []
-    for axis in axes:
-        d_origin, d_direction = (axis, np.zeros(3)) if view.orthographic else (np.zeros(3), axis)
-        change = (d_origin @ normal + t * (d_direction @ normal)) / n_d
-        d_hit = d_origin + t[..., None] * d_direction - directions * change[..., None]
-        columns.append(d_hit @ texture.T)
+    if view.orthographic:                 # dD = 0, t·dD = 0: J is the same everywhere
+        n_d = directions @ normal
+        for axis in axes:
+            column = texture @ (axis - directions * (axis @ normal) / n_d)
+            columns.append(np.broadcast_to(column, sx.shape + (3,)))
+        return np.stack(columns, axis=-1)
+    n_d = directions @ normal + sx * (axes[0] @ normal) + sy * (axes[1] @ normal)
+    t = ((point - origins) @ normal) / n_d
+    texture_d = (texture @ directions + sx[..., None] * (texture @ axes[0])
+                 + sy[..., None] * (texture @ axes[1]))                      # T·D at every s
+    for axis in axes:                     # dO = 0
+        columns.append(t[..., None] * (texture @ axis - texture_d * ((axis @ normal) / n_d)[..., None]))
     return np.stack(columns, axis=-1)
 
 
 def footprint_form(jacobian):
     """M = JᵀJ for Jacobians (..., 3, 2)."""
-    return np.einsum("...ki,...kj->...ij", jacobian, jacobian)
+    x, y = jacobian[..., 0], jacobian[..., 1]
+    a, b, c = (x * x).sum(axis=-1), (x * y).sum(axis=-1), (y * y).sum(axis=-1)
+    return np.stack([np.stack([a, b], axis=-1), np.stack([b, c], axis=-1)], axis=-2)
 
 
 def axes_of(form):
@@ -77,12 +90,13 @@ def axes_of(form):
 def pixel_footprints(view, planes, plane_index):
     """Footprints at every pixel centre, given the plane each centre ray hits (-1: miss)."""
     width, height = view.resolution
-    sy, sx = np.mgrid[0:height, 0:width] + 0.5
+    sx, sy = np.arange(width) + 0.5, (np.arange(height) + 0.5)[:, None]
     jacobian = np.full((height, width, 3, 2), np.nan)
     for index, plane in enumerate(planes):
         hit = plane_index == index
         if hit.any():
-            jacobian[hit] = texture_jacobian(view, plane, sx[hit], sy[hit])
+            with np.errstate(divide="ignore", invalid="ignore"):     # rays parallel to the plane miss it
+                jacobian[hit] = texture_jacobian(view, plane, sx, sy)[hit]
     form = footprint_form(jacobian)
     major, ratio = axes_of(form)
     return Footprints(form, major, ratio, jacobian)

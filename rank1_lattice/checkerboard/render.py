@@ -45,8 +45,8 @@ class Prepared:
         each pixel centre, rows bottom-up."""
         if self._centre is None:
             distance, plane_index, direction = centre_hits(self.view, self.maps)
-            footprints = pixel_footprints(self.view, self.scene.planes, plane_index)
-            self._centre = PixelCentres(distance, direction, footprints)
+            self._centre = PixelCentres(distance, direction,
+                                        lambda: pixel_footprints(self.view, self.scene.planes, plane_index))
         return self._centre
 
 

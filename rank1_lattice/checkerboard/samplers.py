@@ -32,7 +32,6 @@ all points by that amount (modulo 1) puts their centroid on the pixel
 centre without changing the lattice; centre=False keeps the paper's
 uncentred points.
 """
-import dataclasses
 import functools
 import math
 
@@ -71,12 +70,19 @@ DEFAULT_RATIO_BOUND = 1.0
 MAX_SPP = 1 << 20
 
 
-@dataclasses.dataclass(frozen=True)
 class PixelCentres:
-    """What the per-pixel samplers read at each pixel centre (rows bottom-up)."""
-    distance: np.ndarray        # to the hit; inf on a miss
-    direction: np.ndarray       # image direction of the hit plane's normal (0 on a miss)
-    footprints: Footprints
+    """What the per-pixel samplers read at each pixel centre (rows bottom-up): distance to
+    the hit (inf on a miss), image direction of the hit plane's normal (0 on a miss) and the
+    footprints, computed on first use (only the footprint samplers need them)."""
+    def __init__(self, distance, direction, footprints):
+        self.distance, self.direction = distance, direction
+        self._footprints = footprints
+
+    @property
+    def footprints(self):
+        if callable(self._footprints):
+            self._footprints = self._footprints()
+        return self._footprints
 
 
 def check_spp(spp, parameter="spp"):
@@ -297,6 +303,8 @@ def make(name, n, seed=0, pixel_centres=None, threshold=None, bins=DEFAULT_DIREC
     centre: centre the lattices in the pixel (see above).
     """
     n = check_spp(n)
+    if isinstance(bins, bool) or not isinstance(bins, (int, np.integer)) or not 1 <= bins <= 360:
+        raise ParameterError(f"bins must be an integer in 1..360 directions, got {bins!r}")  # keys fit in int64
     if name == "jittered":
         return Jittered(n, seed)
     if name == "random":
