@@ -49,9 +49,9 @@ class UVGrid:
         # Barycentric solve per triangle: (b1, b2) = M⁻¹ (q - w0), M = [w1 - w0, w2 - w0].
         e1, e2 = w[:, 1] - w[:, 0], w[:, 2] - w[:, 0]
         det = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
-        # One row per triangle, gathered at once: origin u, v and the inverse's four entries.
-        self.params = np.stack([w[:, 0, 0], w[:, 0, 1], e2[:, 1] / det, -e2[:, 0] / det,
-                                -e1[:, 1] / det, e1[:, 0] / det], axis=1)
+        # Per triangle: origin u, v and the inverse's four entries, each contiguous (1D take is fastest).
+        self.params = tuple(np.ascontiguousarray(a) for a in (
+            w[:, 0, 0], w[:, 0, 1], e2[:, 1] / det, -e2[:, 0] / det, -e1[:, 1] / det, e1[:, 0] / det))
 
     def _sides(self, w, count):
         """Cells per axis: about the median triangle's UV extent on each axis (so a
@@ -69,17 +69,19 @@ class UVGrid:
         count = len(queries)
         triangle = np.full(count, -1, dtype=np.int64)
         bary = np.zeros((count, 3))
-        c = np.floor((queries - self.lo) * self.scale).astype(np.int64)
-        valid = (c >= 0).all(axis=1) & (c < self.side).all(axis=1)
-        cell = c[valid, 1] * self.side[0] + c[valid, 0]
+        qu, qv = np.ascontiguousarray(queries[:, 0]), np.ascontiguousarray(queries[:, 1])
+        cu = np.floor((qu - self.lo[0]) * self.scale[0]).astype(np.int64)
+        cv = np.floor((qv - self.lo[1]) * self.scale[1]).astype(np.int64)
+        valid = (cu >= 0) & (cu < self.side[0]) & (cv >= 0) & (cv < self.side[1])
         point = np.flatnonzero(valid)
+        cell = cv.take(point) * self.side[0] + cu.take(point)
         by_cell = np.argsort(cell, kind="stable")      # neighbouring queries share triangles: cache-friendly gathers
-        cell, point = cell[by_cell], point[by_cell]
-        first, tests = self.cell_start[cell], self.cell_count[cell]
-        keep = tests > 0
-        point, first, tests = point[keep], first[keep], tests[keep]
+        cell, point = cell.take(by_cell), point.take(by_cell)
+        first, tests = self.cell_start.take(cell), self.cell_count.take(cell)
+        keep = np.flatnonzero(tests > 0)
+        point, first, tests = point.take(keep), first.take(keep), tests.take(keep)
         # Work in cell order (slot s holds query point[s]) and scatter back once at the end.
-        u, v = queries[point, 0], queries[point, 1]
+        u, v = qu.take(point), qv.take(point)
         found_triangle = np.full(len(point), -1, dtype=np.int64)
         found_b1, found_b2 = np.zeros(len(point)), np.zeros(len(point))
         slot = np.arange(len(point))
@@ -87,20 +89,28 @@ class UVGrid:
         # Round k tests every unresolved point against the k-th triangle of its cell, so the
         # first hit is the lowest triangle; most points resolve in the first rounds.
         while len(slot):
-            t = self.cell_triangles[first + k]
-            p = self.params[t]
-            du, dv = u - p[:, 0], v - p[:, 1]
-            b1 = p[:, 2] * du + p[:, 3] * dv
-            b2 = p[:, 4] * du + p[:, 5] * dv
-            hit = (b1 >= -EDGE_TOLERANCE) & (b2 >= -EDGE_TOLERANCE) & (b1 + b2 <= 1.0 + EDGE_TOLERANCE)
+            t = self.cell_triangles.take(first + k)
+            origin_u, origin_v, m00, m01, m10, m11 = (a.take(t) for a in self.params)
+            du, dv = u - origin_u, v - origin_v
+            b1 = m00 * du
+            b1 += m01 * dv
+            b2 = m10 * du
+            b2 += m11 * dv
+            hit = b1 >= -EDGE_TOLERANCE
+            hit &= b2 >= -EDGE_TOLERANCE
+            hit &= b1 + b2 <= 1.0 + EDGE_TOLERANCE
             done = slot[hit]
             found_triangle[done], found_b1[done], found_b2[done] = t[hit], b1[hit], b2[hit]
             k += 1
-            more = ~hit & (tests > k)
-            slot, first, tests, u, v = slot[more], first[more], tests[more], u[more], v[more]
-        kept = found_triangle >= 0
-        point, t = point[kept], found_triangle[kept]
-        b = np.clip(np.stack([1.0 - found_b1[kept] - found_b2[kept], found_b1[kept], found_b2[kept]], axis=1), 0.0, None)
-        triangle[point] = self.triangle_ids[t]
-        bary[point] = b / b.sum(axis=1, keepdims=True)
+            more = ~hit
+            more &= tests > k
+            rest = np.flatnonzero(more)
+            slot, first, tests, u, v = (a.take(rest) for a in (slot, first, tests, u, v))
+        kept = np.flatnonzero(found_triangle >= 0)
+        point = point.take(kept)
+        b1, b2 = np.maximum(found_b1.take(kept), 0.0), np.maximum(found_b2.take(kept), 0.0)
+        b0 = np.maximum(1.0 - b1 - b2, 0.0)
+        total = b0 + b1 + b2                           # 1 unless an edge tolerance was clipped
+        triangle[point] = self.triangle_ids.take(found_triangle.take(kept))
+        bary[point] = np.stack([b0 / total, b1 / total, b2 / total], axis=1)
         return triangle, bary
