@@ -128,12 +128,16 @@ def check_area_and_errors():
           "scatter is one undo step with a redo panel (REGISTER, UNDO)")
 
 
-def instance_positions(obj):
-    """World positions of the instances `obj` makes, from the evaluated depsgraph."""
+def instance_matrices(obj):
+    """World matrices (K, 4, 4) of the instances `obj` makes, from the evaluated depsgraph."""
     depsgraph = bpy.context.evaluated_depsgraph_get()
-    found = [tuple(i.matrix_world.translation) for i in depsgraph.object_instances
+    found = [np.array(i.matrix_world) for i in depsgraph.object_instances
              if i.is_instance and i.parent is not None and i.parent.original == obj]
-    return np.array(found, dtype=np.float32).reshape(-1, 3)
+    return np.array(found, dtype=np.float64).reshape(-1, 4, 4)
+
+
+def instance_positions(obj):
+    return instance_matrices(obj)[:, :3, 3].astype(np.float32)
 
 
 def check_instances(sphere, points_obj):
@@ -149,6 +153,21 @@ def check_instances(sphere, points_obj):
         check(len(seen[density]) == int((rank < density).sum()), f"density {density}: instances where rank < density ({len(seen[density])})")
     check(np.allclose(seen[0.5], position[rank < 0.5], atol=1e-6) and np.allclose(seen[0.25], position[rank < 0.25], atol=1e-6),
           "thinning keeps the remaining instances exactly where they were")
+    # Aligned to the normal: each instance's Z axis is the point's normal (no jitter yet).
+    geometry_nodes.set_modifier_inputs(modifier, Density=1.0)
+    z_axes = instance_matrices(points_obj)[:, :3, 2]
+    z_axes /= np.linalg.norm(z_axes, axis=1, keepdims=True)
+    normal = attribute(points_obj.data, "normal", 3)
+    check(np.allclose(z_axes, normal, atol=1e-4), "instances are aligned to the normal attribute")
+    # Jitter is seeded by index: the instances that stay keep their rotation and scale.
+    geometry_nodes.set_modifier_inputs(modifier, **{"Scale Jitter": 0.5, "Rotation Jitter": 3.0, "Seed": 7})
+    full = instance_matrices(points_obj)
+    geometry_nodes.set_modifier_inputs(modifier, Density=0.5)
+    half = instance_matrices(points_obj)
+    scales = np.linalg.norm(full[:, :3, 0], axis=1)
+    check(scales.std() > 0.01 and np.allclose(half, full[rank < 0.5], atol=1e-6),
+          f"scale/rotation jitter varies (scale {scales.min():.3f}..{scales.max():.3f}) and is unchanged by thinning")
+    geometry_nodes.set_modifier_inputs(modifier, **{"Scale Jitter": 0.0, "Rotation Jitter": 0.0, "Seed": 0})
     # Density from a vertex group on the source: weight 1 for z > 0, 0 below.
     group = sphere.vertex_groups.new(name="top")
     group.add([v.index for v in sphere.data.vertices if v.co.z > 1e-6], 1.0, 'REPLACE')
