@@ -28,7 +28,8 @@ CHECKS = ["reader", "generated_coordinates", "engine_matches_numpy", "engine_rep
 @pytest.fixture(scope="module")
 def blender_checks(tmp_path_factory):
     out = tmp_path_factory.mktemp("blender")
-    env = dict(os.environ, XDG_CACHE_HOME=str(out / "cache"))
+    (out / "tmp").mkdir()       # a private temporary folder: the checks look for leftovers in it
+    env = dict(os.environ, XDG_CACHE_HOME=str(out / "cache"), TMPDIR=str(out / "tmp"))
     return run_checks(os.path.join(ROOT, "tests", "checkerboard_blender_checks.py"), SCENE, str(out), *CHECKS,
                       env=env, timeout=600)
 
