@@ -3,9 +3,12 @@
 # missing, or this fails with one line saying why).  The extension zip is
 # installed the way a user does, then tested headless and in the GUI under Xvfb.
 REALBLENDER := $(CURDIR)/tools/realblender/blender
-REALBLENDER_ENV := RANK1_BLENDER=$(REALBLENDER) RANK1_EXTENSION_ZIP=$(CURDIR)/$(EXT_ZIP)
+# The source-tree checks import the core from here (the installed zip brings its own).
+REALBLENDER_SITE := build/realblender-site
+REALBLENDER_ENV := RANK1_BLENDER=$(REALBLENDER) RANK1_EXTENSION_ZIP=$(CURDIR)/$(EXT_ZIP) \
+	PYTHONPATH=$(CURDIR):$(CURDIR)/$(REALBLENDER_SITE)
 # The Blender checks that run in either Blender (tests/blender_run.py), here in the real one.
-REALBLENDER_CHECKS ?= $(shell grep -l "blender_argv" tests/test_*.py 2>/dev/null)
+REALBLENDER_CHECKS ?= $(shell grep -l "^from blender_run import" tests/test_*.py 2>/dev/null)
 
 .PHONY: realblender-chroot test-realblender test-realblender-headless test-realblender-gui
 realblender-chroot:
@@ -13,7 +16,15 @@ realblender-chroot:
 
 test-realblender: test-realblender-headless test-realblender-gui
 
-test-realblender-headless: $(SETUP) $(EXT_ZIP) realblender-chroot
+# The core and matplotlib (the zip's cp313 wheels: Debian's Blender runs Python 3.13).
+$(REALBLENDER_SITE)/.stamp: $(CORE_STAMP) $(EXT_ZIP)
+	rm -rf $(@D) && mkdir -p $(@D)
+	for wheel in $(WHEEL_DIR)/rank1_lattice_core-*-linux_x86_64.whl build/extension_wheels/linux-x64/*-cp313-*.whl \
+	             build/extension_wheels/linux-x64/*-py3-none-any.whl build/extension_wheels/linux-x64/*-py2.py3-none-any.whl; do \
+	  $(PY53) -m zipfile -e $$wheel $(@D); done
+	touch $@
+
+test-realblender-headless: $(SETUP) $(EXT_ZIP) $(REALBLENDER_SITE)/.stamp realblender-chroot
 	$(REALBLENDER_ENV) $(PY53) -m pytest -q tests/realblender/test_headless.py $(REALBLENDER_CHECKS)
 
 # Screenshots and the driver's console go to build/realblender/.

@@ -28,7 +28,7 @@ def scene_path(name="checkerboard"):
         os.makedirs(os.path.dirname(path), exist_ok=True)
         partial = path[:-len(".blend")] + f".partial{os.getpid()}.blend"
         script = os.path.join(REPO, "sample_scenes", SCRIPTS[name])
-        env = dict(os.environ, PYTHONPATH=REPO)
+        env = dict(os.environ, PYTHONPATH=os.pathsep.join([REPO, os.environ.get("PYTHONPATH", "")]))
         built = subprocess.run(blender_argv(script, partial), capture_output=True, text=True, env=env, timeout=300)
         if built.returncode != 0 or not os.path.isfile(partial):
             raise RuntimeError(f"building {name}.blend failed:\n{built.stdout}{built.stderr}")

@@ -57,7 +57,7 @@ def source_checks(tmp_path_factory):
     pytest.importorskip("bpy")
     tmp_path = tmp_path_factory.mktemp("extension_source")
     env = private_user_env(tmp_path)
-    env["PYTHONPATH"] = REPO
+    env["PYTHONPATH"] = os.pathsep.join([REPO, os.environ.get("PYTHONPATH", "")])   # + a real Blender's core
     return run_check_script(CHECKS, "--source", cwd=REPO, env=env, timeout=300)
 
 

@@ -23,7 +23,7 @@ bpy.ops.wm.save_as_mainfile(filepath=sys.argv[-1])
 
 
 def _env(tmp_path):
-    return dict(os.environ, PYTHONPATH=REPO, HOME=str(tmp_path), BLENDER_USER_RESOURCES=str(tmp_path / "user"))
+    return dict(os.environ, PYTHONPATH=os.pathsep.join([REPO, os.environ.get("PYTHONPATH", "")]), HOME=str(tmp_path), BLENDER_USER_RESOURCES=str(tmp_path / "user"))
 
 
 def test_scatter_in_blender(tmp_path):

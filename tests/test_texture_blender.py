@@ -22,7 +22,7 @@ def checks(tmp_path_factory):
     home = tmp_path_factory.mktemp("texture_blender")
     work = home / "work"
     work.mkdir()
-    env = dict(os.environ, PYTHONPATH=REPO, HOME=str(home), BLENDER_USER_RESOURCES=str(home / "blender_user"))
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([REPO, os.environ.get("PYTHONPATH", "")]), HOME=str(home), BLENDER_USER_RESOURCES=str(home / "blender_user"))
     return run_checks(SCRIPT, str(work), env=env, cwd=REPO, timeout=600)
 
 
