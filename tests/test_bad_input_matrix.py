@@ -86,6 +86,7 @@ GOOD = {
     "bake": ["bake", "{w}/source.png", "--n", "64", "--out", "{w}/new.exr"],
     "checkerboard": ["checkerboard", "{w}/scene.json", "--out", "{w}/new_cb", "--spp", "1",
                      "--samplers", "random", "--reference-spp", "4", "--no-cycles"],
+    "scatter": ["scatter", "{w}/bad.blend", "--object", "Plane", "--count", "64", "--out", "{w}/new.blend"],
 }
 
 
@@ -183,6 +184,14 @@ def _cases():
     whole("checkerboard", ["checkerboard", "{w}/missing.blend", "--out", "{w}/new_cb"], "SCENE")
     whole("checkerboard", ["checkerboard", "{w}/bad.blend", "--out", "{w}/new_cb"], "SCENE")    # a Blender subprocess
     bad("checkerboard", "--out", ["{w}/notes.txt", "{w}/notes.txt/sub"])
+
+    bad("scatter", "--count", ["0", "-1", str(1 << 31)] + NUMBER_JUNK)
+    bad("scatter", "--repeat", ["0", "65", "abc", ""])
+    bad("scatter", "--base", ["0", "1", "abc"])
+    bad("scatter", "--g", ["a,b", "1", "1;2", ""])
+    bad("scatter", "--domain", ["bogus", ""])
+    whole("scatter", ["scatter", "{w}/missing.blend"] + GOOD["scatter"][2:], "SCENE")
+    whole("scatter", GOOD["scatter"], "SCENE")         # bad.blend: a Blender subprocess cannot read it
     bad("checkerboard", "--resolution", ["0x6", "8x0", "-8x6", "8,6", "8", "axb", "nanx6", f"{(1 << 16) + 1}x6", ""])
     bad("checkerboard", "--spp", ["0", "-1", "a", "1;2", "nan", ""])
     bad("checkerboard", "--samplers", ["bogus", "random;jittered"])
