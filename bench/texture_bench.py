@@ -217,7 +217,8 @@ def verdicts(held, speed_result):
          f"largest {oriented.get('max_vs_same', math.nan):.3f}"),
         ("held-out non-oriented: vs_plain <= 1 on every image", other.get("max_vs_plain", math.inf) <= 1.0,
          f"largest {other.get('max_vs_plain', math.nan):.3f}"),
-        ("default bake 1024x1024 RGB -> 16384 texels <= 2 s", t["bake"] <= 2.0, f"{t['bake']:.2f} s"),
+        ("default bake 1024x1024 RGB -> 16384 texels <= 2 s", t["bake"] <= 2.0,
+         f"{t['bake']:.2f} s wall, {t['bake_cpu']:.2f} s CPU"),
         ("reconstruction at 1024x1024 <= 0.3 s", t["reconstruct_linear"] <= 0.3, f"{t['reconstruct_linear']:.3f} s"),
     ]
     lines = ["### Targets (issue 10)", "", "| target | met | measured |", "|---|---|---|"]
@@ -226,16 +227,22 @@ def verdicts(held, speed_result):
 
 
 # ----------------------------------------------------------------- speed
-def median_time(function):
-    times = []
+def median_time(function, cpu=None):
+    """Median wall seconds of REPEATS runs; with a dict `cpu`, its "seconds" gets the median CPU
+    seconds of this process (close to the wall time of an unloaded machine: numpy here is one thread)."""
+    times, cpu_times = [], []
     for _ in range(REPEATS):
-        start = time.perf_counter()
+        start, start_cpu = time.perf_counter(), time.process_time()
         function()
         times.append(time.perf_counter() - start)
+        cpu_times.append(time.process_time() - start_cpu)
+    if cpu is not None:
+        cpu["seconds"] = statistics.median(cpu_times)
     return statistics.median(times)
 
 
 def speed():
+    load = os.getloadavg()[0]
     wood = image_io.read_image(compare.sample_paths()[0][1])
     pixels = baselines.bilinear_up(wood.pixels, SIZE, SIZE)
     source = image_io.Image(pixels, wood.channels, "wood 1024")
@@ -248,18 +255,21 @@ def speed():
 
     def bake():
         kept["result"] = pipeline.bake_image(source, N, baselines_too=False)
-    timings["bake"] = median_time(bake)
+    cpu = {}
+    timings["bake"] = median_time(bake, cpu)
+    timings["bake_cpu"] = cpu["seconds"]
     timings["bake_with_report"] = median_time(lambda: pipeline.bake_image(source, N))
     result = kept["result"]
     timings["bake_parts"] = {k: v for k, v in result.seconds.items()}
     geometry, samples = result.texture.geometry, result.texture.samples
     for method in ("nearest", "linear"):
         timings[f"reconstruct_{method}"] = median_time(
-            lambda method=method: reconstruct(geometry, samples, SIZE, SIZE, method))
+            lambda method=method: reconstruct(geometry, samples, SIZE, SIZE, method, pad=result.texture.pad), cpu)
+        timings[f"reconstruct_{method}_cpu"] = cpu["seconds"]
     ratios = {"bake": timings["bake"] / timings["plain_box_down"],
               "reconstruct_linear": timings["reconstruct_linear"] / timings["plain_bilinear_up"],
               "reconstruct_nearest": timings["reconstruct_nearest"] / timings["plain_bilinear_up"]}
-    return {"size": SIZE, "n": N, "repeats": REPEATS, "seconds": timings, "ratios": ratios,
+    return {"size": SIZE, "n": N, "repeats": REPEATS, "seconds": timings, "ratios": ratios, "load": load,
             "chosen": result.chosen, "machine": f"{platform.machine()}, {os.cpu_count()} CPUs, "
                                                 f"Python {platform.python_version()}"}
 
@@ -270,14 +280,18 @@ def speed_markdown(result):
     return "\n".join([
         "### Speed", "",
         f"{result['size']} x {result['size']} RGB (the wood grain upsampled) to {result['n']} texels, median of "
-        f"{result['repeats']} runs on {result['machine']}, shared with other jobs. Baseline in the same run, the "
+        f"{result['repeats']} runs on {result['machine']}, shared with other jobs (load average "
+        f"{result['load']:.1f} at the start). Baseline in the same run, the "
         f"plain texture: box downscale {t['plain_box_down'] * 1e3:.0f} ms, Lanczos-3 downscale "
         f"{t['plain_lanczos_down'] * 1e3:.0f} ms, bilinear upscale {t['plain_bilinear_up'] * 1e3:.0f} ms.", "",
-        "| step | seconds | ratio to the plain texture's step |", "|---|---|---|",
-        f"| default bake (choose by measured error, fitted samples) | {t['bake']:.2f} | {r['bake']:.0f}x box downscale |",
-        f"| default bake with the report's baselines (what `rank1 bake` runs) | {t['bake_with_report']:.2f} | - |",
-        f"| reconstruction 1024 x 1024, linear | {t['reconstruct_linear']:.3f} | {r['reconstruct_linear']:.1f}x bilinear upscale |",
-        f"| reconstruction 1024 x 1024, nearest | {t['reconstruct_nearest']:.3f} | {r['reconstruct_nearest']:.1f}x bilinear upscale |",
+        "| step | wall seconds | CPU seconds | ratio to the plain texture's step (wall) |", "|---|---|---|---|",
+        f"| default bake (choose by measured error, fitted samples) | {t['bake']:.2f} | {t['bake_cpu']:.2f} | "
+        f"{r['bake']:.0f}x box downscale |",
+        f"| default bake with the report's baselines (what `rank1 bake` runs) | {t['bake_with_report']:.2f} | - | - |",
+        f"| reconstruction 1024 x 1024, linear | {t['reconstruct_linear']:.3f} | {t['reconstruct_linear_cpu']:.3f} | "
+        f"{r['reconstruct_linear']:.1f}x bilinear upscale |",
+        f"| reconstruction 1024 x 1024, nearest | {t['reconstruct_nearest']:.3f} | {t['reconstruct_nearest_cpu']:.3f} | "
+        f"{r['reconstruct_nearest']:.1f}x bilinear upscale |",
         "", f"Parts of one default bake: {parts} (lattice chosen: {result['chosen']}).", ""])
 
 

@@ -189,3 +189,19 @@ def test_the_margin_removes_the_seam_and_tileable_keeps_the_torus():
     tiled = pipeline.bake_image(image_io.Image(stripes(96, 64, 0.0, period=12), ("R", "G", "B"), "s"), 384,
                                 "tensor", tileable=True)
     assert tiled.texture.pad == (0, 0) and tiled.ratios["vs_plain"] < 1.0
+
+
+def test_bake_reports_progress_to_the_control_and_cancels():
+    from rank1_lattice.control import Control
+    from rank1_lattice.errors import Cancelled
+    image = image_io.Image(stripes(96, 64, 30.0, period=7), ("R", "G", "B"), "s")
+    control, seen = Control(), []
+    pipeline.bake_image(image, 1024, control=control, report=lambda text, fraction: seen.append((text, fraction)))
+    fractions = [f for _, f in seen]
+    assert all(0.0 <= f <= 1.0 for f in fractions) and fractions[-1] == 1.0
+    assert any("fitting samples" in text for text, _ in seen) and any("candidate" in text for text, _ in seen)
+    assert control.progress == 1.0 and control.what.startswith("bake")
+    stopped = Control()
+    stopped.cancel()
+    with pytest.raises(Cancelled):
+        pipeline.bake_image(image, 1024, control=stopped)

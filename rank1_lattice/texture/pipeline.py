@@ -19,6 +19,7 @@ from .lattice_texture import DEFAULT_PREFILTER, PREFILTERS, LatticeTexture, bake
 from .reconstruct import check_method, reconstruct
 
 MIN_N = 4
+PROGRESS_STEPS = 1000
 
 
 @dataclasses.dataclass
@@ -70,8 +71,13 @@ def check_n(n, image):
 
 
 def _step(control, report, text, fraction):
-    if control is not None and control.cancelled:
-        raise Cancelled("cancelled")
+    """Cancel point; the stage's text and overall fraction go to report() and to the Control
+    (what the CLI's progress line draws)."""
+    if control is not None:
+        if control.cancelled:
+            raise Cancelled("cancelled")
+        control.what = f"bake: {text}"
+        control.report(int(PROGRESS_STEPS * fraction), PROGRESS_STEPS)
     if report is not None:
         report(text, fraction)
 
@@ -99,8 +105,7 @@ def bake_image(image, n, mode=choose_mod.DEFAULT_MODE, method=DEFAULT_METHOD, pr
 
     def stage(low, high):
         """report(text, fraction) mapped into [low, high] of the whole bake."""
-        return None if report is None else (lambda text, fraction: _step(control, report, text,
-                                                                          low + (high - low) * fraction))
+        return lambda text, fraction: _step(control, report, text, low + (high - low) * fraction)
 
     _step(control, report, f"choosing the lattice ({mode})", 0.0)
     choice = choose_mod.choose(extended, n, aspect, mode, sigma, rho, a_max, method, prefilter, control,
@@ -110,7 +115,7 @@ def bake_image(image, n, mode=choose_mod.DEFAULT_MODE, method=DEFAULT_METHOD, pr
     t = time.perf_counter()
     fitting = stage(0.4, 0.6)
     samples = bake_samples(extended, choice.geometry, method, prefilter, control,
-                           None if fitting is None else lambda i, f: fitting(f"fitting samples (step {i})", f), mask)
+                           lambda i, f: fitting(f"fitting samples (step {i})", f), mask)
     seconds["samples"] = time.perf_counter() - t
     texture = LatticeTexture(choice.geometry, samples, image.channels, mode, tuple(choice.direction),
                              choice.width, image.source, (width, height), image.transfer, method, prefilter, pad)
