@@ -3,7 +3,8 @@ first count points of a lattice sequence, and the aspect they are searched for.
 
 The aspect of a UV placement is the shape of its domain on the surface: the
 UV-area-weighted RMS lengths of ∂P/∂u and ∂P/∂v times the domain's UV
-width and height, as a ratio of small integers, so that the lattice is
+width and height (from at most 65,536 evenly strided triangles), as a ratio
+of small integers, so that the lattice is
 searched in the norm of the surface and not of the UV square.  The Area
 placement's square has no shape on the surface: 1:1.
 """
@@ -17,6 +18,7 @@ from .. import core
 from ..errors import ParameterError
 
 MAX_ASPECT_DENOMINATOR = 64
+ASPECT_SAMPLE = 1 << 16
 KINDS = ("LATTICE", "SEQUENCE")
 
 
@@ -41,7 +43,9 @@ class ScatterLattice:
 
 def uv_aspect(surface, lo, hi):
     """X:Y of the UV domain [lo, hi] measured on the surface (see the module text)."""
-    w, p = surface.uv, surface.corners
+    # An evenly strided sample of at most ASPECT_SAMPLE triangles estimates it as well (and fast).
+    step = max(1, -(-surface.count // ASPECT_SAMPLE))
+    w, p = surface.uv[::step], surface.corners[::step]
     e = np.stack([w[:, 1] - w[:, 0], w[:, 2] - w[:, 0]], axis=2)          # (T, 2, 2) UV edges as columns
     f = np.stack([p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]], axis=2)          # (T, 3, 2)
     det = e[:, 0, 0] * e[:, 1, 1] - e[:, 0, 1] * e[:, 1, 0]

@@ -35,7 +35,7 @@ class UVGrid:
         nx = cmax[:, 0] - cmin[:, 0] + 1
         per = nx * (cmax[:, 1] - cmin[:, 1] + 1)
         total = int(per.sum())
-        check_allocation(total * 40 + len(ids) * 64, f"a UV lookup grid of {total} cell entries")
+        check_allocation(total * 88 + len(ids) * 64, f"a UV lookup grid of {total} cell entries")
         first = np.repeat(np.cumsum(per) - per, per)
         local = np.arange(total, dtype=np.int64) - first
         nx_rep = np.repeat(nx, per)
@@ -49,9 +49,10 @@ class UVGrid:
         # Barycentric solve per triangle: (b1, b2) = M⁻¹ (q - w0), M = [w1 - w0, w2 - w0].
         e1, e2 = w[:, 1] - w[:, 0], w[:, 2] - w[:, 0]
         det = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
-        # Per triangle: origin u, v and the inverse's four entries, each contiguous (1D take is fastest).
-        self.params = tuple(np.ascontiguousarray(a) for a in (
-            w[:, 0, 0], w[:, 0, 1], e2[:, 1] / det, -e2[:, 0] / det, -e1[:, 1] / det, e1[:, 0] / det))
+        # Per grid entry (cell-major, like cell_triangles): its triangle's origin u, v and the
+        # inverse's four entries.  Queries sorted by cell then read them almost sequentially.
+        per_triangle = (w[:, 0, 0], w[:, 0, 1], e2[:, 1] / det, -e2[:, 0] / det, -e1[:, 1] / det, e1[:, 0] / det)
+        self.params = tuple(np.ascontiguousarray(a).take(self.cell_triangles) for a in per_triangle)
 
     def _sides(self, w, count):
         """Cells per axis: about the median triangle's UV extent on each axis (so a
@@ -89,8 +90,8 @@ class UVGrid:
         # Round k tests every unresolved point against the k-th triangle of its cell, so the
         # first hit is the lowest triangle; most points resolve in the first rounds.
         while len(slot):
-            t = self.cell_triangles.take(first + k)
-            origin_u, origin_v, m00, m01, m10, m11 = (a.take(t) for a in self.params)
+            entry = first + k
+            origin_u, origin_v, m00, m01, m10, m11 = (a.take(entry) for a in self.params)
             du, dv = u - origin_u, v - origin_v
             b1 = m00 * du
             b1 += m01 * dv
@@ -100,7 +101,7 @@ class UVGrid:
             hit &= b2 >= -EDGE_TOLERANCE
             hit &= b1 + b2 <= 1.0 + EDGE_TOLERANCE
             done = slot[hit]
-            found_triangle[done], found_b1[done], found_b2[done] = t[hit], b1[hit], b2[hit]
+            found_triangle[done], found_b1[done], found_b2[done] = self.cell_triangles.take(entry[hit]), b1[hit], b2[hit]
             k += 1
             more = ~hit
             more &= tests > k
