@@ -258,6 +258,7 @@ def time_big(big_count, repeats):
             (bpy.data.pointclouds if isinstance(data, bpy.types.PointCloud) else bpy.data.meshes).remove(data)
         result[f"{placement}_seconds"] = sorted(times)[len(times) // 2]
         result[f"{placement}_cpu_seconds"] = sorted(cpu)[len(cpu) // 2]
+        result[f"{placement}_cpu_seconds_min"] = min(cpu)
     result["load_average"] = os.getloadavg()[0]
     # Where the time goes (UV), each part on its own.
     start = time.perf_counter()
@@ -397,11 +398,11 @@ def markdown(rows, timing, count, picture):
               "count on the same mesh (evaluation only).", "",
               f"Load average during the run: {t['load_average']:.1f} on {t['cpu_count']} CPUs (a shared machine: "
               "wall times include waiting; CPU seconds are this process's own, all threads).", "",
-              "| what | wall seconds | CPU seconds | wall vs Blender Random |", "|---|---|---|---|",
-              f"| Rank-1 Scatter, UV ({t['UV_points']} points kept) | {t['UV_seconds']:.3f} | {t['UV_cpu_seconds']:.3f} | "
-              f"{t['UV_seconds'] / t['blender_random_seconds']:.2f}× |",
-              f"| Rank-1 Scatter, Area ({t['AREA_points']} points) | {t['AREA_seconds']:.3f} | {t['AREA_cpu_seconds']:.3f} | "
-              f"{t['AREA_seconds'] / t['blender_random_seconds']:.2f}× |",
+              "| what | wall seconds (median) | CPU seconds (median, min) | wall vs Blender Random |", "|---|---|---|---|",
+              f"| Rank-1 Scatter, UV ({t['UV_points']} points kept) | {t['UV_seconds']:.3f} | "
+              f"{t['UV_cpu_seconds']:.3f}, {t['UV_cpu_seconds_min']:.3f} | {t['UV_seconds'] / t['blender_random_seconds']:.2f}× |",
+              f"| Rank-1 Scatter, Area ({t['AREA_points']} points) | {t['AREA_seconds']:.3f} | "
+              f"{t['AREA_cpu_seconds']:.3f}, {t['AREA_cpu_seconds_min']:.3f} | {t['AREA_seconds'] / t['blender_random_seconds']:.2f}× |",
               f"| Blender Random ({t['count']} expected) | {t['blender_random_seconds']:.3f} | "
               f"{t['blender_random_cpu_seconds']:.3f} | 1.00× |", "",
               "UV run by part: " + ", ".join(f"{k} {v:.3f} s" for k, v in t["UV_parts"].items()) + ".", ""]
@@ -418,7 +419,7 @@ def main(argv):
     parser.add_argument("--out", required=True)
     parser.add_argument("--count", type=int, default=4096)
     parser.add_argument("--big-count", type=int, default=1_000_000)
-    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--picture-count", type=int, default=1500)
     parser.add_argument("--no-picture", action="store_true")
     args = parser.parse_args(argv)
