@@ -86,7 +86,7 @@ def test_command_line_on_the_blend_file_includes_cycles(tmp_path):
     for rows in summary["results"].values():
         assert [r["spp"] for r in rows] == [4, 9]
         for r in rows:
-            assert read_exr(r["image"]).shape == (16, 32, 3) and 0 < r["error"] < 0.5
+            assert read_exr(out / r["image"]).shape == (16, 32, 3) and 0 < r["error"] < 0.5   # relative to out
     assert sorted(p.name for p in out.iterdir() if p.suffix != ".exr") == [
         "comparison.json", "error_vs_spp.png", "error_vs_time.png", "index.md", "sheet_4spp.png"]
 
