@@ -45,7 +45,7 @@ def add_commands(subparsers, common):
     parser.add_argument("--samplers", type=_names, default=list(samplers.SAMPLERS),
                         help="comma-separated, among " + ", ".join(samplers.SAMPLERS))
     parser.add_argument("--threshold", type=real("--threshold", 0.0), default=compare.DEFAULT_THRESHOLD,
-                        help="distance beyond which anisotropic lattices are used (default %(default)s)")
+                        help="distance beyond which the paper's anisotropic lattices are used (default %(default)s)")
     parser.add_argument("--ratio-bound", type=real("--ratio-bound", 1.0), default=samplers.DEFAULT_RATIO_BOUND,
                         help="footprint sampler: smallest footprint axis ratio that gets an anisotropic lattice "
                              "(default %(default)s: every pixel whose footprint is not round)")
