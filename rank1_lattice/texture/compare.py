@@ -9,6 +9,7 @@ default bake), the MSE against the full-resolution source of
   paper, tensor, fit   the lattice each mode chooses, likewise;
 with the lattices chosen and the bake time of each mode; a log-log plot of
 MSE against n per image and a Figure-13-like sheet of magnified crops.
+Every lattice covers the image with the default bake's margin (domain.py).
 Every file is written through fileio.atomic_output: nothing is replaced
 unless overwrite.  reproduce(out_dir) runs it on the bundled samples.
 """
@@ -21,7 +22,7 @@ import numpy as np
 
 from .. import plot
 from ..fileio import atomic_output, check_output_path
-from . import baselines, choose as choose_mod, image_io
+from . import baselines, choose as choose_mod, domain, image_io
 from .geometry import aspect_of
 from .lattice_texture import bake_samples
 from .reconstruct import reconstruct
@@ -48,16 +49,21 @@ def _mse(a, b):
     return float(np.mean((a.astype(np.float64) - b) ** 2))
 
 
-def _lattice(pixels, geometry, method):
-    height, width, _ = pixels.shape
-    samples = bake_samples(pixels, geometry, method, SETTINGS[method])
-    return reconstruct(geometry, samples, width, height, method)
+def _lattice(extended, mask, size, pad, geometry, method):
+    """The lattice's reconstruction of the image (domain.py: its margin is fitted with no weight)."""
+    samples = bake_samples(extended, geometry, method, SETTINGS[method], mask=mask)
+    return reconstruct(geometry, samples, size[0], size[1], method, pad=pad)
 
 
 def compare_image(image, n, modes=MODES, keep=False):
-    """One row: {'n', 'grid', 'mmd_g', 'plain_prefilter', 'mse': {method: {kind: value}}, 'modes': {...}}."""
+    """One row: {'n', 'grid', 'mmd_g', 'plain_prefilter', 'mse': {method: {kind: value}}, 'modes': {...}}.
+
+    Every lattice covers the image and the default bake's margin (domain.py), as `rank1 bake` does."""
     pixels = image.pixels
-    aspect = aspect_of(image.width, image.height)
+    size = (image.width, image.height)
+    pad = domain.pad_for(n, *size)
+    extended, mask = domain.padded(pixels, pad)
+    aspect = aspect_of(size[0] + pad[0], size[1] + pad[1])
     mse = {m: {} for m in SETTINGS}
     pictures = {}
     plain, plain_prefilter, grid = baselines.plain_texture(pixels, n)
@@ -66,13 +72,14 @@ def compare_image(image, n, modes=MODES, keep=False):
     for method, prefilter in SETTINGS.items():
         mse[method]["plain"] = plain
         pictures[("regular", method)] = baselines.regular_grid(pixels, n, method, prefilter)[0]
-        pictures[("mmd", method)] = _lattice(pixels, mmd, method)
+        pictures[("mmd", method)] = _lattice(extended, mask, size, pad, mmd, method)
     chosen = {}
     for mode in modes:
         for method in SETTINGS:
             start = time.perf_counter()
-            choice = choose_mod.choose(pixels, n, aspect, mode, method=method, prefilter=SETTINGS[method])
-            pictures[(mode, method)] = _lattice(pixels, choice.geometry, method)
+            choice = choose_mod.choose(extended, n, aspect, mode, method=method, prefilter=SETTINGS[method],
+                                       mask=mask)
+            pictures[(mode, method)] = _lattice(extended, mask, size, pad, choice.geometry, method)
             seconds = time.perf_counter() - start
             entry = {"g": list(choice.geometry.g), "n": choice.geometry.n, "d": list(choice.direction),
                      "w": choice.width, "chosen": choice.details.get("chosen", "anisotropic"),
