@@ -98,3 +98,18 @@ def test_error_falls_with_more_samples_and_the_reference_estimates_its_own_error
     again, cached = reference(prepared, 4096, cache_dir=str(tmp_path))
     assert cached["cached"] and not info["cached"]
     np.testing.assert_array_equal(again, ref)
+
+
+def test_heldout_scenes_are_fixed_valid_and_show_a_checker():
+    from rank1_lattice.checkerboard.heldout import HELDOUT_COUNT, heldout_description, heldout_scenes
+    from rank1_lattice.checkerboard.scene import validate
+    scenes = heldout_scenes(resolution=(32, 16))
+    assert len(scenes) == HELDOUT_COUNT and [s.camera.type for _, _, s in scenes].count("ORTHO") == 2
+    assert heldout_description(3, resolution=(32, 16)) == heldout_description(3, resolution=(32, 16))
+    for name, summary, scene in scenes:
+        validate(scene)
+        image = render(Prepared(scene), samplers.make("jittered", 4, 0))
+        plane = scene.planes[0]
+        colours = [np.multiply(plane.color1, plane.strength), np.multiply(plane.color2, plane.strength)]
+        near = [np.abs(image - c).max(axis=-1) < 0.02 for c in colours]   # pixels inside one check
+        assert near[0].any() and near[1].any(), (name, summary)           # both checks are seen
