@@ -26,6 +26,7 @@ import pytest
 from blender_run import blender_argv
 from scenes import scene_path
 from rank1_lattice import cli
+from rank1_lattice.limits import MAX_ASPECT, MAX_BASE, MAX_K, MAX_M
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
@@ -112,12 +113,12 @@ def _cases():
         cases.append((command, args, names))
 
     integers = ["0", "-1", str(INT64_MAX + 1), str(2 ** 64)] + NUMBER_JUNK
-    aspects = ["0:1", "1:0", "-1:1", f"{(1 << 20) + 1}:1", "1,2", "1x2", "1:2:3", "a:b", "nan:1", "inf:1", "1.5:1", ""]
+    aspects = ["0:1", "1:0", "-1:1", f"{MAX_ASPECT + 1}:1", "1,2", "1x2", "1:2:3", "a:b", "nan:1", "inf:1", "1.5:1", ""]
     generators = ["1:37", "1;37", "1", "1,2,3", "a,b", "nan,1", "inf,1", f"{INT64_MAX + 1},1", "1.5,2", ""]
 
     bad("search", "--n", integers + ["5-3", "1-", "-5", "1,2", f"1-{INT64_MAX + 1}"])
     bad("search", "--method", ["bogus", "", "EXACT"])
-    bad("search", "--k", ["0", "-1", str((1 << 20) + 1)] + NUMBER_JUNK)
+    bad("search", "--k", ["0", "-1", str(MAX_K + 1)] + NUMBER_JUNK)
     bad("search", "--aspect", aspects)
 
     bad("mindist", "--n", integers)
@@ -126,11 +127,11 @@ def _cases():
     whole("mindist", ["mindist", "--n", "100", "--g", "0,0"], "gcd")
     bad("mindist", "--aspect", aspects)
 
-    bad("sequence", "--base", ["0", "1", "-1", str((1 << 31) + 1)] + NUMBER_JUNK)
-    bad("sequence", "--m-max", ["0", "-1", "63"] + NUMBER_JUNK)
-    bad("sequence", "--m-min", ["-1", "63"] + NUMBER_JUNK)
+    bad("sequence", "--base", ["0", "1", "-1", str(MAX_BASE + 1)] + NUMBER_JUNK)
+    bad("sequence", "--m-max", ["0", "-1", str(MAX_M + 1)] + NUMBER_JUNK)
+    bad("sequence", "--m-min", ["-1", str(MAX_M + 1)] + NUMBER_JUNK)
     whole("sequence", _replace(GOOD["sequence"], "--m-min", "5"), "m_min")          # > --m-max 4
-    bad("sequence", "--k", ["0", "-1", str((1 << 20) + 1)] + NUMBER_JUNK)
+    bad("sequence", "--k", ["0", "-1", str(MAX_K + 1)] + NUMBER_JUNK)
     bad("sequence", "--method", ["bogus", ""])
     whole("sequence", ["sequence", "--base", "3", "--m-max", "40"], "base**m_max")       # 3^40 > 2^63
     whole("sequence", ["sequence", "--base", str(1 << 31), "--m-max", "3"], "base**m_max")
