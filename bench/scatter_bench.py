@@ -25,7 +25,6 @@ import bpy
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-import rank1_lattice  # noqa: E402
 from rank1_lattice import scatter  # noqa: E402
 from rank1_lattice.blender import scatter_io, scatter_ops  # noqa: E402
 
