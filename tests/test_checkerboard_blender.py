@@ -59,7 +59,7 @@ def test_engine_shading_matches_cycles(tmp_path):
         image = read_exr(item["image"])
         assert image.shape == ref.shape
         errors[item["spp"]] = rmse(image, ref)
-        sky = ~np.isfinite(prepared.centre[0][::-1]).any(axis=1)
+        sky = ~np.isfinite(prepared.centre.distance[::-1]).any(axis=1)
         assert sky[:4].all()
         np.testing.assert_allclose(image[sky], ref[sky], atol=1e-5)   # Cycles: float colour round trip
         assert abs(float((image - ref).mean())) < 1e-3       # no bias
