@@ -60,11 +60,22 @@ def override(kind):
     return bpy.context.temp_override(window=window(), area=target, region=region)
 
 
+def main_x_window():
+    """The X window id of Blender's main window (not a Render or Preferences window)."""
+    ids = subprocess.run(["xdotool", "search", "--onlyvisible", "--name", "Blender"],
+                         capture_output=True, text=True).stdout.split()
+    names = {i: subprocess.run(["xdotool", "getwindowname", i], capture_output=True, text=True).stdout for i in ids}
+    main = [i for i in ids if "Render" not in names[i] and "Preferences" not in names[i]]
+    return main[0] if main else None
+
+
 def press(key):
-    """A real key press, with the pointer over the largest area of the window."""
+    """A real key press into the main window (focused: without a window manager, a
+    closed window can leave the focus nowhere), the pointer over its largest area."""
     target = max(window().screen.areas, key=lambda a: a.width * a.height)
     x, y = target.x + target.width // 2, window().height - (target.y + target.height // 2)
-    subprocess.run(["xdotool", "mousemove", str(x), str(y), "key", key], check=True)
+    focus = ["windowfocus", "--sync", main_x_window()] if main_x_window() else []
+    subprocess.run(["xdotool", *focus, "mousemove", str(x), str(y), "key", key], check=True)
 
 
 def job(idname):
@@ -278,6 +289,10 @@ def checkerboard():
     result("comparison_plot_has_text", plot is not None and _has_text(plot), plot.filepath if plot else "no plot")
     yield 1.0
     shot("comparison_done")
+    for extra in bpy.context.window_manager.windows[1:]:      # the render view: Esc must reach the main window
+        with bpy.context.temp_override(window=extra):
+            bpy.ops.wm.window_close()
+    yield 0.5
 
 
 def _has_text(image):
@@ -307,6 +322,18 @@ def save_and_reopen_mid_run():
               if key in getattr(scene, group).bl_rna.properties]
     result("run_state_is_not_scene_data", not stored, ", ".join(stored))
     shot("reopened_mid_run")
+
+    # Opening a file while a search runs stops it (the console is checked for tracebacks).
+    set_props(bpy.context.scene.rank1, **LONG_SEARCH)
+    with override('VIEW_3D'):
+        bpy.ops.rank1.search('INVOKE_DEFAULT')
+    yield until(lambda: job("rank1.search") is not None, 10)
+    bpy.ops.wm.open_mainfile(filepath=path)
+    start = time.monotonic()
+    yield until(lambda: job("rank1.search") is None, 30)
+    result("opening_a_file_stops_the_running_search", job("rank1.search") is None,
+           f"{time.monotonic() - start:.1f} s after the file was opened")
+    yield 2.0
 
 
 SCENARIOS = [settings_without_keyframes, search, point_set_and_redo, bake, checkerboard, save_and_reopen_mid_run]

@@ -29,6 +29,7 @@ BEHAVIOURS = [
     "comparison_button_live_after_run", "comparison_pictures_loaded_with_users",
     "comparison_sheet_opens_in_an_image_editor", "comparison_plot_has_text",
     "search_escape_cancels_again", "reopened_file_shows_the_search_button", "run_state_is_not_scene_data",
+    "opening_a_file_stops_the_running_search",
 ]
 
 
