@@ -9,7 +9,8 @@ import pytest
 import oracle
 import rank1_lattice as rl
 from rank1_lattice.checkerboard import edges, samplers
-from rank1_lattice.checkerboard.footprint import axes_of, footprint_form, scene_footprints, texture_jacobian
+from rank1_lattice.checkerboard.footprint import (Footprints, axes_of, footprint_form, scene_footprints,
+                                                  texture_jacobian)
 from rank1_lattice.checkerboard.heldout import heldout_scenes
 from rank1_lattice.checkerboard.projected_lattice import (FORM_SCALE, MAX_RATIO_BIN, direction_bin, hnf_lattices,
                                                           integer_form,
@@ -134,7 +135,7 @@ def test_cache_keys_and_the_bound():
     ratio = np.array([[1.05, 1.5, 3.0], [3.05, np.nan, 100.0]])
     major = np.zeros(shape + (2,))
     major[..., 1] = 1.0                                          # 90 degrees: direction bin 45
-    footprints = samplers.Footprints(np.full(shape + (2, 2), np.nan), major, ratio)
+    footprints = Footprints(np.full(shape + (2, 2), np.nan), major, ratio)
     keys = samplers.footprint_choice(footprints, 1.0)
     expected_steps = ratio_bin(np.array([3.0, 3.05, 100.0]))
     assert keys[0, 0] == -1                                      # bin 0 is isotropic: MMD

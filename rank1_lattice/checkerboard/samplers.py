@@ -40,7 +40,6 @@ import numpy as np
 from .. import core
 from ..errors import ParameterError
 from .edges import edge_score
-from .footprint import Footprints
 from .projected_lattice import MAX_RATIO_BIN, direction_bin, projected_lattice, ratio_bin
 
 # The one list of samplers: (name, label, description).  The CLI, the
