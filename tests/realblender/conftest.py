@@ -13,8 +13,9 @@ BLENDER = os.environ.get("RANK1_BLENDER")
 ZIP = os.environ.get("RANK1_EXTENSION_ZIP")
 RESULT = re.compile(r"^RANK1 (PASS|FAIL) ([\w.-]+)(?:: (.*))?$", re.M)
 
-if not (BLENDER and ZIP):
-    pytest.skip("needs a real Blender and the zip: run `make test-realblender`", allow_module_level=True)
+# Each test module here is marked with this.
+needs_real_blender = pytest.mark.skipif(not (BLENDER and ZIP),
+                                        reason="needs a real Blender and the zip: run `make test-realblender`")
 
 
 def results(output):

@@ -7,7 +7,9 @@ import time
 
 import pytest
 
-from conftest import REPO, console_problems, results
+from conftest import REPO, console_problems, needs_real_blender, results
+
+pytestmark = needs_real_blender
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 RUN = os.path.join(REPO, "tools", "realblender", "run")

@@ -6,7 +6,9 @@ import os
 
 import pytest
 
-from conftest import REPO, console_problems, results
+from conftest import REPO, console_problems, needs_real_blender, results
+
+pytestmark = needs_real_blender
 
 IMAGE = os.path.join(REPO, "sample_scenes", "images", "grace_hopper.jpg")
 OPERATOR_CHECKS = ["extension_enabled_from_user_repository", "search_exact_n56", "search_sequence_table1",
