@@ -168,6 +168,22 @@ def check_instances(sphere, points_obj):
     check(scales.std() > 0.01 and np.allclose(half, full[rank < 0.5], atol=1e-6),
           f"scale/rotation jitter varies (scale {scales.min():.3f}..{scales.max():.3f}) and is unchanged by thinning")
     geometry_nodes.set_modifier_inputs(modifier, **{"Scale Jitter": 0.0, "Rotation Jitter": 0.0, "Seed": 0})
+    # Density from an image read at the point's uv: black for u < 0.5, white beyond.
+    image = bpy.data.images.new("density", 64, 4, float_buffer=True)
+    pixels = np.ones((4, 64, 4), np.float32)
+    pixels[:, :32, :3] = 0.0
+    image.pixels.foreach_set(pixels.ravel())
+    image.update()
+    geometry_nodes.set_modifier_inputs(modifier, **{"Density": 1.0, "Density Image": image, "Use Density Image": True})
+    kept = instance_positions(points_obj)
+    u = attribute(points_obj.data, "uv", 2)[:, 0]
+    chosen = np.zeros(len(position), dtype=bool)
+    chosen[[int(np.argmin(np.abs(position - p).max(axis=1))) for p in kept]] = True
+    # Away from the pixels that blend black and white (the middle, and the seam where the image repeats).
+    white, black = (u > 0.52) & (u < 0.98), (u > 0.02) & (u < 0.48)
+    check(chosen[white].all() and not chosen[black].any(),
+          f"image density keeps the white half of the UV square ({chosen.sum()} instances, {white.sum()} clearly white)")
+    geometry_nodes.set_modifier_inputs(modifier, **{"Use Density Image": False})
     # Density from a vertex group on the source: weight 1 for z > 0, 0 below.
     group = sphere.vertex_groups.new(name="top")
     group.add([v.index for v in sphere.data.vertices if v.co.z > 1e-6], 1.0, 'REPLACE')
