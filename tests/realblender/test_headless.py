@@ -114,3 +114,18 @@ def test_scene_from_a_newer_blender_is_one_clear_line(user_blender, tmp_path):
     assert run.returncode == 2, run.output
     errors = [line for line in run.stderr.splitlines() if "SCENE" in line]
     assert len(errors) == 1 and "Traceback" not in run.output, run.output
+
+
+def test_every_sample_scene_builds_and_opens(user_blender, scene, tmp_path):
+    """The sample scripts, run by a user with the installed extension; each .blend opens again."""
+    points = tmp_path / "point_sets.blend"
+    built = user_blender.run("-b", "--python-exit-code", "1", "--python",
+                             os.path.join(REPO, "sample_scenes", "build_point_sets.py"), "--", "--out", str(points))
+    assert built.returncode == 0 and points.is_file(), built.output
+    for path, expected in ((scene, "Checker Plane"), (str(points), None)):
+        opened = user_blender.run("-b", path, "--python-exit-code", "1", "--python-expr",
+                                  "import bpy; print('OBJECTS', sorted(o.name for o in bpy.data.objects))")
+        assert opened.returncode == 0 and "OBJECTS" in opened.stdout, opened.output
+        assert "newer version" not in opened.output and "Traceback" not in opened.output, opened.output
+        if expected:
+            assert expected in opened.stdout, opened.stdout
