@@ -226,6 +226,14 @@ def check_lattice_points_nodes():
     except rank1_lattice.errors.ParameterError as error:
         failed = str(error)
     check("1..65536" in failed, f"n beyond 2^16: {failed}")
+    before = len(bpy.data.objects)
+    for g in ((2, 2), (0, 0)):
+        try:
+            bpy.ops.rank1.add_lattice_points(n=4, g=g)
+            failed = ""
+        except RuntimeError as error:
+            failed = str(error)
+        check("gcd" in failed and len(bpy.data.objects) == before, f"nodes refuse g = {g} for n = 4 ({failed.strip()})")
 
 
 rank1_lattice.register()

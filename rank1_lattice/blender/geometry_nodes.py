@@ -23,6 +23,7 @@ density removes points and never moves the ones that stay.
 """
 import bpy
 
+from .. import core
 from ..errors import ParameterError
 
 LATTICE_POINTS = "Rank-1 Lattice Points"
@@ -39,6 +40,7 @@ def check_node_lattice(n, g):
     for name, value in zip(("g1", "g2"), g):
         if not 0 <= value <= MAX_NODE_G:
             raise ParameterError(f"{name} must be an integer in 0..{MAX_NODE_G} for the nodes, got {value}")
+    core.check_generator(n, g)        # gcd(g1, g2, n) = 1, or it is no rank-1 lattice of n points
 
 
 # ----------------------------------------------------------------- helpers
