@@ -63,7 +63,10 @@ SAMPLER_INFO = (
 SAMPLERS = tuple(name for name, _, _ in SAMPLER_INFO)
 LABELS = {name: label for name, label, _ in SAMPLER_INFO}
 PER_PIXEL = ("footprint", "footprint-isotropic", "anisotropic")      # samplers that read the pixel centres
-EDGE_QUANTUM = 32           # the footprint sampler compares Jacobians rounded to 1/32 of their largest entry
+# The footprint sampler scores Jacobians rounded to 1/128 of their largest entry: measured on the
+# bundled scene at 512 x 256, 1/32 lost the horizon's thin footprints (1.127 x the best sampler at
+# N = 100, against 1.001 with 1/128).  Key and rounded J pack into one int64 for bins <= 360.
+EDGE_QUANTUM = 128
 DEFAULT_DIRECTION_BINS = 90
 DEFAULT_RATIO_BOUND = 1.0
 MAX_SPP = 1 << 20
@@ -274,9 +277,9 @@ def _footprint_pattern(n, centres, ratio_bound, bins, centre):
         jacobian = footprints.jacobian.reshape(-1, 3, 2)[usable]
         size = np.abs(jacobian).max(axis=(1, 2), keepdims=True)
         rounded = np.rint(jacobian / size * EDGE_QUANTUM).astype(np.int64).reshape(-1, 6)
-        # One int64 per pixel: its two cache keys (which fix the candidates) and the rounded J.
+        # One int64 per pixel: its cache key (which fixes the candidates) and the rounded J.
         digits = 2 * EDGE_QUANTUM + 1
-        packed = iso_key[usable] * bins + line_key[usable]
+        packed = iso_key[usable]
         for column in range(6):
             packed = packed * digits + rounded[:, column] + EDGE_QUANTUM
         _, first, inverse = np.unique(packed, return_index=True, return_inverse=True)
