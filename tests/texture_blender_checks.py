@@ -8,6 +8,7 @@ which has its own oracle tests.
 """
 import os
 import sys
+import types
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -173,6 +174,53 @@ def check_modal_bake_shows_progress_and_finishes():
     texts = [t for t in context.workspace.status_texts if t]
     assert texts and all(t.startswith("Lattice texture") for t in texts), texts
     assert "Esc: cancel" in texts[0]
+
+
+class RecordingLayout:
+    """Stands for bpy.types.UILayout in a panel's draw(): records every property drawn."""
+
+    def __init__(self, drawn):
+        self.drawn = drawn
+        self.use_property_split = self.use_property_decorate = True
+
+    def _sub(self, *args, **kwargs):
+        return RecordingLayout(self.drawn)
+    row = column = box = _sub
+
+    def prop(self, data, name, **kwargs):
+        assert name in data.bl_rna.properties, name
+        self.drawn.append(name)
+
+    def template_ID(self, data, name, **kwargs):
+        assert name in data.bl_rna.properties, name
+        self.drawn.append(name)
+
+    def label(self, text="", **kwargs):
+        self.drawn.append(f"label:{text}")
+
+    def operator(self, idname, **kwargs):
+        self.drawn.append(f"operator:{idname}")
+
+    def progress(self, **kwargs):
+        self.drawn.append("progress")
+
+
+@check
+def check_panel_draws_every_setting_with_its_label_above():
+    from rank1_lattice.blender.panels import RANK1_PT_lattice_texture
+    for source in ('IMAGE', 'FILE'):
+        reset(source=source)
+        drawn = []
+        panel = types.SimpleNamespace(layout=RecordingLayout(drawn))
+        RANK1_PT_lattice_texture.draw(panel, standin.window_context(space_data=None))
+        expected = {"source", "n", "tileable", "mode", "method", "prefilter", "out", "overwrite", "make_material",
+                    "lookup_material", "image" if source == 'IMAGE' else "filepath"}
+        assert expected <= set(drawn), expected - set(drawn)
+        assert "operator:rank1.bake_lattice_texture" in drawn
+        for name in ("mode", "method", "prefilter"):          # the enum's name as a label above it
+            label = f"label:{properties.RANK1_PG_texture.bl_rna.properties[name].name}"
+            assert drawn.index(label) == drawn.index(name) - 1, (label, drawn)
+        assert not panel.layout.use_property_split
 
 
 def render_material(material, name):

@@ -4,10 +4,10 @@ Per shading point the group does what reconstruct() does for a pixel
 (texture/shader_lookup.py has the arithmetic and its float32 limit): basis
 coordinates of the wrapped UV, the cell corner, the kernel's taps (nearest:
 one, linear: three with barycentric weights, or four bilinear ones on a
-rectangular cell), and for each tap the lattice
-point's texel, read with Closest interpolation from the file image inside
-the group.
-So Cycles and EEVEE show the same picture as `rank1 bake --reconstruct`.
+rectangular cell), and for each tap the lattice point's texel, read with
+Closest interpolation from the file image inside the group.  Cycles renders
+the picture of `rank1 bake --reconstruct` (tests/texture_blender_checks.py);
+EEVEE runs the same nodes (not rendered in the tests: no GPU there).
 """
 import bpy
 

@@ -220,12 +220,13 @@ class RANK1_OT_bake_lattice_texture(ModalWorker, bpy.types.Operator):
         return f"Lattice texture: {self._progress['text']}"
 
     def on_finish(self, context, result, error):
-        scene = self.job_scene()
-        if scene is None and error is None:
-            error = Cancelled("the scene went away")
         failed = self.failed(error, "Lattice texture bake", "nothing was changed")
         if failed:
             return failed
+        scene = self.job_scene()
+        if scene is None:                  # the files are written, but their scene is gone
+            self.report({'WARNING'}, f"the scene went away; the lattice texture is in {self._out}")
+            return {'CANCELLED'}
         self._report_results(context, scene.rank1_texture, result, self._name, self._out)
         return {'FINISHED'}
 

@@ -16,7 +16,7 @@ or below n, and float32 holds every integer below 2^24 exactly, so the lookup
 is exact while bound and n stay below 2^24; otherwise it is refused.  For a
 reduced basis, bound is about 2 to 4 n, so lattices up to about 4 million
 texels qualify.  A float32 quotient may floor one off; the group corrects
-every modulo and division by one step (texture_nodes.Builder.modulo).
+every modulo and division by one step (blender/texture_nodes.py, _Builder.modulo).
 """
 import math
 
