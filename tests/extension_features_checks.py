@@ -61,7 +61,8 @@ def main(zip_path):
         seconds = time.perf_counter() - start
         print(f"RANK1 MEASURED import_matplotlib_pyplot_seconds {seconds:.3f}", flush=True)
         import matplotlib
-        assert matplotlib.__file__.startswith(site), matplotlib.__file__
+        if clean:       # elsewhere a matplotlib installed beside bpy may come first
+            assert matplotlib.__file__.startswith(site), matplotlib.__file__
         return f"matplotlib {matplotlib.__version__}, import matplotlib.pyplot {seconds:.2f} s"
 
     @check
