@@ -166,12 +166,15 @@ def check_modal_cancel_changes_nothing():
 @check
 def check_modal_bake_shows_progress_and_finishes():
     reset(out=os.path.join(WORK, "modal.exr"))
-    context = standin.window_context(space_data=None)
+    editor = types.SimpleNamespace(type='IMAGE_EDITOR', image=source)      # the editor it is started from
+    context = standin.window_context(space_data=editor)
     op = modal_operator()
     assert op.invoke(context, None) == {'RUNNING_MODAL'}
-    status = standin.run_modal(op, context)
+    ticking = standin.window_context(space_data=None, window_manager=context.window_manager)  # no editor
+    status = standin.run_modal(op, ticking)
     assert status == {'FINISHED'} and os.path.isfile(settings.out), (status, op.reports)
-    texts = [t for t in context.workspace.status_texts if t]
+    assert editor.image == bpy.data.images[settings.result_image] and settings.image == source
+    texts = [t for t in ticking.workspace.status_texts if t]
     assert texts and all(t.startswith("Lattice texture") for t in texts), texts
     assert "Esc: cancel" in texts[0]
 

@@ -126,14 +126,22 @@ def image_material(image):
     return material
 
 
-def show_in_image_editor(context, image):
-    """Show the result in the Image Editor the bake came from (the source picker stays as it was)."""
+def image_editor_of(context):
+    """The Image Editor the bake is started from, or None."""
     space = getattr(context, "space_data", None)
-    if space is not None and getattr(space, "type", "") == 'IMAGE_EDITOR':
-        space.image = image
+    return space if space is not None and getattr(space, "type", "") == 'IMAGE_EDITOR' else None
 
 
-def add_results(context, settings, result, name, out):
+def show_in_image_editor(space, image):
+    """Show the result there (the source picker stays as it was); the editor may have closed since."""
+    try:
+        if space is not None:
+            space.image = image
+    except ReferenceError:
+        pass
+
+
+def add_results(space, settings, result, name, out):
     """The new image datablock (and materials); the scene settings get the numbers. Returns a warning."""
     texture = result.texture
     n = texture.geometry.n
@@ -146,7 +154,7 @@ def add_results(context, settings, result, name, out):
             lattice_material(out, texture, f"{name} Lattice Material {n}")
         except ParameterError as error:
             warning = f"no Lattice Material: {error}"
-    show_in_image_editor(context, image)
+    show_in_image_editor(space, image)
     geometry, mse, ratios = texture.geometry, result.mse, result.ratios
     settings.result_g = f"{geometry.g[0]}, {geometry.g[1]}"
     settings.result_n = n
@@ -191,11 +199,11 @@ class RANK1_OT_bake_lattice_texture(ModalWorker, bpy.types.Operator):
         except USER_ERRORS as error:
             self.report({'ERROR'}, str(error))
             return {'CANCELLED'}
-        self._report_results(context, settings, result, name, out)
+        self._report_results(image_editor_of(context), settings, result, name, out)
         return {'FINISHED'}
 
-    def _report_results(self, context, settings, result, name, out):
-        warning = add_results(context, settings, result, name, out)
+    def _report_results(self, space, settings, result, name, out):
+        warning = add_results(space, settings, result, name, out)
         if warning:
             self.report({'WARNING'}, warning)
         self.report({'INFO'}, summary(result))
@@ -210,6 +218,7 @@ class RANK1_OT_bake_lattice_texture(ModalWorker, bpy.types.Operator):
             self.report({'ERROR'}, str(error))
             return {'CANCELLED'}
         self._progress = {"text": "Starting", "fraction": 0.0}
+        self._space = image_editor_of(context)     # modal() runs in the window's context, not the editor's
 
         def report(text, fraction):
             self._progress["text"], self._progress["fraction"] = text, fraction
@@ -227,7 +236,7 @@ class RANK1_OT_bake_lattice_texture(ModalWorker, bpy.types.Operator):
         if scene is None:                  # the files are written, but their scene is gone
             self.report({'WARNING'}, f"the scene went away; the lattice texture is in {self._out}")
             return {'CANCELLED'}
-        self._report_results(context, scene.rank1_texture, result, self._name, self._out)
+        self._report_results(self._space, scene.rank1_texture, result, self._name, self._out)
         return {'FINISHED'}
 
 
