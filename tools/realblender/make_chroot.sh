@@ -24,7 +24,7 @@ mounted_under() { awk -v p="$1/" 'index($2, p) == 1' /proc/mounts | grep -q .; }
 complete && exit 0
 [ "$(id -u)" = 0 ] || fail "needs root (debootstrap, chroot and bind mounts)"
 command -v debootstrap >/dev/null || fail "debootstrap is not installed (apt-get install debootstrap)"
-mkdir -p "$(dirname "$ROOT")" || fail "cannot create $(dirname "$ROOT")"
+mkdir -p "$(dirname "$ROOT")" 2>/dev/null || fail "cannot create $(dirname "$ROOT")"
 exec 9>"$ROOT.lock" && flock 9 || fail "cannot lock $ROOT.lock"
 complete && exit 0                                # made while we waited for the lock
 
