@@ -165,6 +165,9 @@ def test_defaults_are_fit_linear_least_squares(tmp_path, capsys):
     texture = lattice_texture.load(out)
     assert (texture.method, texture.prefilter) == ("linear", "fit")
     assert record["chosen"] in ("anisotropic", "mmd", "grid") and record["vs_plain"] < 1.0
+    assert record["pad"] == [32, 32] and texture.pad == (32, 32)      # ceil(2 sqrt(512 * 512 / 1024))
+    status, (tiled,), _ = bake(capsys, WOOD, "--n", 1024, "--tileable", "--out", tmp_path / "t.exr")
+    assert status == 0 and tiled["pad"] == [0, 0] and lattice_texture.load(tmp_path / "t.exr").pad == (0, 0)
 
 
 def test_python_dash_m_runs_the_command(tmp_path):

@@ -130,3 +130,15 @@ def test_linear_on_the_grid_lattice_is_periodic_bilinear():
     expected = (table[a0[None, :], b0[:, None]] * (1 - fx) * (1 - fy) + table[a1[None, :], b0[:, None]] * fx * (1 - fy)
                 + table[a0[None, :], b1[:, None]] * (1 - fx) * fy + table[a1[None, :], b1[:, None]] * fx * fy)
     assert np.allclose(reconstruct(geo, samples, 96, 80, "linear"), expected, atol=1e-6)
+
+
+def test_the_margin_repeats_the_edges_and_has_no_weight():
+    from rank1_lattice.texture import domain
+    pixels = np.arange(12, dtype=np.float32).reshape(3, 4, 1)
+    assert domain.pad_for(3, 4, 3) == (4, 4) and domain.pad_for(3, 4, 3, tileable=True) == (0, 0)
+    out, mask = domain.padded(pixels, (2, 1))
+    assert out.shape == (4, 6, 1) and np.array_equal(out[1:, :4], pixels)       # the image at the bottom left
+    assert np.array_equal(out[0, :4], pixels[0]) and np.array_equal(out[1:, 4:, 0], pixels[:, 3:4, 0].repeat(2, 1))
+    assert mask.sum() == 12 and np.all(mask[1:, :4] == 1)
+    assert domain.padded(pixels, (0, 0)) == (pixels, None)
+    assert domain.uv_scale((4, 3), (2, 1)) == (4 / 6, 3 / 4)
