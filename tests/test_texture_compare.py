@@ -53,3 +53,13 @@ def test_outputs_are_refused_before_the_work_unless_overwrite(tmp_path):
     assert [os.path.relpath(p, out) for p in compare.outputs(out, ["wood"])] == [
         "texture.json", "texture.md", os.path.join(compare.FIGURES, "wood_crops.png"),
         os.path.join(compare.FIGURES, "wood_mse.png")]
+
+
+def test_reproduce_refuses_existing_texture_outputs_before_any_work(tmp_path, capsys):
+    from rank1_lattice import cli
+    (tmp_path / "textures").mkdir()
+    (tmp_path / "textures" / "texture.md").write_text("mine")
+    assert cli.main(["reproduce", "--out", str(tmp_path)]) == 2
+    assert "texture.md exists" in capsys.readouterr().err
+    assert (tmp_path / "textures" / "texture.md").read_text() == "mine"
+    assert sorted(os.listdir(tmp_path)) == ["textures"]            # nothing else was written
