@@ -116,7 +116,12 @@ def settings_without_keyframes():
 
 def search():
     view = area('VIEW_3D')
-    view.spaces.active.show_region_ui = True              # the sidebar with the Rank-1 tab
+    view.spaces.active.show_region_ui = True              # the sidebar, on its Rank-1 tab
+    sidebar = next(r for r in view.regions if r.type == 'UI')
+    try:
+        sidebar.active_panel_category = "Rank-1"
+    except (AttributeError, TypeError):                   # read-only before Blender 4.2.1
+        pass
     settings = bpy.context.scene.rank1
     set_props(settings, search_kind='LATTICE', method='exact', n=56)
     with override('VIEW_3D'):
@@ -134,7 +139,10 @@ def search():
     yield 1.5
     running = job("rank1.search")
     later = running.fraction if running else 0.0
-    result("search_progress_bar_moves", 0 < first < later < 1, f"{first:.3f} -> {later:.3f}")
+    result("search_progress_moves", 0 < first < later < 1, f"{first:.3f} -> {later:.3f}")
+    # The sidebar draws its bar from the job it finds under the operator's id.
+    result("search_progress_bar_in_the_sidebar", worker.running("rank1.search") is not None,
+           "modal_worker.running('rank1.search') finds no job: the panel shows the button, no bar")
     result("search_button_greyed_while_running", not bpy.ops.rank1.search.poll())
     shot("search_running")
     yield from cancel_with_escape("rank1.search", "search_escape_cancels")
@@ -232,6 +240,7 @@ def checkerboard():
     yield 2.0
     properties = area('PROPERTIES')
     properties.spaces.active.context = 'RENDER'
+    bpy.context.scene.render.engine = "RANK1_CHECKERBOARD"   # its Render Properties hold the comparison panel
     comparison_settings("exists", "4", 64, False, (32, 16))
     folder = bpy.context.scene.rank1_checkerboard.output
     os.makedirs(folder, exist_ok=True)
@@ -266,8 +275,11 @@ def checkerboard():
         if name == "reference":
             yield 1.0
             running = job("rank1.checkerboard_comparison")
-            result("comparison_progress_bar_shown", running is not None and running.text.startswith("Checkerboard"),
+            result("comparison_progress_text", running is not None and running.text.startswith("Checkerboard"),
                    running.text if running else "ended")
+            result("comparison_progress_bar_in_its_panel",
+                   worker.running("rank1.checkerboard_comparison") is not None,
+                   "modal_worker.running('rank1.checkerboard_comparison') finds no job")
             shot("comparison_reference")
         yield from cancel_with_escape("rank1.checkerboard_comparison", f"comparison_escape_in_{name}")
         written = os.path.exists(os.path.join(OUT, settings[0], "comparison.json"))

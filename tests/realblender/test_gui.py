@@ -16,7 +16,7 @@ RUN = os.path.join(REPO, "tools", "realblender", "run")
 IMAGE = os.path.join(REPO, "sample_scenes", "images", "grace_hopper.jpg")
 BEHAVIOURS = [
     "settings_show_no_keyframe_dots",
-    "search_modal_finishes", "search_runs_modal", "search_progress_bar_moves",
+    "search_modal_finishes", "search_runs_modal", "search_progress_moves", "search_progress_bar_in_the_sidebar",
     "search_button_greyed_while_running", "search_escape_cancels", "search_cancel_keeps_last_result",
     "search_button_live_after_cancel",
     "point_set_added", "point_set_is_the_last_operator", "point_set_redo_replaces_the_object",
@@ -24,7 +24,7 @@ BEHAVIOURS = [
     "bake_runs_modal", "bake_result_shown_in_image_editor", "bake_again_bakes_the_source_not_the_result",
     "bake_exists_error_names_the_ui_field",
     "comparison_exists_error_names_the_ui_field", "comparison_refused_before_saving_a_temporary_blend",
-    "comparison_progress_bar_shown",
+    "comparison_progress_text", "comparison_progress_bar_in_its_panel",
     "comparison_escape_in_reference", "comparison_cancelled_in_reference_writes_no_summary",
     "comparison_escape_in_samplers", "comparison_cancelled_in_samplers_writes_no_summary",
     "comparison_escape_in_cycles", "comparison_cancelled_in_cycles_writes_no_summary",
