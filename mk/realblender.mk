@@ -10,9 +10,13 @@ REALBLENDER_ENV := RANK1_BLENDER=$(REALBLENDER) RANK1_EXTENSION_ZIP=$(CURDIR)/$(
 # The Blender checks that run in either Blender (tests/blender_run.py), here in the real one.
 REALBLENDER_CHECKS ?= $(shell grep -l "^from blender_run import" tests/test_*.py 2>/dev/null)
 
-.PHONY: realblender-chroot test-realblender test-realblender-headless test-realblender-gui
+.PHONY: realblender-chroot realblender-remove test-realblender test-realblender-headless test-realblender-gui
 realblender-chroot:
 	@tools/realblender/make_chroot.sh
+
+# Unmounts the bind mounts (the clone's parent, /tmp, ...) before deleting: never `rm -rf` the chroot by hand.
+realblender-remove:
+	tools/realblender/make_chroot.sh --remove
 
 test-realblender: test-realblender-headless test-realblender-gui
 

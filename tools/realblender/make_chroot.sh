@@ -21,6 +21,14 @@ fail() { echo "make_chroot: cannot make the Debian trixie chroot for the real-Bl
 complete() { [ -x "$ROOT/usr/bin/blender" ] && [ "$(sed -n 2p "$ROOT/.rank1-complete" 2>/dev/null)" = "$PACKAGES" ]; }
 mounted_under() { awk -v p="$1/" 'index($2, p) == 1' /proc/mounts | grep -q .; }
 
+if [ "${1:-}" = --remove ]; then    # unmount the wrapper's bind mounts first: never rm -rf through /work
+    for dir in "$ROOT" "$PARTIAL"; do
+        awk -v p="$dir/" 'index($2, p) == 1 {print $2}' /proc/mounts | sort -r | while read -r m; do umount -l "$m"; done
+        mounted_under "$dir" && fail "cannot unmount everything under $dir"
+        rm -rf "$dir"
+    done
+    exit 0
+fi
 complete && exit 0
 [ "$(id -u)" = 0 ] || fail "needs root (debootstrap, chroot and bind mounts)"
 command -v debootstrap >/dev/null || fail "debootstrap is not installed (apt-get install debootstrap)"
