@@ -105,6 +105,13 @@ def cancel_with_escape(idname, name, cancel_within=5.0):
 
 
 # ----------------------------------------------------------------- scenarios
+def software_opengl():
+    import gpu
+    renderer = gpu.platform.renderer_get()
+    result("opengl_is_mesa_llvmpipe", "llvmpipe" in renderer.lower(), f"{renderer}, {gpu.platform.version_get()}")
+    yield 0
+
+
 def settings_without_keyframes():
     scene = bpy.context.scene
     animatable = [f"{group}.{prop.identifier}" for group in ("rank1", "rank1_texture", "rank1_checkerboard")
@@ -348,7 +355,7 @@ def save_and_reopen_mid_run():
     yield 2.0
 
 
-SCENARIOS = [settings_without_keyframes, search, point_set_and_redo, bake, checkerboard, save_and_reopen_mid_run]
+SCENARIOS = [software_opengl, settings_without_keyframes, search, point_set_and_redo, bake, checkerboard, save_and_reopen_mid_run]
 if os.environ.get("RANK1_GUI_ONLY"):          # while debugging one scenario
     SCENARIOS = [f for f in SCENARIOS if f.__name__ in os.environ["RANK1_GUI_ONLY"].split(",")]
 

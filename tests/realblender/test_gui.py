@@ -15,7 +15,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 RUN = os.path.join(REPO, "tools", "realblender", "run")
 IMAGE = os.path.join(REPO, "sample_scenes", "images", "grace_hopper.jpg")
 BEHAVIOURS = [
-    "settings_show_no_keyframe_dots",
+    "opengl_is_mesa_llvmpipe", "settings_show_no_keyframe_dots",
     "search_modal_finishes", "search_runs_modal", "search_progress_moves", "search_progress_bar_in_the_sidebar",
     "search_button_greyed_while_running", "search_escape_cancels", "search_cancel_keeps_last_result",
     "search_button_live_after_cancel",
@@ -56,7 +56,7 @@ def gui(user_blender, display, tmp_path_factory):
                              os.path.join(REPO, "sample_scenes", "build_checkerboard_scene.py"), "--", str(scene))
     assert built.returncode == 0, built.output
     run = user_blender.run("--python", os.path.join(HERE, "gui_driver.py"), "--", out, str(scene), IMAGE,
-                           env={"DISPLAY": display, "LIBGL_ALWAYS_SOFTWARE": "1"}, timeout=1200)
+                           env={"DISPLAY": display, "LIBGL_ALWAYS_SOFTWARE": "1"}, timeout=600)
     with open(os.path.join(out, "console.txt"), "w") as log:
         log.write(run.output)
     return run
