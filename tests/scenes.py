@@ -24,10 +24,10 @@ def blender_key():
 def scene_path(name="checkerboard"):
     """The path of sample scene `name` for this Blender, built on first use."""
     path = os.path.join(REPO, "build", "sample_scenes", blender_key(), f"{name}.blend")
-    if not os.path.isfile(path):
+    script = os.path.join(REPO, "sample_scenes", SCRIPTS[name])
+    if not os.path.isfile(path) or os.path.getmtime(path) < os.path.getmtime(script):
         os.makedirs(os.path.dirname(path), exist_ok=True)
         partial = path[:-len(".blend")] + f".partial{os.getpid()}.blend"
-        script = os.path.join(REPO, "sample_scenes", SCRIPTS[name])
         env = dict(os.environ, PYTHONPATH=os.pathsep.join([REPO, os.environ.get("PYTHONPATH", "")]))
         built = subprocess.run(blender_argv(script, partial), capture_output=True, text=True, env=env, timeout=300)
         if built.returncode != 0 or not os.path.isfile(partial):
