@@ -80,6 +80,13 @@ def stop_all(timeout=10.0):
         job.thread.join(timeout)
 
 
+def _run(work, control, outcome):
+    try:
+        outcome["result"] = work(control)
+    except BaseException as error:   # handed to the main thread in modal()
+        outcome["error"] = error
+
+
 class ModalWorker:
     """Mixin for a bpy Operator (list it first among the bases).
 
@@ -99,12 +106,17 @@ class ModalWorker:
         return cls.bl_idname in _jobs
 
     def start(self, context, work, control=None):
+        # An instance's bl_idname is the class name ("RANK1_OT_search"); the
+        # registry is keyed like poll() and the panels look it up: "rank1.search".
+        idname = type(self).bl_idname
         self._control = control or Control()
-        self._outcome = {}
-        self._thread = threading.Thread(target=self._run, args=(work,), daemon=True)
-        self.job = Job(self.bl_idname, context.scene, self._control, self._thread)
-        self._status_bar = status_bar(self.bl_idname)
-        _jobs[self.bl_idname] = self.job
+        # The thread writes into this dict, never into the operator: Blender may
+        # free the operator (a file is loaded) while the worker still runs.
+        self._outcome = outcome = {}
+        self._thread = threading.Thread(target=_run, args=(work, self._control, outcome), daemon=True)
+        self.job = Job(idname, context.scene, self._control, self._thread)
+        self._status_bar = status_bar(idname)
+        _jobs[idname] = self.job
         self._thread.start()
         window_manager = context.window_manager
         self._timer = window_manager.event_timer_add(self.timer_step, window=context.window)
@@ -112,12 +124,6 @@ class ModalWorker:
         window_manager.progress_begin(0.0, 1.0)
         redraw(context, self.redraw_areas)
         return {'RUNNING_MODAL'}
-
-    def _run(self, work):
-        try:
-            self._outcome["result"] = work(self._control)
-        except BaseException as error:   # handed to the main thread in modal()
-            self._outcome["error"] = error
 
     def job_scene(self):
         """The scene the job started in, or None (and cancel) if it went away."""
@@ -157,8 +163,8 @@ class ModalWorker:
         self._end(context)
 
     def _end(self, context):
-        if _jobs.get(self.bl_idname) is self.job:
-            del _jobs[self.bl_idname]
+        if _jobs.get(self.job.idname) is self.job:
+            del _jobs[self.job.idname]
         window_manager = context.window_manager
         window_manager.event_timer_remove(self._timer)
         window_manager.progress_end()
