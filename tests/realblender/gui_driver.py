@@ -148,8 +148,9 @@ def search():
     later = running.fraction if running else 0.0
     result("search_progress_moves", 0 < first < later < 1, f"{first:.3f} -> {later:.3f}")
     # The sidebar draws its bar from the job it finds under the operator's id.
-    result("search_progress_bar_in_the_sidebar", worker.running("rank1.search") is not None,
-           "modal_worker.running('rank1.search') finds no job: the panel shows the button, no bar")
+    shown = worker.running("rank1.search") is not None
+    result("search_progress_bar_in_the_sidebar", shown,
+           "" if shown else "modal_worker.running('rank1.search') finds no job: the panel shows the button, no bar")
     result("search_button_greyed_while_running", not bpy.ops.rank1.search.poll())
     shot("search_running")
     yield from cancel_with_escape("rank1.search", "search_escape_cancels")
@@ -284,9 +285,9 @@ def checkerboard():
             running = job("rank1.checkerboard_comparison")
             result("comparison_progress_text", running is not None and running.text.startswith("Checkerboard"),
                    running.text if running else "ended")
-            result("comparison_progress_bar_in_its_panel",
-                   worker.running("rank1.checkerboard_comparison") is not None,
-                   "modal_worker.running('rank1.checkerboard_comparison') finds no job")
+            shown = worker.running("rank1.checkerboard_comparison") is not None
+            result("comparison_progress_bar_in_its_panel", shown,
+                   "" if shown else "modal_worker.running('rank1.checkerboard_comparison') finds no job")
             shot("comparison_reference")
         yield from cancel_with_escape("rank1.checkerboard_comparison", f"comparison_escape_in_{name}")
         written = os.path.exists(os.path.join(OUT, settings[0], "comparison.json"))
