@@ -81,7 +81,7 @@ def check_engine_matches_numpy():
     scene.render.engine = 'RANK1_CHECKERBOARD'
     settings = scene.rank1_checkerboard
     results = {}
-    for sampler in ("mmd", "anisotropic", "jittered"):
+    for sampler in ("mmd", "anisotropic", "footprint", "jittered"):
         settings.sampler, settings.samples, settings.threshold = sampler, 16, 3.0
         bpy.ops.render.render()
         path = os.path.join(OUT, f"engine_{sampler}.exr")

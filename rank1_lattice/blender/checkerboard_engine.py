@@ -26,7 +26,7 @@ SAMPLER_ITEMS = samplers.SAMPLER_INFO      # (identifier, label, description): o
 
 class RANK1_PG_checkerboard(bpy.types.PropertyGroup):
     sampler: bpy.props.EnumProperty(options=NOT_ANIMATED, name="Sampler", items=SAMPLER_ITEMS,
-                                    default='anisotropic')
+                                    default='footprint')
     samples: bpy.props.IntProperty(options=NOT_ANIMATED, name="Samples", description="Samples per pixel",
                                    default=16, min=1, max=samplers.MAX_SPP, soft_max=4096)
     threshold: bpy.props.FloatProperty(
@@ -37,6 +37,10 @@ class RANK1_PG_checkerboard(bpy.types.PropertyGroup):
     width: bpy.props.FloatProperty(options=NOT_ANIMATED, name="Spectrum Width", default=0.0, min=0.0, max=1.0,
                                    description="Width w of the anisotropic lattice search: 0 is the most "
                                                "anisotropic (the paper's choice), 1 isotropic")
+    ratio_bound: bpy.props.FloatProperty(
+        options=NOT_ANIMATED, name="Axis Ratio Bound", default=samplers.DEFAULT_RATIO_BOUND, min=1.0,
+        soft_max=32.0, description="The footprint samplers use an anisotropic lattice only where the pixel's "
+        "footprint on the surface is at least this elongated; the MMD lattice elsewhere")
     centre: bpy.props.BoolProperty(options=NOT_ANIMATED, name="Centre Lattices", default=True,
                                    description="Shift each lattice so its points' centroid is the pixel centre")
     seed: bpy.props.IntProperty(options=NOT_ANIMATED, name="Seed", default=0, min=0)
@@ -73,7 +77,8 @@ class RANK1_CheckerboardEngine(bpy.types.RenderEngine):
             prepared = Prepared(description)
             pattern = samplers.make(settings.sampler, settings.samples, settings.seed, prepared.centre
                                     if settings.sampler in samplers.PER_PIXEL else None,
-                                    settings.threshold, centre=settings.centre, width=settings.width)
+                                    settings.threshold, centre=settings.centre, width=settings.width,
+                                    ratio_bound=settings.ratio_bound)
             control = Control()
 
             def progress(fraction):
@@ -116,10 +121,16 @@ class RANK1_PT_checkerboard(_RenderPanel, bpy.types.Panel):
         settings = context.scene.rank1_checkerboard
         layout.prop(settings, "sampler")
         layout.prop(settings, "samples")
+        # Labels inside the fields: split labels are cut at the default editor width.
         column = layout.column()
-        column.active = settings.sampler == 'anisotropic'
-        column.prop(settings, "threshold")
-        column.prop(settings, "width")
+        column.use_property_split = False
+        footprint = column.column()
+        footprint.active = settings.sampler.startswith('footprint')
+        footprint.prop(settings, "ratio_bound")
+        paper = column.column()
+        paper.active = settings.sampler == 'anisotropic'
+        paper.prop(settings, "threshold")
+        paper.prop(settings, "width")
         layout.prop(settings, "centre")
         layout.prop(settings, "seed")
 
@@ -130,7 +141,7 @@ class RANK1_PT_checkerboard_comparison(_RenderPanel, bpy.types.Panel):
 
     def draw(self, context):
         layout = self.layout
-        layout.use_property_split = True
+        layout.use_property_split = False       # labels inside the fields: split labels are cut
         layout.use_property_decorate = False
         settings = context.scene.rank1_checkerboard
         for name in ("comparison_samples", "reference_samples", "use_cycles", "output", "overwrite"):

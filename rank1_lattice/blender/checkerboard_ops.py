@@ -68,7 +68,8 @@ def comparison_job(context):
         bpy.ops.wm.save_as_mainfile(filepath=blend, copy=True, check_existing=False)
     args = dict(scene=description, out_dir=out_dir, spp_list=spp_list, threshold=settings.threshold,
                 reference_spp=settings.reference_samples or None, blend_path=blend, seed=settings.seed,
-                overwrite=settings.overwrite, centre=settings.centre, width=settings.width)
+                overwrite=settings.overwrite, centre=settings.centre, width=settings.width,
+                ratio_bound=settings.ratio_bound)
 
     def work(control, report):
         return compare.comparison(**args, control=control, report=report)
