@@ -127,8 +127,12 @@ def search():
     sidebar = next(r for r in view.regions if r.type == 'UI')
     try:
         sidebar.active_panel_category = "Rank-1"
-    except (AttributeError, TypeError):                   # read-only before Blender 4.2.1
-        pass
+    except (AttributeError, TypeError):                   # read-only in 4.3: click its tab, the 4th
+        yield 0.5                                         # (Item, Tool, View, Rank-1; factory UI scale)
+        x = sidebar.x + sidebar.width - 10
+        y = window().height - (sidebar.y + sidebar.height) + 167
+        subprocess.run(["xdotool", "mousemove", str(x), str(y), "click", "1"], check=True)
+        yield 0.5
     settings = bpy.context.scene.rank1
     set_props(settings, search_kind='LATTICE', method='exact', n=56)
     with override('VIEW_3D'):
