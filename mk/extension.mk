@@ -12,7 +12,7 @@ EXT_DEMO := $(DEMO_OUT)/extension
 .PHONY: extension test-extension demo-extension bench-pointset
 extension: $(EXT_ZIP)
 
-$(EXT_ZIP): blender_manifest.toml tools/stage_extension.py tools/extension_requirements.txt $(EXT_SOURCES) $(CORE_STAMP) $(VENV53)/.ready
+$(EXT_ZIP): blender_manifest.toml tools/stage_extension.py tools/extension_requirements.txt $(EXT_SOURCES) $(wildcard sample_scenes/wood/wood.png sample_scenes/images/*) $(CORE_STAMP) $(VENV53)/.ready
 	mkdir -p dist && rm -f dist/rank1_lattice-$(EXT_VERSION)-*.zip
 	$(PY53) tools/stage_extension.py $(EXT_STAGE)
 	$(PY53) $(BLENDER_EXT) build --split-platforms --source-dir $(EXT_STAGE) --output-dir dist

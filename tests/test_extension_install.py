@@ -70,7 +70,9 @@ def test_zip_holds_the_add_on_manifest_and_wheels_only():
     tree = {os.path.relpath(os.path.join(folder, name), source)
             for folder, dirs, files in os.walk(source) if "__pycache__" not in folder
             for name in files if not name.endswith((".pyc", ".so"))}
-    assert {name for name in names if not name.startswith("wheels/")} == tree | {"blender_manifest.toml"}
+    samples = {"sample_images/" + rel for rel in ("wood/wood.png", "images/courtyard.exr",
+                                                  "images/grace_hopper.jpg", "LICENSES.md")}
+    assert {name for name in names if not name.startswith("wheels/")} == tree | {"blender_manifest.toml"} | samples
     assert "blender/pointset_ops.py" in names and "__init__.py" in names
 
 

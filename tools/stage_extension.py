@@ -9,6 +9,7 @@ new wheel there) and, for each of those platforms and each Python Blender
 uses (3.11, 3.13), the binary wheels of tools/extension_requirements.txt,
 downloaded once with pip into build/extension_wheels/PLATFORM/.
 blender_ext.py then writes one zip per platform, each with its own wheels.
+The texture sample images go into the add-on's sample_images/ (about 0.6 MB).
 """
 import hashlib
 import os
@@ -22,6 +23,7 @@ CORE_WHEELS = os.path.join(REPO, "build", "wheels")
 DEPENDENCY_WHEELS = os.path.join(REPO, "build", "extension_wheels")
 REQUIREMENTS = os.path.join(REPO, "tools", "extension_requirements.txt")
 PYTHONS = ("3.11", "3.13")
+SAMPLE_IMAGES = ("wood/wood.png", "images/courtyard.exr", "images/grace_hopper.jpg", "LICENSES.md")
 # Wheel platform tag of a core wheel -> (Blender platform, pip --platform tags for the dependencies).
 PLATFORMS = {
     "linux_x86_64": ("linux-x64", ("manylinux_2_28_x86_64", "manylinux2014_x86_64", "manylinux_2_17_x86_64")),
@@ -77,6 +79,10 @@ def main(stage):
     shutil.copytree(os.path.join(REPO, "rank1_lattice"), stage,
                     ignore=shutil.ignore_patterns("__pycache__", "*.pyc", "*.so"))
     os.makedirs(os.path.join(stage, "wheels"))
+    # The texture samples `rank1 reproduce` bakes (texture/compare.py looks here first).
+    for rel in SAMPLE_IMAGES:
+        os.makedirs(os.path.dirname(os.path.join(stage, "sample_images", rel)), exist_ok=True)
+        shutil.copy(os.path.join(REPO, "sample_scenes", rel), os.path.join(stage, "sample_images", rel))
     platforms, wheels = [], []
     for name, (platform, pip_tags) in core_wheels().items():
         platforms.append(platform)

@@ -27,8 +27,12 @@ from .geometry import aspect_of
 from .lattice_texture import bake_samples
 from .reconstruct import reconstruct
 
-SAMPLES_DIR = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))),
-                           "sample_scenes")
+# The installed extension carries the samples in sample_images/ (tools/stage_extension.py);
+# a checkout has them in sample_scenes/.
+_PACKAGE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+SAMPLES_DIR = next((folder for folder in (os.path.join(_PACKAGE, "sample_images"),
+                                          os.path.join(os.path.dirname(_PACKAGE), "sample_scenes"))
+                    if os.path.isdir(folder)), os.path.join(os.path.dirname(_PACKAGE), "sample_scenes"))
 SAMPLES = (("wood", "wood/wood.png"), ("courtyard", "images/courtyard.exr"),
            ("grace_hopper", "images/grace_hopper.jpg"))
 NS = (1024, 4096, 16384, 65536)
