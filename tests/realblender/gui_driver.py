@@ -286,6 +286,11 @@ def checkerboard():
             continue
         if name == "reference":
             yield 1.0
+            first = getattr(job("rank1.checkerboard_comparison"), "fraction", 0.0)
+            yield 2.0
+            later = getattr(job("rank1.checkerboard_comparison"), "fraction", 0.0)
+            result("comparison_progress_moves_while_the_reference_renders", 0 < first < later,
+                   f"{first:.4f} -> {later:.4f}")
             running = job("rank1.checkerboard_comparison")
             result("comparison_progress_text", running is not None and running.text.startswith("Checkerboard"),
                    running.text if running else "ended")

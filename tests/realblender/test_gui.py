@@ -25,6 +25,7 @@ BEHAVIOURS = [
     "bake_exists_error_names_the_ui_field",
     "comparison_exists_error_names_the_ui_field", "comparison_refused_before_saving_a_temporary_blend",
     "comparison_progress_text", "comparison_progress_bar_in_its_panel",
+    "comparison_progress_moves_while_the_reference_renders",
     "comparison_escape_in_reference", "comparison_cancelled_in_reference_writes_no_summary",
     "comparison_escape_in_samplers", "comparison_cancelled_in_samplers_writes_no_summary",
     "comparison_escape_in_cycles", "comparison_cancelled_in_cycles_writes_no_summary",
