@@ -2,20 +2,26 @@
  * threads (docs/speed.md#the-exact-search-at-the-top).
  *
  * The plain scan (search.c, exact_point) builds, for every candidate
- * shortest vector v, the lattices of determinant n that contain it and
- * size-reduces their second vector with 128-bit divisions.  Almost every
- * candidate fails, and the Lagrange identity tells which without building
- * anything: for v = h·v' (v' primitive, |v'|² = M, |v|² = N1 = h²M) and a
- * second basis vector b2 with det(v, b2) = n,
- *     |b2|²·N1 = <v, b2>² + n²,
- * so the reduced b2 is at least as long as v iff c² + n² >= N1², where c is
- * <v, b2> centred modulo N1.  The h lattices (b2 + t·v', t < h) give
- * c ≡ h·(N·ι + t·M) (mod N1), N = n/h, ι = <v', w'> for a unimodular
- * completion w' of v' (one extended gcd, on 32-bit words), so the best t is
- * known in closed form.  A candidate that passes this exact test goes
- * through the plain code (r1_lattices_with_shortest), so every lattice
- * offered, and the answer, are the plain scan's: the test only skips
- * candidates that the plain scan would reject.
+ * shortest vector v = (p, q), the lattices of determinant n that contain it
+ * and size-reduces their second vector (an extended gcd and 128-bit
+ * divisions).  Almost every candidate fails.  A necessary condition, checked
+ * with a few word operations per candidate, skips nearly all of them:
+ *
+ * If v is a shortest vector of a lattice Λ of determinant n, then v extends
+ * to a basis (v, w) of Λ with det(v, w) = n, and with c = <v, w> centred
+ * modulo N1 = |v|² the Lagrange identity |w|²·N1 = c² + n² says the reduced
+ * w is at least as long as v iff |c| >= T = sqrt(N1² − n²).  w is integral,
+ * so c·p ≡ n·q (mod N1).  Put r = 2c − sign(c)·N1: then |r| <= W = N1 − 2T
+ * = (4n² − 3N1²)/(N1 + 2T), and r·p ≡ 2n·q (mod N1), so
+ *     j = (2n·q − r·p)/N1  is an integer with  2n·q − j·q² ≡ 0 (mod p)
+ * (N1 ≡ q² mod p), and j lies within W·p/N1 of 2n·q/N1.  So only the few j
+ * of that window are tried, by stepping (2n·q − j·q²) mod p; per row the
+ * residues 2n·q and q² mod p follow q by additions.  The window is computed
+ * in doubles, widened by 2^-10 on each side (their error is below 2^-16:
+ * relative errors of a few 2^-53 on values below 2^34).  A candidate that passes goes through the plain code
+ * (r1_lattices_with_shortest), so every lattice offered, and the answer,
+ * are the plain scan's: the test only skips candidates that the plain scan
+ * would reject.  (N1 <= n always passes.)
  *
  * Rows are handed out in blocks to the threads; each keeps its own best
  * (largest λ1², then the smallest key) and the bests are merged the same
@@ -26,14 +32,15 @@
 
 #include "r1.h"
 
-#define LANES 8             /* extended gcds interleaved (independent divisions overlap) */
 #define BLOCK_ROWS 512      /* rows per work item: cancel and progress between items */
 #define THREAD_MIN_ROWS (1 << 15)   /* fewer rows: one thread (start-up costs more) */
+#define MAX_WINDOW 64       /* a wider window of j: pass the candidate to the plain code */
 
 typedef struct {
     r1_i64 n;
     r1_i128 lo, hi;
     uint64_t umin, umax;
+    double two_n_d, four_n_sq_d, inv_den;   /* 2n, 4n², 1/(a lower bound of N1 + 2T) */
     r1_control control;
     r1_i64 blocks;
     r1_i64 next_block;      /* atomic */
@@ -48,8 +55,6 @@ typedef struct {
     r1_i128 best;
     r1_key key;
     r1_status status;
-    uint32_t p[LANES], q[LANES];
-    int lanes;
 } shell_worker;
 
 bool r1_fast_exact_applies(const r1_norm *w, r1_i64 n)
@@ -72,82 +77,6 @@ static uint64_t ceil_sqrt64(r1_i128 m)   /* smallest v >= 0 with v² >= m */
     return m <= 0 ? 0 : isqrt64((uint64_t)(m - 1)) + 1;
 }
 
-/* a·b mod m for a, b < m < 2^64 (the quotient fits 64 bits). */
-static uint64_t mulmod(uint64_t a, uint64_t b, uint64_t m)
-{
-#if defined(__x86_64__)
-    uint64_t quotient, rest;
-    r1_u128 x = (r1_u128)a * b;
-    __asm__("divq %4" : "=a"(quotient), "=d"(rest) : "a"((uint64_t)x), "d"((uint64_t)(x >> 64)), "rm"(m));
-    (void)quotient;
-    return rest;
-#else
-    return (uint64_t)((r1_u128)a * b % m);
-#endif
-}
-
-/* For each lane: g = gcd(p, q) and t with t·q ≡ g (mod p), by Euclid on
- * 32-bit words, the lanes in lockstep so their divisions overlap. */
-static void xgcd_lanes(int lanes, const uint32_t *p, const uint32_t *q, uint32_t *g, r1_i64 *t)
-{
-    uint32_t r0[LANES], r1[LANES];
-    r1_i64 t0[LANES], t1[LANES];
-    for (int i = 0; i < lanes; i++) {
-        r0[i] = p[i];
-        r1[i] = q[i];
-        t0[i] = 0;
-        t1[i] = 1;
-    }
-    for (;;) {
-        uint32_t live_any = 0;
-        for (int i = 0; i < lanes; i++) {
-            uint32_t live = r1[i] != 0;
-            uint32_t d = r1[i] | !live;          /* a finished lane divides by 1 */
-            uint32_t k = r0[i] / d, r = r0[i] - k * d;
-            r1_i64 tn = t0[i] - (r1_i64)k * t1[i];
-            live_any |= live;
-            if (live) {
-                r0[i] = r1[i];
-                r1[i] = r;
-                t0[i] = t1[i];
-                t1[i] = tn;
-            }
-        }
-        if (!live_any)
-            break;
-    }
-    for (int i = 0; i < lanes; i++) {
-        g[i] = r0[i];
-        t[i] = t0[i];
-    }
-}
-
-/* False only when no lattice of determinant n has v = (p, q) as a shortest
- * vector (the test in the header comment); g = gcd(p, q), t·q ≡ g mod p. */
-static bool may_be_shortest(uint64_t n, uint64_t p, uint64_t q, uint64_t g, r1_i64 t)
-{
-    uint64_t h = g;
-    if (n % h != 0)
-        return false;
-    uint64_t pp = p / h, qq = q / h, m = pp * pp + qq * qq, big_n = n / h;
-    r1_u128 n1 = (r1_u128)h * h * m;
-    /* a·p + t·q = g, so a·p' + t·q' = 1 and ι = a·q' − t·p', |ι| <= M */
-    r1_i64 a = (r1_i64)(((r1_i128)g - (r1_i128)t * (r1_i128)q) / (r1_i128)p);
-    r1_i128 iota = (r1_i128)a * (r1_i128)qq - (r1_i128)t * (r1_i128)pp;
-    if (iota < 0)
-        iota += m;
-    uint64_t im = (uint64_t)iota == m ? 0 : (uint64_t)iota;
-    uint64_t e = mulmod(big_n % m, im, m);
-    /* twice the distance of the best residue from the centre */
-    r1_u128 two_d = h % 2 == 0 ? 2 * (r1_u128)(e < m - e ? e : m - e)
-                               : (2 * (r1_u128)e > m ? 2 * (r1_u128)e - m : m - 2 * (r1_u128)e);
-    r1_u128 two_c = n1 - h * two_d;            /* twice the largest |c| */
-    r1_u128 n1_sq = n1 * n1, n_sq = (r1_u128)n * n;
-    if (n1_sq <= n_sq)
-        return true;
-    return ((two_c * two_c) >> 2) >= n1_sq - n_sq;   /* (2c)² >= 4D  <=>  floor((2c)²/4) >= D */
-}
-
 static r1_status offer(void *ctx, const r1_basis *basis)
 {
     shell_worker *k = ctx;
@@ -165,51 +94,90 @@ static r1_status offer(void *ctx, const r1_basis *basis)
     return R1_OK;
 }
 
-static r1_status flush(shell_worker *k)
+/* x mod p for any x < 2^64, p < 2^32: a double estimate of the quotient
+ * (off by at most one) and an exact correction. */
+static inline uint64_t mod_p(uint64_t x, uint64_t p, double inv_p)
 {
-    uint32_t g[LANES];
-    r1_i64 t[LANES];
-    xgcd_lanes(k->lanes, k->p, k->q, g, t);
-    int lanes = k->lanes;
-    k->lanes = 0;
-    for (int i = 0; i < lanes; i++) {
-        uint64_t p = k->p[i], q = k->q[i];
-        if (!may_be_shortest((uint64_t)k->job->n, p, q, g[i], t[i]))
-            continue;
-        r1_i128 norm = (r1_i128)p * p + (r1_i128)q * q;
-        if (k->found && norm < k->best)
-            continue;
-        r1_status s = r1_lattices_with_shortest(k->w, k->job->n, (r1_vec){(r1_i64)p, (r1_i64)q}, norm, offer, k);
-        if (s != R1_OK)
-            return s;
+    r1_i64 r = (r1_i64)(x - (uint64_t)((double)x * inv_p) * p);
+    if (r < 0)
+        r += (r1_i64)p;
+    if (r >= (r1_i64)p)
+        r -= (r1_i64)p;
+    return (uint64_t)r;
+}
+
+static inline r1_i64 floor_i64(double x)   /* |x| < 2^62; no libm call */
+{
+    r1_i64 t = (r1_i64)x;
+    return (double)t > x ? t - 1 : t;
+}
+
+/* The window test of the header comment for v = (p, q), N1 = |v|² > n:
+ * two_nq = 2n·q mod p, qq = q² mod p. */
+static bool may_be_shortest(const shell_job *job, uint64_t p, uint64_t q, uint64_t n1,
+                            uint64_t two_nq, uint64_t qq, double inv_p)
+{
+    double inv = 1.0 / (double)n1, nd = (double)n1;
+    double jc = job->two_n_d * (double)q * inv;
+    double d4 = job->four_n_sq_d - 3.0 * nd * nd;
+    double jw = d4 > 0 ? d4 * (double)p * inv * job->inv_den : 0.0;
+    /* j in [jc − jw, jc + jw]; the doubles err by less than 2^-16 here */
+    const double margin = 1.0 / 1024;
+    r1_i64 jlo = -floor_i64(-(jc - jw - margin)), jhi = floor_i64(jc + jw + margin);
+    if (jhi - jlo >= MAX_WINDOW)
+        return true;   /* deep shells: the plain code is cheaper than stepping the window */
+    uint64_t jm = jlo >= 0 ? mod_p((uint64_t)jlo, p, inv_p)
+                           : (uint64_t)((jlo % (r1_i64)p + (r1_i64)p) % (r1_i64)p);
+    r1_i64 e = (r1_i64)two_nq - (r1_i64)mod_p(jm * qq, p, inv_p);   /* (2n·q − j·q²) mod p */
+    if (e < 0)
+        e += (r1_i64)p;
+    for (r1_i64 j = jlo; j <= jhi; j++) {
+        if (e == 0)
+            return true;
+        e -= (r1_i64)qq;
+        if (e < 0)
+            e += (r1_i64)p;
     }
-    return R1_OK;
+    return false;
 }
 
 static r1_status scan_rows(shell_worker *k, uint64_t first, uint64_t last)
 {
     shell_job *job = k->job;
-    for (uint64_t u = first; u <= last; u++) {
-        r1_i128 uu = (r1_i128)u * u;
-        if (uu > job->hi)
+    const uint64_t n = (uint64_t)job->n, two_n = 2 * n;   /* n < 2^63 */
+    for (uint64_t p = first; p <= last; p++) {
+        r1_i128 pp = (r1_i128)p * p;
+        if (pp > job->hi)
             break;
-        uint64_t vmax = isqrt64((uint64_t)(job->hi - uu));
-        uint64_t vmin = ceil_sqrt64(job->lo - uu);
-        if (vmax > u)
-            vmax = u;   /* the octant 0 <= q <= p */
-        for (uint64_t v = vmin; v <= vmax; v++) {
-            if (k->found && uu + (r1_i128)v * v < k->best)
-                continue;   /* below this thread's best: cannot win */
-            k->p[k->lanes] = (uint32_t)u;
-            k->q[k->lanes] = (uint32_t)v;
-            if (++k->lanes == LANES) {
-                r1_status s = flush(k);
+        uint64_t qmax = isqrt64((uint64_t)(job->hi - pp));
+        uint64_t qmin = ceil_sqrt64(job->lo - pp);
+        if (qmax > p)
+            qmax = p;   /* the octant 0 <= q <= p */
+        if (qmin > qmax)
+            continue;
+        double inv_p = 1.0 / (double)p;
+        uint64_t two_n_p = two_n % p;
+        uint64_t two_nq = mod_p(two_n_p * qmin, p, inv_p), qq = mod_p(qmin * qmin, p, inv_p);
+        for (uint64_t q = qmin; q <= qmax; q++) {
+            uint64_t n1 = (uint64_t)pp + q * q;
+            bool candidate = !(k->found && (r1_i128)n1 < k->best) &&
+                             (n1 <= n || may_be_shortest(job, p, q, n1, two_nq, qq, inv_p));
+            if (candidate) {
+                r1_status s = r1_lattices_with_shortest(k->w, job->n, (r1_vec){(r1_i64)p, (r1_i64)q},
+                                                        (r1_i128)n1, offer, k);
                 if (s != R1_OK)
                     return s;
             }
+            /* the residues for q + 1 */
+            two_nq += two_n_p;
+            if (two_nq >= p)
+                two_nq -= p;
+            qq += 2 * q + 1;   /* < p + 2p + 1 */
+            while (qq >= p)
+                qq -= p;
         }
     }
-    return k->lanes ? flush(k) : R1_OK;
+    return R1_OK;
 }
 
 static void *work(void *arg)
@@ -253,6 +221,13 @@ r1_status r1_exact_shell_fast(const r1_norm *w, r1_i64 n, r1_i128 lo, r1_i128 hi
         job.umin = 1;
     if (job.umax < job.umin)
         return R1_OK;
+    /* N1 + 2T >= lo + 2·sqrt(lo² − n²) on the whole shell (T real only where N1 > n) */
+    r1_u128 den = (r1_u128)lo;
+    if (lo > n)
+        den += 2 * (r1_u128)r1_isqrt((r1_u128)lo * (r1_u128)lo - (r1_u128)n * (r1_u128)n);
+    job.two_n_d = 2.0 * (double)n;
+    job.four_n_sq_d = 4.0 * (double)n * (double)n;
+    job.inv_den = 1.0 / (double)den;
     r1_i64 rows = (r1_i64)(job.umax - job.umin + 1);
     job.blocks = (rows + BLOCK_ROWS - 1) / BLOCK_ROWS;
     if (c)
@@ -284,4 +259,64 @@ r1_status r1_exact_shell_fast(const r1_norm *w, r1_i64 n, r1_i128 lo, r1_i128 hi
         }
     }
     return status;
+}
+
+/* For tests and the fuzz harness: over the shell [lo, hi] (rows p_first to
+ * p_first + p_count − 1 of it), how many
+ * candidates the window test passes, and how many the plain code accepts
+ * (some lattice has the candidate as a shortest vector); `missed` counts
+ * accepted candidates that the test rejected, which must be none. */
+typedef struct { r1_i64 lattices; } count_ctx;
+
+static r1_status count_lattice(void *ctx, const r1_basis *basis)
+{
+    (void)basis;
+    ((count_ctx *)ctx)->lattices++;
+    return R1_OK;
+}
+
+r1_status r1_exact_shell_check(r1_i64 n, r1_i128 lo, r1_i128 hi, uint64_t p_first, uint64_t p_count,
+                               r1_i64 *candidates, r1_i64 *passed, r1_i64 *accepted, r1_i64 *missed)
+{
+    *candidates = *passed = *accepted = *missed = 0;
+    if (lo < 1)
+        lo = 1;
+    if (n < 1 || hi > (r1_i128)UINT64_MAX)
+        return R1_EINVAL;
+    r1_norm w;
+    r1_norm_init(&w, 1, 1);
+    shell_job job = {.n = n, .lo = lo, .hi = hi};
+    r1_u128 den = (r1_u128)lo;
+    if (lo > n)
+        den += 2 * (r1_u128)r1_isqrt((r1_u128)lo * (r1_u128)lo - (r1_u128)n * (r1_u128)n);
+    job.two_n_d = 2.0 * (double)n;
+    job.four_n_sq_d = 4.0 * (double)n * (double)n;
+    job.inv_den = 1.0 / (double)den;
+    uint64_t two_n = 2 * (uint64_t)n;
+    uint64_t first = ceil_sqrt64((lo + 1) / 2);   /* the octant's first row, as in the scan */
+    if (first < p_first)
+        first = p_first;
+    for (uint64_t p = first > 1 ? first : 1; (r1_i128)p * p <= hi && p - p_first < p_count; p++) {
+        r1_i128 pp = (r1_i128)p * p;
+        uint64_t qmax = isqrt64((uint64_t)(hi - pp)), qmin = ceil_sqrt64(lo - pp);
+        if (qmax > p)
+            qmax = p;
+        double inv_p = 1.0 / (double)p;
+        for (uint64_t q = qmin; q <= qmax; q++) {
+            uint64_t n1 = (uint64_t)pp + q * q;
+            /* the residues from scratch (the scan steps them) */
+            uint64_t two_nq = (uint64_t)((r1_u128)two_n * q % p), qq = (uint64_t)((r1_u128)q * q % p);
+            bool pass = n1 <= (uint64_t)n || may_be_shortest(&job, p, q, n1, two_nq, qq, inv_p);
+            count_ctx counted = {0};
+            r1_status s = r1_lattices_with_shortest(&w, n, (r1_vec){(r1_i64)p, (r1_i64)q}, (r1_i128)n1,
+                                                    count_lattice, &counted);
+            if (s != R1_OK)
+                return s;
+            ++*candidates;
+            *passed += pass;
+            *accepted += counted.lattices > 0;
+            *missed += counted.lattices > 0 && !pass;
+        }
+    }
+    return R1_OK;
 }

@@ -498,6 +498,70 @@ static PyObject *py_search_many(PyObject *self, PyObject *args)
     return result;
 }
 
+/* Norm bounds lo, hi of one shell, 0 <= lo <= hi < 2^64. */
+static bool parse_shell(PyObject *lo_obj, PyObject *hi_obj, r1_i128 *lo, r1_i128 *hi)
+{
+    unsigned long long a = PyLong_AsUnsignedLongLong(lo_obj), b = PyLong_AsUnsignedLongLong(hi_obj);
+    if (PyErr_Occurred()) {
+        PyErr_Clear();
+        PyErr_SetString(PyExc_ValueError, "lo and hi must be integers in 0..2^64-1");
+        return false;
+    }
+    *lo = (r1_i128)a;
+    *hi = (r1_i128)b;
+    return true;
+}
+
+/* Tests: one shell of the Euclidean exact search, fast or plain. */
+static PyObject *py_exact_shell(PyObject *self, PyObject *args)
+{
+    long long n, threads;
+    int reference;
+    PyObject *lo_obj, *hi_obj;
+    r1_i128 lo, hi, best = 0;
+    r1_key key = {0};
+    bool found = false;
+    r1_norm w;
+    (void)self;
+    if (!PyArg_ParseTuple(args, "LOOLp", &n, &lo_obj, &hi_obj, &threads, &reference) ||
+        !check_range(n, 1, INT64_MAX, "n") || !check_range(threads, 1, R1_MAX_THREADS, "threads") ||
+        !parse_shell(lo_obj, hi_obj, &lo, &hi))
+        return NULL;
+    r1_norm_init(&w, 1, 1);
+    r1_status s;
+    Py_BEGIN_ALLOW_THREADS
+    s = r1_exact_shell(&w, n, lo, hi, (int)threads, reference, NULL, &found, &best, &key);
+    Py_END_ALLOW_THREADS
+    if (s != R1_OK)
+        return raise_status(s, "exact_shell");
+    if (!found)
+        Py_RETURN_NONE;
+    PyObject *sq = from_i128(best);
+    PyObject *t = sq ? Py_BuildValue("(O(LL))", sq, (long long)key.v.p, (long long)key.v.q) : NULL;
+    Py_XDECREF(sq);
+    return t;
+}
+
+static PyObject *py_exact_shell_check(PyObject *self, PyObject *args)
+{
+    long long n, p_first, p_count;
+    PyObject *lo_obj, *hi_obj;
+    r1_i128 lo, hi;
+    r1_i64 candidates, passed, accepted, missed;
+    (void)self;
+    if (!PyArg_ParseTuple(args, "LOOLL", &n, &lo_obj, &hi_obj, &p_first, &p_count) ||
+        !check_range(n, 1, INT64_MAX, "n") || !check_range(p_first, 1, UINT32_MAX, "p_first") ||
+        !check_range(p_count, 0, INT64_MAX, "p_count") || !parse_shell(lo_obj, hi_obj, &lo, &hi))
+        return NULL;
+    r1_status s;
+    Py_BEGIN_ALLOW_THREADS
+    s = r1_exact_shell_check(n, lo, hi, (uint64_t)p_first, (uint64_t)p_count, &candidates, &passed, &accepted, &missed);
+    Py_END_ALLOW_THREADS
+    if (s != R1_OK)
+        return raise_status(s, "exact_shell_check");
+    return Py_BuildValue("(LLLL)", (long long)candidates, (long long)passed, (long long)accepted, (long long)missed);
+}
+
 static PyMethodDef methods[] = {
     {"hexagonal_bound_sq", py_hexagonal_bound_sq, METH_VARARGS,
      "hexagonal_bound_sq(n, x, y) -> floor(2nxy/sqrt(3)), exactly"},
@@ -507,6 +571,10 @@ static PyMethodDef methods[] = {
      "reduce(p1, q1, p2, q2, x, y) -> (lambda1_sq, Lagrange-Gauss reduced basis) of any integer basis"},
     {"search", py_search, METH_VARARGS,
      "search(n, method, k, x, y, control[, threads[, reference]]) -> (g1, g2, lambda1_sq, basis)"},
+    {"_exact_shell", py_exact_shell, METH_VARARGS,
+     "_exact_shell(n, lo, hi, threads, reference) -> (lambda1_sq, key generator) or None (tests)"},
+    {"_exact_shell_check", py_exact_shell_check, METH_VARARGS,
+     "_exact_shell_check(n, lo, hi, p_first, p_count) -> (candidates, passed, accepted, missed) of the fast test (tests)"},
     {"min_dist_many", py_min_dist_many, METH_VARARGS,
      "min_dist_many(n, n_count, g, count, x, y, threads, sq_hi, sq_lo, basis, control): fills the outputs"},
     {"search_many", py_search_many, METH_VARARGS,

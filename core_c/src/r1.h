@@ -127,6 +127,13 @@ bool r1_fast_exact_applies(const r1_norm *w, r1_i64 n);
  * norm in [lo, hi]; the same answer as the plain scan of that shell. */
 r1_status r1_exact_shell_fast(const r1_norm *w, r1_i64 n, r1_i128 lo, r1_i128 hi, int threads,
                               r1_control c, bool *found, r1_i128 *best, r1_key *key);
+/* Tests: candidates in [lo, hi] on rows p_first.., those the fast test passes, those the plain
+ * code accepts, and accepted ones the test rejected (must be 0). */
+r1_status r1_exact_shell_check(r1_i64 n, r1_i128 lo, r1_i128 hi, uint64_t p_first, uint64_t p_count,
+                               r1_i64 *candidates, r1_i64 *passed, r1_i64 *accepted, r1_i64 *missed);
+/* search.c: one shell of the exact search, fast or by the plain scan. */
+r1_status r1_exact_shell(const r1_norm *w, r1_i64 n, r1_i128 lo, r1_i128 hi, int threads, bool reference,
+                         r1_control c, bool *found, r1_i128 *best, r1_key *key);
 
 /* ---- batch.c: many calls in one (the GIL released once), on threads ---- */
 /* Item i: n[i] (or n[0] when n_count == 1) and g[i]; on failure *failed is

@@ -69,6 +69,21 @@ static r1_status exact_point(void *ctx, r1_vec v, r1_i128 norm)
     return r1_lattices_with_shortest(b->w, b->n, v, norm, exact_lattice, b);
 }
 
+r1_status r1_exact_shell(const r1_norm *w, r1_i64 n, r1_i128 lo, r1_i128 hi, int threads, bool reference,
+                         r1_control c, bool *found, r1_i128 *best, r1_key *key)
+{
+    if (!reference && r1_fast_exact_applies(w, n))
+        return r1_exact_shell_fast(w, n, lo, hi, threads, c, found, best, key);
+    best_lattice b = {.w = w, .n = n, .fold = r1_fold_for(w), .control = c};
+    if (c)
+        c[2] = 0;
+    r1_status s = r1_visit_region(w, lo, hi, b.fold, exact_point, &b);
+    *found = b.found;
+    *best = b.best;
+    *key = b.key;
+    return s;
+}
+
 /* Shells of decreasing norm below the bound; the top shell holding any
  * valid lattice holds the optimum, which lies about one unit of radius
  * below the bound, so the first shell is one unit wide and later ones
@@ -79,14 +94,8 @@ static r1_status search_exact(best_lattice *b)
     r1_i128 width = 2 * (r1_i128)r1_isqrt((r1_u128)hi) + 1;
     while (hi >= 1) {
         r1_i128 lo = hi - width + 1 < 1 ? 1 : hi - width + 1;
-        r1_status s;
-        if (!b->reference && r1_fast_exact_applies(b->w, b->n)) {
-            s = r1_exact_shell_fast(b->w, b->n, lo, hi, b->threads, b->control, &b->found, &b->best, &b->key);
-        } else {
-            if (b->control)
-                b->control[2] = 0;
-            s = r1_visit_region(b->w, lo, hi, b->fold, exact_point, b);
-        }
+        r1_status s = r1_exact_shell(b->w, b->n, lo, hi, b->threads, b->reference, b->control,
+                                     &b->found, &b->best, &b->key);
         if (s != R1_OK || b->found)
             return s;
         hi = lo - 1;
