@@ -958,10 +958,45 @@ static void fuzz_fold_key(input *in)
     CHECK(!r1_key_less(&a, &a));
 }
 
+/* The exact search's fast shells (exact_fast.c): on a band of rows at any
+ * n and depth, every candidate the plain code accepts passes the window
+ * test; and the search gives the plain scan's answer for any thread count. */
+static void fuzz_exact_fast(input *in)
+{
+    r1_i64 n = take_range(in, 1, INT64_MAX - 1);
+    if (take_bytes(in, 1) < 64)
+        n = 1 + n % (1 << 20);
+    r1_i128 bound = r1_hexagonal_bound_sq(n, 1, 1);
+    r1_i64 radius = (r1_i64)r1_isqrt((r1_u128)bound);
+    r1_i128 depth = take_bytes(in, 1) < 128 ? take_range(in, 0, 64) * (r1_i128)radius
+                                           : (r1_i128)take_range(in, 0, INT64_MAX / 2) % (bound + 1);
+    r1_i128 hi = bound - depth, lo = hi - take_range(in, 0, 4) * (r1_i128)radius;
+    if (hi < 1)
+        return;
+    uint64_t first = (uint64_t)r1_isqrt((r1_u128)(lo > 0 ? lo : 0) / 2);
+    first += (uint64_t)take_range(in, 0, radius / 4 + 1);
+    r1_i64 candidates, passed, accepted, missed;
+    CHECK(r1_exact_shell_check(n, lo, hi, first, 64, &candidates, &passed, &accepted, &missed) == R1_OK);
+    CHECK(missed == 0 && accepted <= passed && passed <= candidates);
+    if (n <= (1 << 16)) {
+        r1_norm w;
+        r1_norm_init(&w, 1, 1);
+        r1_result fast, plain;
+        CHECK(r1_search_ex(R1_EXACT, n, 0, &w, (int)take_range(in, 1, 4), false, NULL, &fast) == R1_OK);
+        CHECK(r1_search_ex(R1_EXACT, n, 0, &w, 1, true, NULL, &plain) == R1_OK);
+        CHECK(fast.min_dist_sq == plain.min_dist_sq && fast.g.p == plain.g.p && fast.g.q == plain.g.q);
+    }
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     input in = {data, size};
-    switch (take_bytes(&in, 1) % 15) {
+    uint64_t entry = take_bytes(&in, 1);
+    if (entry == 255) {          /* a byte no seed uses, so the seeds keep their entry points */
+        fuzz_exact_fast(&in);
+        return 0;
+    }
+    switch (entry % 15) {
     case 0: fuzz_arithmetic(&in); break;
     case 1: fuzz_hexagonal(&in); break;
     case 2: fuzz_min_dist(&in); break;

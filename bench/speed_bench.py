@@ -1,0 +1,230 @@
+"""Speed of the command line and the batch calls, the exact search at the
+top of the range, and fpylll beside min_dist (docs/speed.md).
+
+Writes OUT/speed.md and OUT/speed.json.  Every number comes with its
+baseline from the same run: `python -c pass` for start-up, the per-call
+Python loop for the batch calls, the plain single-threaded scan for the
+exact search, min_dist for fpylll's LLL.  Nothing is asserted.
+
+    python bench/speed_bench.py --out bench/results
+"""
+import argparse
+import json
+import os
+import platform
+import statistics
+import subprocess
+import sys
+import threading
+import time
+
+import numpy as np
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, ROOT)
+import rank1_lattice as r1  # noqa: E402
+from rank1_lattice.fileio import atomic_output  # noqa: E402
+
+STARTUP_RUNS = 21
+COMMANDS = {
+    "search": ["search", "--n", "56"],
+    "mindist": ["mindist", "--n", "56", "--g", "4,7"],
+    "sequence": ["sequence", "--base", "3", "--m-max", "7"],
+    "anisotropic": ["anisotropic", "--n", "56", "--angle", "303", "--width", "0.3"],
+}
+FPYLLL_VENV = os.path.join(ROOT, "build", "fpylll-venv")
+
+
+def median_wall(argv, runs=STARTUP_RUNS):
+    times = []
+    for _ in range(runs):
+        start = time.perf_counter()
+        subprocess.run(argv, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=True)
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
+def startup():
+    rows = []
+    for name, args in COMMANDS.items():
+        # interleaved: the baseline sees the same load as the command
+        base = median_wall([sys.executable, "-c", "pass"])
+        command = median_wall([sys.executable, "-m", "rank1_lattice", *args])
+        rows.append({"command": name, "seconds": command, "python_c_pass": base,
+                     "over_pass": command - base, "target": 0.025})
+    return rows
+
+
+def timed(function, repeats=3):
+    best_wall = best_cpu = float("inf")
+    value = None
+    for _ in range(repeats):
+        wall, cpu = time.perf_counter(), time.process_time()
+        value = function()
+        best_wall = min(best_wall, time.perf_counter() - wall)
+        best_cpu = min(best_cpu, time.process_time() - cpu)
+    return best_wall, best_cpu, value
+
+
+def batch():
+    rng = np.random.default_rng(1)
+    n = 999_983
+    g = rng.integers(1, n, size=(100_000, 2))
+    pairs = [tuple(v) for v in g.tolist()]
+    loop_wall, _, loop = timed(lambda: [r1.min_dist(n, v).min_dist_sq for v in pairs])
+    rows = []
+    for threads in (1, 2):
+        wall, _, (squares, _) = timed(lambda: r1.min_dist_many(n, g, threads=threads))
+        rows.append({"call": f"min_dist_many, 10^5 generators, n = {n}, {threads} thread(s)", "seconds": wall,
+                     "baseline": "min_dist in a Python loop", "baseline_seconds": loop_wall,
+                     "speedup": loop_wall / wall, "equal": squares.tolist() == loop, "target": 10.0})
+    ns = range(4, 20004)
+    loop_wall, _, loop = timed(lambda: [r1.search(n).g for n in ns], repeats=2)
+    for threads in (1, 2):
+        wall, _, many = timed(lambda: r1.search_many(ns, threads=threads), repeats=2)
+        rows.append({"call": f"search_many(range(4, 20004)), exact, {threads} thread(s)", "seconds": wall,
+                     "baseline": "search in a Python loop", "baseline_seconds": loop_wall,
+                     "speedup": loop_wall / wall, "equal": [r.g for r in many] == loop, "target": 10.0})
+    return rows
+
+
+def cancelled_after(budget, function):
+    control = r1.Control()
+    timer = threading.Timer(budget, control.cancel)
+    timer.start()
+    wall, cpu = time.perf_counter(), time.process_time()
+    try:
+        value = function(control)
+    except r1.Cancelled:
+        value = None
+    finally:
+        timer.cancel()
+    return time.perf_counter() - wall, time.process_time() - cpu, value
+
+
+def top_of_range(budget):
+    rows = []
+    for n, name in ((2**50, "2^50"), (2**61, "2^61")):
+        plain = cancelled_after(budget, lambda c: r1.search(n, control=c, reference=True))
+        for threads in (1, 2):
+            if n == 2**61 and threads == 1:
+                continue
+            wall, cpu, result = cancelled_after(budget, lambda c: r1.search(n, control=c, threads=threads))
+            rows.append({"n": name, "threads": threads, "wall": wall, "cpu": cpu,
+                         "finished": result is not None,
+                         "g": list(result.g) if result else None,
+                         "min_dist_sq": result.min_dist_sq if result else None,
+                         "plain_wall": plain[0], "plain_finished": plain[2] is not None,
+                         "plain_equal": (plain[2].g, plain[2].min_dist_sq) == (result.g, result.min_dist_sq)
+                         if plain[2] and result else None,
+                         "target": 30.0 if n == 2**61 else None})
+    return rows
+
+
+FPYLLL_SCRIPT = r"""
+import json, sys, time
+from fpylll import IntegerMatrix, LLL
+data = json.load(sys.stdin)
+out, start = [], time.perf_counter()
+for (p1, q1), (p2, q2) in data:
+    m = IntegerMatrix.from_matrix([[p1, q1], [p2, q2]])
+    LLL.reduction(m)
+    out.append(min(m[0][0] ** 2 + m[0][1] ** 2, m[1][0] ** 2 + m[1][1] ** 2))
+print(json.dumps({"seconds": time.perf_counter() - start, "squares": out}))
+"""
+
+
+def fpylll_side_by_side():
+    """fpylll's LLL beside min_dist on the same bases; skipped with a reason."""
+    python = os.path.join(FPYLLL_VENV, "bin", "python")
+    ready = os.path.exists(python) and subprocess.run([python, "-c", "import fpylll"], capture_output=True).returncode == 0
+    if not ready:
+        made = subprocess.run([sys.executable, "-m", "venv", FPYLLL_VENV], capture_output=True, text=True)
+        # the fpylll wheel does not declare cysignals, which it imports
+        got = made.returncode == 0 and subprocess.run(
+            [python, "-m", "pip", "install", "-q", "--only-binary", ":all:", "fpylll", "cysignals"],
+            capture_output=True, text=True, timeout=600)
+        if not got or got.returncode != 0:
+            reason = (got.stderr if got else made.stderr).strip().splitlines()[-1:] or ["venv failed"]
+            return {"skipped": f"fpylll has no wheel for Python {platform.python_version()} here: {reason[0]}"}
+    rng = np.random.default_rng(2)
+    n = 999_983
+    g = rng.integers(1, n, size=(20_000, 2))
+    # the basis min_dist starts from: (g1, g2), (0, n) -- for g1 a unit mod n it spans L(n, g)
+    g[:, 0] = 1
+    hnf = [((1, g2), (0, n)) for _, g2 in g.tolist()]
+    run = subprocess.run([python, "-c", FPYLLL_SCRIPT], input=json.dumps(hnf), capture_output=True, text=True)
+    if run.returncode != 0:
+        return {"skipped": "fpylll did not run: " + (run.stderr.strip().splitlines() or ["?"])[-1]}
+    theirs = json.loads(run.stdout)
+    pairs = [tuple(v) for v in g.tolist()]
+    ours, _, squares = timed(lambda: [r1.min_dist(n, v).min_dist_sq for v in pairs])
+    many, _, (many_squares, _) = timed(lambda: r1.min_dist_many(n, g, threads=1))
+    return {"bases": len(hnf), "fpylll_seconds": theirs["seconds"], "min_dist_seconds": ours,
+            "min_dist_many_seconds": many, "equal": theirs["squares"] == squares == many_squares.tolist(),
+            "fpylll_over_min_dist": theirs["seconds"] / ours, "fpylll_over_min_dist_many": theirs["seconds"] / many}
+
+
+def _t(seconds):
+    return f"{seconds * 1e3:.1f} ms" if seconds < 1 else f"{seconds:.2f} s"
+
+
+def markdown(result):
+    meta = result["meta"]
+    lines = ["# Speed: start-up, batch calls, the exact search at the top, fpylll", "",
+             f"{meta['platform']}; Python {meta['python']}; {meta['cpus']} CPUs; load average at the start "
+             f"{meta['load']}. Wall times, each beside its baseline from the same run "
+             f"(a shared machine: compare the ratios).", "",
+             "## Start-up, process to process (median of 21 runs, beside `python -c pass` run in between)", "",
+             "| command | time | `python -c pass` | difference | target |", "|---|---|---|---|---|"]
+    for row in result["startup"]:
+        lines.append(f"| `{row['command']}` | {_t(row['seconds'])} | {_t(row['python_c_pass'])} | "
+                     f"{_t(row['over_pass'])} | ≤ 25 ms |")
+    lines += ["", "## Batch calls against the per-call Python loop", "",
+              "| call | time | baseline | baseline time | speed-up | equal | target |", "|---|---|---|---|---|---|---|"]
+    for row in result["batch"]:
+        lines.append(f"| {row['call']} | {_t(row['seconds'])} | {row['baseline']} | {_t(row['baseline_seconds'])} | "
+                     f"{row['speedup']:.1f}× | {'yes' if row['equal'] else 'NO'} | ≥ 10× |")
+    lines += ["", f"## The exact search at the top (cancelled after {meta['budget']:.0f} s wall)", "",
+              "| n | threads | wall | CPU | g | plain scan (1 thread), wall | same answer | target |",
+              "|---|---|---|---|---|---|---|---|"]
+    for row in result["top"]:
+        wall = _t(row["wall"]) if row["finished"] else f"> {_t(row['wall'])} (cancelled)"
+        plain = _t(row["plain_wall"]) if row["plain_finished"] else f"> {_t(row['plain_wall'])} (cancelled)"
+        same = {True: "yes", False: "NO", None: "—"}[row["plain_equal"]]
+        lines.append(f"| {row['n']} | {row['threads']} | {wall} | {_t(row['cpu'])} | {row['g']} | {plain} | {same} | "
+                     f"{'≤ 30 s' if row['target'] else '—'} |")
+    fp = result["fpylll"]
+    lines += ["", "## fpylll's LLL beside min_dist (same HNF bases, n = 999983)", ""]
+    if "skipped" in fp:
+        lines.append(f"Skipped: {fp['skipped']}")
+    else:
+        lines += [f"{fp['bases']} bases: fpylll {_t(fp['fpylll_seconds'])}, min_dist in a loop "
+                  f"{_t(fp['min_dist_seconds'])} ({fp['fpylll_over_min_dist']:.1f}× faster), min_dist_many "
+                  f"{_t(fp['min_dist_many_seconds'])} ({fp['fpylll_over_min_dist_many']:.0f}× faster); "
+                  f"same λ1²: {'yes' if fp['equal'] else 'NO'}."]
+    return "\n".join(lines) + "\n"
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", default="bench/results")
+    parser.add_argument("--budget", type=float, default=120.0, help="wall seconds before a search is cancelled")
+    args = parser.parse_args(argv)
+    started = time.perf_counter()
+    load = " ".join(f"{v:.2f}" for v in os.getloadavg())
+    result = {"startup": startup(), "batch": batch(), "top": top_of_range(args.budget),
+              "fpylll": fpylll_side_by_side()}
+    result["meta"] = {"platform": platform.platform(), "python": platform.python_version(),
+                      "cpus": os.cpu_count(), "load": load, "budget": args.budget,
+                      "wall": time.perf_counter() - started}
+    os.makedirs(args.out, exist_ok=True)
+    for name, text in (("speed.json", json.dumps(result, indent=1) + "\n"), ("speed.md", markdown(result))):
+        with atomic_output(os.path.join(args.out, name), overwrite=True) as tmp:
+            with open(tmp, "w", encoding="utf-8") as stream:
+                stream.write(text)
+    print(markdown(result))
+
+
+if __name__ == "__main__":
+    main()
