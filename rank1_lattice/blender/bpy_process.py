@@ -25,13 +25,14 @@ POLL_SECONDS = 0.1
 JOB = os.path.join(os.path.dirname(os.path.abspath(__file__)), "blender_job.py")
 
 
-def _command(args):
+def blender_command(script, args):
+    """The command line that runs `script` (a job that imports bpy) in a child Blender."""
     bpy = sys.modules.get("bpy")
     binary = getattr(getattr(bpy, "app", None), "binary_path", "") if bpy else ""
     if binary:
         # A Python error in the job must be a failed exit status, as with the bpy module.
-        return [binary, "-b", "--factory-startup", "--python-exit-code", "1", "--python", JOB, "--", *args]
-    return [sys.executable, JOB, *args]
+        return [binary, "-b", "--factory-startup", "--python-exit-code", "1", "--python", script, "--", *args]
+    return [sys.executable, script, *args]
 
 
 def _wait(process, control):
@@ -54,7 +55,7 @@ def run_job(args, failure="the Blender job failed", control=None):
     # The job imports this package from its folder; our sys.path lets it find the core
     # wheel wherever Blender installed it (an extension's site-packages, say).
     env = dict(os.environ, RANK1_SYS_PATH=os.pathsep.join(p for p in sys.path if p))
-    process = subprocess.Popen(_command(args), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+    process = subprocess.Popen(blender_command(JOB, args), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
     stdout, stderr = _wait(process, control)
     if process.returncode != 0:
         lines = (stderr or stdout).strip().splitlines()[-3:]

@@ -14,6 +14,7 @@ import sys
 import tempfile
 
 from .. import fileio
+from ..blender.bpy_process import blender_command
 from ..cli import int_pair, positive_int
 from ..errors import ParameterError
 from .placement import DOMAINS, MAX_REPEAT, NORMALS
@@ -49,20 +50,12 @@ def add_commands(subparsers, common):
     parser.set_defaults(handler=run)
 
 
-def _command(args):
-    bpy = sys.modules.get("bpy")
-    binary = getattr(getattr(bpy, "app", None), "binary_path", "") if bpy else ""
-    if binary:
-        return [binary, "-b", "--factory-startup", "--python-exit-code", "1", "--python", JOB, "--", *args]
-    return [sys.executable, JOB, *args]
-
-
 def run_job(spec):
     """Run the scatter job on a spec dict; its JSON answer, or ParameterError with its message."""
     with tempfile.TemporaryDirectory(prefix="rank1-") as folder:
         answer = os.path.join(folder, "answer.json")
         env = dict(os.environ, RANK1_SYS_PATH=os.pathsep.join(p for p in sys.path if p))
-        result = subprocess.run(_command([json.dumps(spec), answer]), capture_output=True, text=True, env=env)
+        result = subprocess.run(blender_command(JOB, [json.dumps(spec), answer]), capture_output=True, text=True, env=env)
         if result.returncode != 0 or not os.path.exists(answer):
             lines = (result.stderr or result.stdout).strip().splitlines()
             if any("No module named 'bpy'" in line for line in lines):
