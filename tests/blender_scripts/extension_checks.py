@@ -81,23 +81,6 @@ def scene_state():
             settings.result_n, settings.result_min_dist_sq)
 
 
-def expect_error(operator, fragment, **props):
-    """The operator reports an ERROR naming `fragment` (bpy raises it as RuntimeError)."""
-    try:
-        operator(**props)
-    except RuntimeError as error:
-        assert fragment in str(error), f"error {error!s} does not name {fragment!r}"
-        return str(error)
-    raise AssertionError(f"{operator} with {props} did not report an error")
-
-
-def scene_state():
-    """What an operator must leave unchanged when it fails."""
-    settings = bpy.context.scene.rank1
-    return (len(bpy.data.objects), len(bpy.data.meshes), settings.result_kind, settings.result_g,
-            settings.result_n, settings.result_min_dist_sq)
-
-
 def menu_entries(menu, function):
     return function in menu._dyn_ui_initialize()
 
