@@ -11,7 +11,7 @@ terminal (rank1_lattice.progress), unless --quiet.
 """
 import argparse
 import importlib
-import json
+import os
 import sys
 
 from .errors import BudgetError, Cancelled, ParameterError
@@ -29,7 +29,24 @@ EXIT_USAGE = 2
 EXIT_INTERRUPTED = 130      # 128 + SIGINT
 
 
+class _Formatter(argparse.HelpFormatter):
+    """argparse's formatter, sized as shutil.get_terminal_size() would size it, without
+    importing shutil (with bz2 and lzma, a fifth of the start-up of a small search)."""
+    def __init__(self, prog, indent_increment=2, max_help_position=24, width=None):
+        if width is None:
+            try:
+                columns = int(os.environ.get("COLUMNS", 0)) or os.get_terminal_size(sys.__stdout__.fileno()).columns
+            except (AttributeError, ValueError, OSError):
+                columns = 80
+            width = columns - 2
+        super().__init__(prog, indent_increment, max_help_position, width)
+
+
 class _Parser(argparse.ArgumentParser):
+    def __init__(self, *args, **kwargs):
+        kwargs.setdefault("formatter_class", _Formatter)
+        super().__init__(*args, **kwargs)
+
     def error(self, message):
         # "argument --n: --n must be ..." says the name twice; keep one.
         head, _, rest = message.partition(": ")
@@ -45,9 +62,15 @@ def build_parser(command=None):
     common.add_argument("--json", action="store_true", help="print one JSON object per line")
     common.add_argument("--quiet", action="store_true", help="no progress line on stderr")
     subparsers = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    wanted = [COMMANDS[command]] if command in COMMANDS else COMMANDS.values()
-    for name in dict.fromkeys(wanted):
-        importlib.import_module(name, __package__).add_commands(subparsers, common)
+    if command in COMMANDS:
+        module = importlib.import_module(COMMANDS[command], __package__)
+        if module.__name__.endswith(".cli_lattice"):       # five commands: add only the one run
+            module.add_commands(subparsers, common, command)
+        else:
+            module.add_commands(subparsers, common)
+    else:
+        for name in dict.fromkeys(COMMANDS.values()):
+            importlib.import_module(name, __package__).add_commands(subparsers, common)
     return parser
 
 
@@ -65,6 +88,8 @@ def main(argv=None):
         from . import progress
         progress.configure(quiet="--quiet" in argv)
         args = build_parser(argv[0] if argv else None).parse_args(argv)
+        if args.json:
+            import json
         for record in args.handler(args):
             if args.json:
                 print(json.dumps(record), flush=True)
@@ -79,6 +104,7 @@ def main(argv=None):
         return exit_.code or 0
     print(message if message.startswith(PROGRAM) else f"{PROGRAM}: {message}", file=sys.stderr)
     if want_json:
+        import json
         print(json.dumps({"error": message}), flush=True)
     return status
 

@@ -122,48 +122,50 @@ def run_points(args):
     yield {"out": args.out, "count": len(array), "dtype": str(array.dtype), "g": list(args.g)}
 
 
-def add_commands(subparsers, common):
-    p = subparsers.add_parser("search", parents=[common], help="search the MMD rank-1 lattice for n points")
-    p.add_argument("--n", type=n_range, required=True, help="number of points, or an inclusive range A-B")
-    p.add_argument("--method", choices=core.METHODS, default="exact")
-    p.add_argument("--k", type=positive_int("--k", 1, MAX_K), default=6, help=f"ring width 1..{MAX_K} (method ring)")
-    p.add_argument("--aspect", type=ASPECT, default=(1, 1),
-                   help=f"domain aspect X:Y, each 1..{MAX_ASPECT} (weighted norm)")
-    p.add_argument("--threads", type=positive_int("--threads", 1, MAX_THREADS), default=None,
-                   help=f"threads 1..{MAX_THREADS} (default: every CPU; the result never depends on it)")
-    p.set_defaults(handler=run_search)
-
-    p = subparsers.add_parser("mindist", parents=[common], help="exact minimum distance of L(n, g)")
-    p.add_argument("--n", type=positive_int("--n", 1, MAX_N), required=True, help=f"points, 1..{MAX_N}")
-    p.add_argument("--g", type=GENERATOR, required=True, help="generator G1,G2")
-    p.add_argument("--aspect", type=ASPECT, default=(1, 1))
-    p.set_defaults(handler=run_mindist)
-
-    p = subparsers.add_parser("sequence", parents=[common], help="MMD rank-1 lattice sequence (Section 2.2)")
-    p.add_argument("--base", type=positive_int("--base", 2, MAX_BASE), required=True,
-                   help=f"base b, 2..{MAX_BASE} with b^m_max <= {INT64_MAX}")
-    p.add_argument("--m-max", type=positive_int("--m-max", 1, MAX_M), required=True, help=f"1..{MAX_M}")
-    p.add_argument("--m-min", type=integer("--m-min", 0, MAX_M), default=1, help="0..m_max")
-    p.add_argument("--method", choices=core.SEQUENCE_METHODS, default="restricted")
-    p.add_argument("--initial", type=int_pair("--initial"), help="initial generator G1,G2 (method initial)")
-    p.add_argument("--k", type=positive_int("--k", 1, MAX_K), default=6,
-                   help=f"ring width 1..{MAX_K} (method restricted)")
-    p.set_defaults(handler=run_sequence)
-
-    p = subparsers.add_parser("anisotropic", parents=[common], help="lattice matching a spectrum (Section 3)")
-    p.add_argument("--n", type=positive_int("--n", 1, MAX_N), required=True, help=f"points, 1..{MAX_N}")
-    p.add_argument("--angle", type=real("--angle", -360.0, 360.0), required=True, help="direction d in degrees")
-    p.add_argument("--width", type=real("--width", 0.0, 1.0), required=True, help="w: 0 most anisotropic, 1 isotropic")
-    p.add_argument("--aspect", type=ASPECT, default=(1, 1))
-    p.add_argument("--method", choices=core.ANISOTROPIC_METHODS, default="fast")
-    p.set_defaults(handler=run_anisotropic)
-
-    p = subparsers.add_parser("points", parents=[common], help="write lattice or sequence points to .npy")
-    p.add_argument("--n", type=positive_int("--n", 1, MAX_N), help=f"lattice with n points, 1..{MAX_N}")
-    p.add_argument("--base", type=positive_int("--base", 2, MAX_BASE), help="lattice sequence in this base")
-    p.add_argument("--count", type=integer("--count", 0, INT64_MAX), help="sequence points to write")
-    p.add_argument("--g", type=GENERATOR, required=True)
-    p.add_argument("--dtype", choices=("float64", "float32"), default="float64")
-    p.add_argument("--out", required=True, help="output .npy file")
-    p.add_argument("--overwrite", action="store_true", help="replace an existing --out file")
-    p.set_defaults(handler=run_points)
+def add_commands(subparsers, common, command=None):
+    """The lattice commands (only `command`'s, when given: argparse costs start-up)."""
+    if command in (None, "search"):
+        p = subparsers.add_parser("search", parents=[common], help="search the MMD rank-1 lattice for n points")
+        p.add_argument("--n", type=n_range, required=True, help="number of points, or an inclusive range A-B")
+        p.add_argument("--method", choices=core.METHODS, default="exact")
+        p.add_argument("--k", type=positive_int("--k", 1, MAX_K), default=6, help=f"ring width 1..{MAX_K} (method ring)")
+        p.add_argument("--aspect", type=ASPECT, default=(1, 1),
+                       help=f"domain aspect X:Y, each 1..{MAX_ASPECT} (weighted norm)")
+        p.add_argument("--threads", type=positive_int("--threads", 1, MAX_THREADS), default=None,
+                       help=f"threads 1..{MAX_THREADS} (default: every CPU; the result never depends on it)")
+        p.set_defaults(handler=run_search)
+    if command in (None, "mindist"):
+        p = subparsers.add_parser("mindist", parents=[common], help="exact minimum distance of L(n, g)")
+        p.add_argument("--n", type=positive_int("--n", 1, MAX_N), required=True, help=f"points, 1..{MAX_N}")
+        p.add_argument("--g", type=GENERATOR, required=True, help="generator G1,G2")
+        p.add_argument("--aspect", type=ASPECT, default=(1, 1))
+        p.set_defaults(handler=run_mindist)
+    if command in (None, "sequence"):
+        p = subparsers.add_parser("sequence", parents=[common], help="MMD rank-1 lattice sequence (Section 2.2)")
+        p.add_argument("--base", type=positive_int("--base", 2, MAX_BASE), required=True,
+                       help=f"base b, 2..{MAX_BASE} with b^m_max <= {INT64_MAX}")
+        p.add_argument("--m-max", type=positive_int("--m-max", 1, MAX_M), required=True, help=f"1..{MAX_M}")
+        p.add_argument("--m-min", type=integer("--m-min", 0, MAX_M), default=1, help="0..m_max")
+        p.add_argument("--method", choices=core.SEQUENCE_METHODS, default="restricted")
+        p.add_argument("--initial", type=int_pair("--initial"), help="initial generator G1,G2 (method initial)")
+        p.add_argument("--k", type=positive_int("--k", 1, MAX_K), default=6,
+                       help=f"ring width 1..{MAX_K} (method restricted)")
+        p.set_defaults(handler=run_sequence)
+    if command in (None, "anisotropic"):
+        p = subparsers.add_parser("anisotropic", parents=[common], help="lattice matching a spectrum (Section 3)")
+        p.add_argument("--n", type=positive_int("--n", 1, MAX_N), required=True, help=f"points, 1..{MAX_N}")
+        p.add_argument("--angle", type=real("--angle", -360.0, 360.0), required=True, help="direction d in degrees")
+        p.add_argument("--width", type=real("--width", 0.0, 1.0), required=True, help="w: 0 most anisotropic, 1 isotropic")
+        p.add_argument("--aspect", type=ASPECT, default=(1, 1))
+        p.add_argument("--method", choices=core.ANISOTROPIC_METHODS, default="fast")
+        p.set_defaults(handler=run_anisotropic)
+    if command in (None, "points"):
+        p = subparsers.add_parser("points", parents=[common], help="write lattice or sequence points to .npy")
+        p.add_argument("--n", type=positive_int("--n", 1, MAX_N), help=f"lattice with n points, 1..{MAX_N}")
+        p.add_argument("--base", type=positive_int("--base", 2, MAX_BASE), help="lattice sequence in this base")
+        p.add_argument("--count", type=integer("--count", 0, INT64_MAX), help="sequence points to write")
+        p.add_argument("--g", type=GENERATOR, required=True)
+        p.add_argument("--dtype", choices=("float64", "float32"), default="float64")
+        p.add_argument("--out", required=True, help="output .npy file")
+        p.add_argument("--overwrite", action="store_true", help="replace an existing --out file")
+        p.set_defaults(handler=run_points)
