@@ -145,7 +145,11 @@ class RANK1_PT_checkerboard_comparison(_RenderPanel, bpy.types.Panel):
         layout.use_property_decorate = False
         settings = context.scene.rank1_checkerboard
         for name in ("comparison_samples", "reference_samples", "use_cycles", "output", "overwrite"):
-            layout.prop(settings, name)
+            if name in ("comparison_samples", "output"):       # text fields: label above, never cut
+                layout.label(text=settings.bl_rna.properties[name].name)
+                layout.prop(settings, name, text="")
+            else:
+                layout.prop(settings, name)
         if not modal_worker.draw_progress(layout, "rank1.checkerboard_comparison"):
             layout.operator("rank1.checkerboard_comparison", icon='RENDER_STILL')
 
