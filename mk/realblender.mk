@@ -5,7 +5,7 @@
 REALBLENDER := $(CURDIR)/tools/realblender/blender
 # The source-tree checks import the core from here (the installed zip brings its own).
 REALBLENDER_SITE := build/realblender-site
-REALBLENDER_ENV := RANK1_BLENDER=$(REALBLENDER) RANK1_EXTENSION_ZIP=$(CURDIR)/$(EXT_ZIP) \
+REALBLENDER_ENV := RANK1_BLENDER=$(REALBLENDER) RANK1_EXTENSION_ZIP=$(CURDIR)/$(EXT_ZIP) RANK1_EEVEE=1 \
 	PYTHONPATH=$(CURDIR):$(CURDIR)/$(REALBLENDER_SITE)
 # The Blender checks that run in either Blender (tests/blender_run.py), here in the real one.
 REALBLENDER_CHECKS ?= $(shell grep -l "^from blender_run import" tests/test_*.py 2>/dev/null)

@@ -12,7 +12,8 @@ CHECKS = ("defaults_are_fit_linear_fitted", "settings_have_no_keyframe_dots",
           "an_empty_image_field_is_an_error_not_the_editors_image", "bad_input_reports_and_changes_nothing",
           "file_bake_with_overwrite", "modal_cancel_changes_nothing", "modal_bake_shows_progress_and_finishes",
           "panel_draws_every_setting_with_its_label_above",
-          "cycles_renders_the_linear_reconstruction", "cycles_renders_the_nearest_reconstruction",
+          "cycles_renders_the_linear_reconstruction", "eevee_renders_the_linear_reconstruction",
+          "cycles_renders_the_nearest_reconstruction",
           "reconstruction_survives_save_and_reopen", "unregister_removes_the_settings")
 
 
@@ -34,4 +35,6 @@ def test_every_check_is_run(checks):
 
 @pytest.mark.parametrize("name", CHECKS)
 def test_texture_in_blender(checks, name):
+    if name.startswith("eevee") and not os.environ.get("RANK1_EEVEE"):
+        pytest.skip("EEVEE needs OpenGL: `make test-realblender-headless` runs it in real Blender (EGL, llvmpipe)")
     checks.assert_passed(name)

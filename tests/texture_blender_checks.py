@@ -226,8 +226,9 @@ def check_panel_draws_every_setting_with_its_label_above():
         assert not panel.layout.use_property_split
 
 
-def render_material(material, name):
-    """Cycles render of a UV plane filling an orthographic camera, one sample at each pixel centre."""
+def render_material(material, name, engine='CYCLES'):
+    """A render of a UV plane filling an orthographic camera, one sample at each pixel centre
+    (Cycles, or EEVEE: 'BLENDER_EEVEE_NEXT' in 4.2-4.4, 'BLENDER_EEVEE' before and after)."""
     scene = bpy.context.scene
     for obj in list(bpy.data.objects):
         bpy.data.objects.remove(obj)
@@ -240,10 +241,16 @@ def render_material(material, name):
     camera.location = (0.0, 0.0, 2.0)
     camera.data.type, camera.data.ortho_scale = 'ORTHO', 2.0 * W / H
     scene.camera = camera
-    scene.render.engine = 'CYCLES'
-    scene.cycles.device, scene.cycles.samples = 'CPU', 1
-    scene.cycles.use_adaptive_sampling = scene.cycles.use_denoising = False
-    scene.cycles.filter_width = 0.01                      # the one sample sits at the pixel centre
+    if engine == 'CYCLES':
+        scene.render.engine = 'CYCLES'
+        scene.cycles.device, scene.cycles.samples = 'CPU', 1
+        scene.cycles.use_adaptive_sampling = scene.cycles.use_denoising = False
+        scene.cycles.filter_width = 0.01                  # the one sample sits at the pixel centre
+    else:
+        engines = {item.identifier for item in scene.render.bl_rna.properties["engine"].enum_items}
+        scene.render.engine = 'BLENDER_EEVEE_NEXT' if 'BLENDER_EEVEE_NEXT' in engines else 'BLENDER_EEVEE'
+        scene.eevee.taa_render_samples = 1                # one sample: the pixel centre
+        scene.render.filter_size = 0.0
     scene.render.resolution_x, scene.render.resolution_y, scene.render.resolution_percentage = W, H, 100
     scene.render.image_settings.file_format = 'OPEN_EXR'
     scene.render.image_settings.color_depth = '32'
@@ -263,13 +270,13 @@ def emission_of(material):
     return material
 
 
-def lattice_material_render(method):
+def lattice_material_render(method, engine='CYCLES'):
     reset(out=os.path.join(WORK, f"lookup_{method}.exr"), lookup_material=True, method=method, overwrite=True)
     assert bpy.ops.rank1.bake_lattice_texture() == {'FINISHED'}
     material = next(m for m in bpy.data.materials if "Lattice Material" in m.name and
                     m.name not in seen_materials)
     seen_materials.add(material.name)
-    rendered = render_material(emission_of(material), f"render_{method}.exr")
+    rendered = render_material(emission_of(material), f"render_{method}_{engine.lower()}.exr", engine)
     texture = lattice_texture.load(settings.out)
     expected = reconstruct(texture.geometry, texture.samples, W, H, method, pad=texture.pad)[..., :3]
     return rendered, expected
@@ -299,6 +306,16 @@ def check_cycles_renders_the_linear_reconstruction():
     rmse = float(np.sqrt(np.mean((rendered.astype(np.float64) - expected) ** 2)))
     span = float(expected.max() - expected.min())
     print(f"  linear: Cycles against reconstruct(): RMSE {rmse:.2e} = {rmse / span:.2e} of the range")
+    assert rmse <= 1e-3 * span, (rmse, span)
+
+
+@check
+def check_eevee_renders_the_linear_reconstruction():
+    """EEVEE needs OpenGL: the real-Blender target (EGL, llvmpipe) runs it, with RANK1_EEVEE=1."""
+    rendered, expected = lattice_material_render("linear", engine='EEVEE')
+    rmse = float(np.sqrt(np.mean((rendered.astype(np.float64) - expected) ** 2)))
+    span = float(expected.max() - expected.min())
+    print(f"  linear: EEVEE against reconstruct(): RMSE {rmse:.2e} = {rmse / span:.2e} of the range")
     assert rmse <= 1e-3 * span, (rmse, span)
 
 
@@ -341,6 +358,7 @@ def check_unregister_removes_the_settings():
 
 
 if __name__ == "__main__":
-    ok = run(ARGS[1:])
+    from blender_harness import CHECKS
+    ok = run(ARGS[1:] or [name for name in CHECKS if os.environ.get("RANK1_EEVEE") or not name.startswith("eevee")])
     print("ALL TEXTURE CHECKS PASSED" if ok else "SOME TEXTURE CHECKS FAILED")
     sys.exit(0 if ok else 1)

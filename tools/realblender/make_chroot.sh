@@ -15,7 +15,8 @@ PARTIAL=$ROOT.partial
 LOG=$ROOT.log
 # python3-openimageio: Debian's blender does not pull it in, and without it
 # the image features (bake, checkerboard comparison) report OpenImageIO missing.
-PACKAGES="blender python3-openimageio xvfb xauth libgl1-mesa-dri xdotool x11-utils x11-apps python3-numpy python3-pytest"
+# libegl1, libegl-mesa0: EEVEE renders in background mode through EGL (llvmpipe).
+PACKAGES="blender python3-openimageio xvfb xauth libgl1-mesa-dri libegl1 libegl-mesa0 xdotool x11-utils x11-apps python3-numpy python3-pytest"
 
 fail() { echo "make_chroot: cannot make the Debian trixie chroot for the real-Blender tests: $* (log: $LOG)" >&2; exit 1; }
 complete() { [ -x "$ROOT/usr/bin/blender" ] && [ "$(sed -n 2p "$ROOT/.rank1-complete" 2>/dev/null)" = "$PACKAGES" ]; }
