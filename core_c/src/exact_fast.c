@@ -48,6 +48,20 @@ typedef struct {
     int stop;               /* atomic: cancelled or failed */
 } shell_job;
 
+/* The window test's constants for the shell lo <= N1 <= hi of job->n:
+   N1 + 2T >= lo + 2·sqrt(lo² − n²) on the whole shell (T real only where N1 > n). */
+static void set_window_constants(shell_job *job)
+{
+    r1_i64 n = job->n;
+    r1_i128 lo = job->lo;
+    r1_u128 den = (r1_u128)lo;
+    if (lo > n)
+        den += 2 * (r1_u128)r1_isqrt((r1_u128)lo * (r1_u128)lo - (r1_u128)n * (r1_u128)n);
+    job->two_n_d = 2.0 * (double)n;
+    job->four_n_sq_d = 4.0 * (double)n * (double)n;
+    job->inv_den = 1.0 / (double)den;
+}
+
 typedef struct {
     shell_job *job;
     const r1_norm *w;
@@ -221,13 +235,7 @@ r1_status r1_exact_shell_fast(const r1_norm *w, r1_i64 n, r1_i128 lo, r1_i128 hi
         job.umin = 1;
     if (job.umax < job.umin)
         return R1_OK;
-    /* N1 + 2T >= lo + 2·sqrt(lo² − n²) on the whole shell (T real only where N1 > n) */
-    r1_u128 den = (r1_u128)lo;
-    if (lo > n)
-        den += 2 * (r1_u128)r1_isqrt((r1_u128)lo * (r1_u128)lo - (r1_u128)n * (r1_u128)n);
-    job.two_n_d = 2.0 * (double)n;
-    job.four_n_sq_d = 4.0 * (double)n * (double)n;
-    job.inv_den = 1.0 / (double)den;
+    set_window_constants(&job);
     r1_i64 rows = (r1_i64)(job.umax - job.umin + 1);
     job.blocks = (rows + BLOCK_ROWS - 1) / BLOCK_ROWS;
     if (c)
@@ -286,12 +294,7 @@ r1_status r1_exact_shell_check(r1_i64 n, r1_i128 lo, r1_i128 hi, uint64_t p_firs
     r1_norm w;
     r1_norm_init(&w, 1, 1);
     shell_job job = {.n = n, .lo = lo, .hi = hi};
-    r1_u128 den = (r1_u128)lo;
-    if (lo > n)
-        den += 2 * (r1_u128)r1_isqrt((r1_u128)lo * (r1_u128)lo - (r1_u128)n * (r1_u128)n);
-    job.two_n_d = 2.0 * (double)n;
-    job.four_n_sq_d = 4.0 * (double)n * (double)n;
-    job.inv_den = 1.0 / (double)den;
+    set_window_constants(&job);
     uint64_t two_n = 2 * (uint64_t)n;
     uint64_t first = ceil_sqrt64((lo + 1) / 2);   /* the octant's first row, as in the scan */
     if (first < p_first)

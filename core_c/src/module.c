@@ -374,6 +374,18 @@ static bool get_items(PyObject *obj, Py_buffer *view, Py_ssize_t count, bool wri
     return true;
 }
 
+/* Every n of a batch is at least 1; otherwise ValueError naming the first bad item. */
+static bool check_ns(const r1_i64 *ns, Py_ssize_t count)
+{
+    for (Py_ssize_t i = 0; i < count; i++)
+        if (ns[i] < 1) {
+            PyErr_Format(PyExc_ValueError, "n[%zd] must be in 1..%lld, got %lld", i, (long long)INT64_MAX,
+                         (long long)ns[i]);
+            return false;
+        }
+    return true;
+}
+
 static PyObject *batch_error(r1_status s, size_t failed, const char *what)
 {
     if (s == R1_ECANCELLED)
@@ -410,13 +422,7 @@ static PyObject *py_min_dist_many(PyObject *self, PyObject *args)
     PyObject *result = NULL;
     if (ok) {
         const r1_i64 *ns = nv.buf;
-        for (Py_ssize_t i = 0; i < n_count && ok; i++)
-            if (ns[i] < 1) {
-                PyErr_Format(PyExc_ValueError, "n[%zd] must be in 1..%lld, got %lld", i, (long long)INT64_MAX,
-                             (long long)ns[i]);
-                ok = false;
-            }
-        if (ok) {
+        if (check_ns(ns, n_count)) {
             size_t failed = 0;
             r1_status s;
             Py_BEGIN_ALLOW_THREADS
@@ -470,13 +476,7 @@ static PyObject *py_search_many(PyObject *self, PyObject *args)
     PyObject *result = NULL;
     if (ok) {
         const r1_i64 *ns = nv.buf;
-        for (Py_ssize_t i = 0; i < count && ok; i++)
-            if (ns[i] < 1) {
-                PyErr_Format(PyExc_ValueError, "n[%zd] must be in 1..%lld, got %lld", i, (long long)INT64_MAX,
-                             (long long)ns[i]);
-                ok = false;
-            }
-        if (ok) {
+        if (check_ns(ns, count)) {
             size_t failed = 0;
             r1_status s;
             Py_BEGIN_ALLOW_THREADS
