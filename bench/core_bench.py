@@ -47,8 +47,9 @@ def best_time(function, budget=0.3, repeats=7):
     return min(times), value
 
 
-def budgeted_time(function, budget):
-    """(CPU seconds, value) of function(control), cancelled after `budget` wall seconds (value None).
+def cancelled_after(budget, function):
+    """(wall seconds, CPU seconds, value) of function(control), cancelled after `budget`
+    wall seconds (value None).
 
     The core polls the Control with the GIL released, so a timer thread can
     cancel it; the searches at 2^50 and 2^61 take minutes.
@@ -56,14 +57,20 @@ def budgeted_time(function, budget):
     control = r1.Control()
     timer = threading.Timer(budget, control.cancel)
     timer.start()
-    start = time.process_time()
+    wall, cpu = time.perf_counter(), time.process_time()
     try:
         value = function(control)
     except r1.Cancelled:
         value = None
     finally:
         timer.cancel()
-    return time.process_time() - start, value
+    return time.perf_counter() - wall, time.process_time() - cpu, value
+
+
+def budgeted_time(function, budget):
+    """(CPU seconds, value) of function(control), cancelled after `budget` wall seconds (value None)."""
+    _, cpu, value = cancelled_after(budget, function)
+    return cpu, value
 
 
 def decade_table():

@@ -15,7 +15,6 @@ import platform
 import statistics
 import subprocess
 import sys
-import threading
 import time
 
 import numpy as np
@@ -24,6 +23,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)
 import rank1_lattice as r1  # noqa: E402
 from rank1_lattice.fileio import atomic_output  # noqa: E402
+from core_bench import cancelled_after  # noqa: E402  (bench/ is the script's folder)
 
 STARTUP_RUNS = 21
 COMMANDS = {
@@ -86,20 +86,6 @@ def batch():
                      "baseline": "search in a Python loop", "baseline_seconds": loop_wall,
                      "speedup": loop_wall / wall, "equal": [r.g for r in many] == loop, "target": 10.0})
     return rows
-
-
-def cancelled_after(budget, function):
-    control = r1.Control()
-    timer = threading.Timer(budget, control.cancel)
-    timer.start()
-    wall, cpu = time.perf_counter(), time.process_time()
-    try:
-        value = function(control)
-    except r1.Cancelled:
-        value = None
-    finally:
-        timer.cancel()
-    return time.perf_counter() - wall, time.process_time() - cpu, value
 
 
 def top_of_range(budget):
