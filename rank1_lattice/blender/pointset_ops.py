@@ -16,7 +16,7 @@ from ..limits import MAX_ASPECT, MAX_BASE, MAX_N
 from ..errors import USER_ERRORS, ParameterError
 from .aspect import from_settings as aspect_from_settings
 from .panels import vector_prop
-from .properties import INT32_MAX
+from .properties import INT32_MAX, int32_values
 
 DEFAULT_MAX_COUNT = 1 << 20     # sequence points offered by default after a sequence search
 
@@ -50,15 +50,6 @@ def mesh_from_point_set(name, points):
         bpy.data.meshes.remove(mesh)
         raise
     return mesh
-
-
-def _fits(text):
-    """Integers from '47, 19' style text, or None if any exceeds 32 bits."""
-    try:
-        values = tuple(int(part) for part in text.split(","))
-    except ValueError:
-        return None
-    return values if all(0 <= v <= INT32_MAX for v in values) else None
 
 
 def _kind_changed(self, context):
@@ -132,7 +123,7 @@ class RANK1_OT_add_point_set(bpy.types.Operator, AddObjectHelper):
         settings = getattr(context.scene, "rank1", None)
         if settings is None or any(self.properties.is_property_set(p) for p in ("kind", "n", "g", "count")):
             return
-        g, n = _fits(settings.result_g), _fits(settings.result_n)
+        g, n = int32_values(settings.result_g), int32_values(settings.result_n)
         if settings.result_kind == 'SEQUENCE' and g:
             # The largest power of the base up to the sequence's last lattice and
             # DEFAULT_MAX_COUNT: a quick mesh that can still have cells.

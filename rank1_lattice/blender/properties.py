@@ -14,6 +14,16 @@ from ..limits import MAX_ASPECT, MAX_BASE, MAX_K, MAX_M, MAX_N
 from ..texture.pipeline import MIN_N as TEXTURE_MIN_N
 
 INT32_MAX = (1 << 31) - 1    # Blender's integer properties are 32-bit
+
+
+def int32_values(text):
+    """Integers of stored '47, 19' style text (a result field), or None if any is not
+    an integer in 0..2^31-1 (what an IntProperty can take)."""
+    try:
+        values = tuple(int(part) for part in text.split(","))
+    except ValueError:
+        return None
+    return values if all(0 <= v <= INT32_MAX for v in values) else None
 NOT_ANIMATED = set()      # options for settings nobody animates: no keyframe dots
 
 SEARCH_KINDS = (

@@ -16,7 +16,7 @@ from bpy.props import BoolProperty, EnumProperty, IntProperty, IntVectorProperty
 from .. import scatter
 from ..errors import USER_ERRORS, ParameterError
 from . import geometry_nodes, scatter_io
-from .properties import INT32_MAX
+from .properties import INT32_MAX, int32_values
 
 DEFAULT_COUNT = 4096
 
@@ -53,11 +53,8 @@ def scatter_object(context, source, count, placement="UV", kind="LATTICE", g=Non
 
 
 def _int_pair(text):
-    try:
-        values = tuple(int(part) for part in text.split(","))
-    except ValueError:
-        return None
-    return values if len(values) == 2 and all(0 <= v <= INT32_MAX for v in values) else None
+    values = int32_values(text)
+    return values if values is not None and len(values) == 2 else None
 
 
 class RANK1_OT_scatter(bpy.types.Operator):
