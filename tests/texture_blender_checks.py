@@ -300,23 +300,23 @@ def brute_second(geometry, width, height):
     return out
 
 
-@check
-def check_cycles_renders_the_linear_reconstruction():
-    rendered, expected = lattice_material_render("linear")
+def assert_renders_the_linear_reconstruction(engine):
+    rendered, expected = lattice_material_render("linear", engine)
     rmse = float(np.sqrt(np.mean((rendered.astype(np.float64) - expected) ** 2)))
     span = float(expected.max() - expected.min())
-    print(f"  linear: Cycles against reconstruct(): RMSE {rmse:.2e} = {rmse / span:.2e} of the range")
+    print(f"  linear: {engine} against reconstruct(): RMSE {rmse:.2e} = {rmse / span:.2e} of the range")
     assert rmse <= 1e-3 * span, (rmse, span)
+
+
+@check
+def check_cycles_renders_the_linear_reconstruction():
+    assert_renders_the_linear_reconstruction('CYCLES')
 
 
 @check
 def check_eevee_renders_the_linear_reconstruction():
     """EEVEE needs OpenGL: the real-Blender target (EGL, llvmpipe) runs it, with RANK1_EEVEE=1."""
-    rendered, expected = lattice_material_render("linear", engine='EEVEE')
-    rmse = float(np.sqrt(np.mean((rendered.astype(np.float64) - expected) ** 2)))
-    span = float(expected.max() - expected.min())
-    print(f"  linear: EEVEE against reconstruct(): RMSE {rmse:.2e} = {rmse / span:.2e} of the range")
-    assert rmse <= 1e-3 * span, (rmse, span)
+    assert_renders_the_linear_reconstruction('EEVEE')
 
 
 @check
