@@ -10,18 +10,9 @@ import array
 import threading
 
 
-class _Slots(array.array):
-    """int64 slots that also take a plain tuple in a slice assignment."""
-
-    def __setitem__(self, index, value):
-        if isinstance(index, slice) and not isinstance(value, array.array):
-            value = array.array("q", value)
-        super().__setitem__(index, value)
-
-
 class Control:
     def __init__(self, what=""):
-        self.array = _Slots("q", (0, 0, 0))
+        self.array = array.array("q", (0, 0, 0))
         self.what = what            # what the work is doing, for progress lines
 
     def cancel(self):

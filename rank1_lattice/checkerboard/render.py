@@ -151,7 +151,7 @@ def render(prepared, pattern, control=None, threads=None, block_samples=BLOCK_SA
     out = np.empty((total, 3), dtype=np.float32)
     threads = threads or os.cpu_count() or 1
     if control is not None:
-        control.array[1:] = (0, len(starts))
+        control.report(0, len(starts))
     with concurrent.futures.ThreadPoolExecutor(threads) as pool:
         pending = {}
         for start in starts:
@@ -162,7 +162,7 @@ def render(prepared, pattern, control=None, threads=None, block_samples=BLOCK_SA
                     raise Cancelled("render cancelled")
                 out[start:start + step] = pending.pop(start).result()
                 if control is not None:
-                    control.array[1] = done
+                    control.report(done)
                 if on_progress is not None:
                     on_progress(done / len(starts))
         except BaseException:
