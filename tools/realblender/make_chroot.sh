@@ -32,8 +32,12 @@ if [ "${1:-}" = --remove ]; then    # unmount the wrapper's bind mounts first: n
 fi
 complete && exit 0
 [ "$(id -u)" = 0 ] || fail "needs root (debootstrap, chroot and bind mounts)"
-command -v debootstrap >/dev/null || fail "debootstrap is not installed (apt-get install debootstrap)"
 mkdir -p "$(dirname "$ROOT")" 2>/dev/null || fail "cannot create $(dirname "$ROOT")"
+if ! command -v debootstrap >/dev/null; then      # a fresh machine: the host's apt has it
+    echo "apt-get install debootstrap" >>"$LOG"
+    { apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends debootstrap; } >>"$LOG" 2>&1 \
+        || fail "debootstrap is not installed and apt-get install debootstrap failed"
+fi
 exec 9>"$ROOT.lock" && flock 9 || fail "cannot lock $ROOT.lock"
 complete && exit 0                                # made while we waited for the lock
 
