@@ -15,7 +15,6 @@ Conventions (see docs/exact-search.md#tie-breaking):
 - ring reports the best scanned ring point, ties by the same key.
 - korobov reports g = (1, a) with the smallest a.
 """
-import array
 import math
 import operator
 import os
@@ -228,6 +227,7 @@ def search_many(ns, method="exact", k=6, aspect=(1, 1), threads=None, control=No
     threads = check_threads(threads)
     ns = [check_n(n, f"ns[{i}]") for i, n in enumerate(ns)]
     count = len(ns)
+    import array    # only here: it imports collections, a tenth of a small command's start-up
     g, hi, basis = (array.array("q", bytes(8 * size * count)) for size in (2, 1, 4))
     lo, seconds = array.array("Q", bytes(8 * count)), array.array("d", bytes(8 * count))
     _call(_core.search_many, array.array("q", ns), count, method, k or 0, x, y, threads,
