@@ -89,6 +89,25 @@ def test_uv_placement_matches_brute_force():
     assert 0 < points.count < n
 
 
+def test_uv_lookup_with_overlapping_islands_matches_brute_force():
+    # Random UV triangles of many sizes that overlap: cells list several triangles, and
+    # the lowest one containing a point must win (the grid sorts packed cell keys).
+    rng = np.random.default_rng(11)
+    count = 60
+    centre = rng.uniform(0, 1, (count, 1, 2))
+    uv = centre + rng.uniform(-1, 1, (count, 3, 2)) * rng.choice([0.02, 0.1, 0.4], (count, 1, 1))
+    vertices = np.concatenate([uv, rng.uniform(0, 1, (count, 3, 1))], axis=2).reshape(-1, 3)
+    surface = scatter.surface_from_arrays(vertices, np.arange(3 * count).reshape(-1, 3), uv=uv)
+    n, g = 997, (1, 364)
+    unit = core.points(n, g)
+    points = scatter.scatter_uv(surface, unit)
+    placed = dict(zip(points.index.tolist(), points.triangle.tolist()))
+    for i in range(n):
+        holders = [t for t in range(count) if contains(uv[t], unit[i])]
+        assert placed.get(i) == (holders[0] if holders else None), i
+    assert 0 < points.count < n
+
+
 def test_points_lie_on_their_triangle_with_unit_face_normals():
     surface = plane_surface(7, warp=0.8)
     for points in (scatter.scatter_uv(surface, core.points(2000, (1, 1364))),

@@ -69,15 +69,17 @@ def _check_choice(value, allowed, name):
 
 
 def _finish(surface, triangle, bary, index, total, uv, placement, normals, skipped):
-    c = surface.corners
-    positions = bary[:, :1] * c[triangle, 0] + bary[:, 1:2] * c[triangle, 1] + bary[:, 2:] * c[triangle, 2]
+    c = surface.corners.take(triangle, axis=0)          # one gather of the nine corner coordinates
+    positions = bary[:, :1] * c[:, 0]
+    positions += bary[:, 1:2] * c[:, 1]
+    positions += bary[:, 2:] * c[:, 2]
     face_unit, _ = surface.face_normals()
-    normal = face_unit[triangle]
+    normal = face_unit.take(triangle, axis=0)
     if normals == "SMOOTH" and surface.corner_normals is not None:
         smooth = np.einsum("nk,nkj->nj", bary, surface.corner_normals[triangle])
         length = np.linalg.norm(smooth, axis=1, keepdims=True)
         normal = np.where(length > 1e-12, smooth / np.where(length > 0, length, 1), normal)
-    return Scatter(positions, normal, uv, surface.triangle_face[triangle], triangle, bary,
+    return Scatter(positions, normal, uv, surface.triangle_face.take(triangle), triangle, bary,
                    index, total, placement, skipped)
 
 

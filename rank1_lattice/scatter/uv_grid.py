@@ -6,6 +6,12 @@ takes the first that contains it, so where UV islands overlap the triangle
 of the lowest face index wins (the same answer every time); a point in no
 triangle is reported as -1.  Points on a shared edge belong to the lower
 face too (barycentrics down to -EDGE_TOLERANCE count as inside).
+
+Speed (a million points in well under a second): the grid's entries and the
+queries are each put in cell order by sorting one packed integer key
+(cell << bits | item) with np.sort, which is several times faster than an
+argsort and keeps the triangle order inside a cell for free; the tests then
+run in rounds over all unresolved points at once.
 """
 import numpy as np
 
@@ -17,6 +23,17 @@ CELLS_PER_TRIANGLE = 4         # at most this many grid cells per triangle
 CELLS_PER_EXTENT = 2.0         # cells across the median triangle extent, per axis
 
 
+def _cell_order(cells):
+    """(items sorted by cell, stable; their cells) for int64 `cells` in [0, MAX_CELLS_PER_SIDE²).
+
+    The key cell << bits | item fits in 63 bits: cells need 24, items fewer than 39
+    (the memory budget allows far fewer)."""
+    bits = max(int(len(cells)).bit_length(), 1)
+    key = (cells << bits) | np.arange(len(cells), dtype=np.int64)
+    key.sort()
+    return key & ((1 << bits) - 1), key >> bits
+
+
 class UVGrid:
     def __init__(self, uv, usable, lo, hi):
         """uv: (T, 3, 2) corner UVs; usable: (T,) bool (triangles points may land on);
@@ -24,45 +41,59 @@ class UVGrid:
         self.lo = np.asarray(lo, dtype=np.float64)
         self.hi = np.asarray(hi, dtype=np.float64)
         ids = np.flatnonzero(usable)
-        w = uv[ids]
-        self.side = self._sides(w, len(ids))
+        w0, w1, w2 = (np.ascontiguousarray(uv[ids, k]) for k in range(3))
+        low = np.minimum(np.minimum(w0, w1), w2)
+        high = np.maximum(np.maximum(w0, w1), w2)
+        self.side = self._sides(high - low, len(ids))
         self.scale = self.side / (self.hi - self.lo)
-        cmin = np.floor((w.min(axis=1) - self.lo) * self.scale).astype(np.int64)
-        cmax = np.floor((w.max(axis=1) - self.lo) * self.scale).astype(np.int64)
         side = self.side
-        inside = (cmax >= 0).all(axis=1) & (cmin < side).all(axis=1)
-        ids, w, cmin, cmax = ids[inside], w[inside], np.clip(cmin[inside], 0, side - 1), np.clip(cmax[inside], 0, side - 1)
+        cmin = np.floor((low - self.lo) * self.scale).astype(np.int64)
+        cmax = np.floor((high - self.lo) * self.scale).astype(np.int64)
+        inside = np.flatnonzero((cmax >= 0).all(axis=1) & (cmin < side).all(axis=1))
+        ids, w0, w1, w2 = ids[inside], w0[inside], w1[inside], w2[inside]
+        cmin, cmax = np.clip(cmin[inside], 0, side - 1), np.clip(cmax[inside], 0, side - 1)
         nx = cmax[:, 0] - cmin[:, 0] + 1
         per = nx * (cmax[:, 1] - cmin[:, 1] + 1)
         total = int(per.sum())
-        check_allocation(total * 88 + len(ids) * 64, f"a UV lookup grid of {total} cell entries")
+        check_allocation(total * 40 + len(ids) * 120, f"a UV lookup grid of {total} cell entries")
         first = np.repeat(np.cumsum(per) - per, per)
         local = np.arange(total, dtype=np.int64) - first
         nx_rep = np.repeat(nx, per)
         cells = (np.repeat(cmin[:, 1], per) + local // nx_rep) * side[0] + np.repeat(cmin[:, 0], per) + local % nx_rep
-        order = np.argsort(cells, kind="stable")          # stable: lower triangles first in a cell
-        self.cell_triangles = np.repeat(np.arange(len(ids)), per)[order]
-        counts = np.bincount(cells, minlength=int(side[0] * side[1]))
+        cell_count = int(side[0] * side[1])
+        entry, cells = _cell_order(cells)        # stable: lower triangles first in a cell
+        self.cell_triangles = np.repeat(np.arange(len(ids)), per).take(entry)
+        counts = np.bincount(cells, minlength=cell_count)
         self.cell_start = np.cumsum(counts) - counts
         self.cell_count = counts
         self.triangle_ids = ids                            # grid-local triangle -> surface triangle
         # Barycentric solve per triangle: (b1, b2) = M⁻¹ (q - w0), M = [w1 - w0, w2 - w0].
-        e1, e2 = w[:, 1] - w[:, 0], w[:, 2] - w[:, 0]
+        e1, e2 = w1 - w0, w2 - w0
         det = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
-        # Per grid entry (cell-major, like cell_triangles): its triangle's origin u, v and the
-        # inverse's four entries.  Queries sorted by cell then read them almost sequentially.
-        per_triangle = (w[:, 0, 0], w[:, 0, 1], e2[:, 1] / det, -e2[:, 0] / det, -e1[:, 1] / det, e1[:, 0] / det)
-        self.params = tuple(np.ascontiguousarray(a).take(self.cell_triangles) for a in per_triangle)
+        # One row per triangle: its origin u, v and the inverse's four entries, read with one
+        # gather per test (queries in cell order read neighbouring rows).
+        self.params = np.stack([w0[:, 0], w0[:, 1], e2[:, 1] / det, -e2[:, 0] / det,
+                                -e1[:, 1] / det, e1[:, 0] / det], axis=1)
 
-    def _sides(self, w, count):
+    def _sides(self, extent, count):
         """Cells per axis: about the median triangle's UV extent on each axis (so a
         triangle touches about four cells), at most CELLS_PER_TRIANGLE cells in all."""
-        extent = np.maximum(np.median(w.max(axis=1) - w.min(axis=1), axis=0), 1e-12) if count else np.ones(2)
+        extent = np.maximum(np.median(extent, axis=0), 1e-12) if count else np.ones(2)
         sides = np.clip(np.ceil(CELLS_PER_EXTENT * (self.hi - self.lo) / extent), 1, MAX_CELLS_PER_SIDE)
         total = sides[0] * sides[1]
         if total > CELLS_PER_TRIANGLE * max(count, 1):
             sides = np.maximum(1, np.floor(sides * np.sqrt(CELLS_PER_TRIANGLE * max(count, 1) / total)))
         return sides.astype(np.int64)
+
+    @staticmethod
+    def _barycentric(p, u, v):
+        """(b1, b2) of points (u, v) in the triangles whose parameter rows are p."""
+        du, dv = u - p[:, 0], v - p[:, 1]
+        b1 = p[:, 2] * du
+        b1 += p[:, 3] * dv
+        b2 = p[:, 4] * du
+        b2 += p[:, 5] * dv
+        return b1, b2
 
     def locate(self, queries):
         """(triangle (N,) int64 with -1 for none, barycentrics (N, 3)) of UV points (N, 2)."""
@@ -76,42 +107,40 @@ class UVGrid:
         valid = (cu >= 0) & (cu < self.side[0]) & (cv >= 0) & (cv < self.side[1])
         point = np.flatnonzero(valid)
         cell = cv.take(point) * self.side[0] + cu.take(point)
-        by_cell = np.argsort(cell, kind="stable")      # neighbouring queries share triangles: cache-friendly gathers
-        cell, point = cell.take(by_cell), point.take(by_cell)
+        by_cell, cell = _cell_order(cell)   # neighbouring queries share triangles
+        point = point.take(by_cell)
         first, tests = self.cell_start.take(cell), self.cell_count.take(cell)
         keep = np.flatnonzero(tests > 0)
         point, first, tests = point.take(keep), first.take(keep), tests.take(keep)
         # Work in cell order (slot s holds query point[s]) and scatter back once at the end.
         u, v = qu.take(point), qv.take(point)
-        found_triangle = np.full(len(point), -1, dtype=np.int64)
-        found_b1, found_b2 = np.zeros(len(point)), np.zeros(len(point))
+        found = np.full(len(point), -1, dtype=np.int64)
         slot = np.arange(len(point))
-        k = 0
+        entry, end = first, first + tests
         # Round k tests every unresolved point against the k-th triangle of its cell, so the
-        # first hit is the lowest triangle; most points resolve in the first rounds.
+        # first hit is the lowest triangle; most points resolve in the first rounds.  Only
+        # the hit is kept: the barycentrics are recomputed once, the same way, at the end.
         while len(slot):
-            entry = first + k
-            origin_u, origin_v, m00, m01, m10, m11 = (a.take(entry) for a in self.params)
-            du, dv = u - origin_u, v - origin_v
-            b1 = m00 * du
-            b1 += m01 * dv
-            b2 = m10 * du
-            b2 += m11 * dv
+            candidate = self.cell_triangles.take(entry)
+            p = self.params.take(candidate, axis=0)
+            b1, b2 = self._barycentric(p, u, v)
             hit = b1 >= -EDGE_TOLERANCE
             hit &= b2 >= -EDGE_TOLERANCE
-            hit &= b1 + b2 <= 1.0 + EDGE_TOLERANCE
-            done = slot[hit]
-            found_triangle[done], found_b1[done], found_b2[done] = self.cell_triangles.take(entry[hit]), b1[hit], b2[hit]
-            k += 1
-            more = ~hit
-            more &= tests > k
+            b1 += b2
+            hit &= b1 <= 1.0 + EDGE_TOLERANCE
+            found[slot[hit]] = candidate[hit]
+            entry += 1
+            more = entry < end
+            more &= ~hit
             rest = np.flatnonzero(more)
-            slot, first, tests, u, v = (a.take(rest) for a in (slot, first, tests, u, v))
-        kept = np.flatnonzero(found_triangle >= 0)
-        point = point.take(kept)
-        b1, b2 = np.maximum(found_b1.take(kept), 0.0), np.maximum(found_b2.take(kept), 0.0)
+            slot, entry, end, u, v = (a.take(rest) for a in (slot, entry, end, u, v))
+        kept = np.flatnonzero(found >= 0)
+        point, found = point.take(kept), found.take(kept)
+        b1, b2 = self._barycentric(self.params.take(found, axis=0), qu.take(point), qv.take(point))
+        np.maximum(b1, 0.0, out=b1)
+        np.maximum(b2, 0.0, out=b2)
         b0 = np.maximum(1.0 - b1 - b2, 0.0)
         total = b0 + b1 + b2                           # 1 unless an edge tolerance was clipped
-        triangle[point] = self.triangle_ids.take(found_triangle.take(kept))
-        bary[point] = np.stack([b0 / total, b1 / total, b2 / total], axis=1)
+        triangle[point] = self.triangle_ids.take(found)
+        bary[point, 0], bary[point, 1], bary[point, 2] = b0 / total, b1 / total, b2 / total
         return triangle, bary
