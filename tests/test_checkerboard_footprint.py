@@ -9,8 +9,8 @@ import pytest
 import oracle
 import rank1_lattice as rl
 from rank1_lattice.checkerboard import edges, samplers
-from rank1_lattice.checkerboard.footprint import (Footprints, axes_of, footprint_form, scene_footprints,
-                                                  texture_jacobian)
+from rank1_lattice.checkerboard.footprint import (Footprints, axes, footprint_form, scene_footprints,
+                                                  texture_gradients)
 from rank1_lattice.checkerboard.heldout import heldout_scenes
 from rank1_lattice.checkerboard.projected_lattice import (FORM_SCALE, MAX_RATIO_BIN, direction_bin, hnf_lattices,
                                                           integer_form,
@@ -42,7 +42,7 @@ def test_ray_differentials_match_finite_differences(camera_type, pitch, yaw):
     view = View.of(scene)
     rng = np.random.default_rng(3)
     sx, sy = rng.uniform(0, 48, 200), rng.uniform(0, 12, 200)     # lower half: the plane is hit
-    analytic = texture_jacobian(view, plane, sx, sy)
+    analytic = np.moveaxis(texture_gradients(view, plane, sx, sy), (0, 1), (-2, -1))
     numeric = finite_difference_jacobian(view, plane, sx, sy)
     scale = np.abs(numeric).max(axis=(-2, -1), keepdims=True)
     np.testing.assert_allclose(analytic / scale, numeric / scale, atol=1e-6)
@@ -53,7 +53,8 @@ def test_axes_are_the_eigenvectors_of_the_form():
     jacobian = rng.normal(size=(100, 3, 2))
     form = footprint_form(jacobian)
     np.testing.assert_allclose(form, np.transpose(jacobian, (0, 2, 1)) @ jacobian)
-    major, ratio = axes_of(form)
+    angle, ratio = axes(form[:, 0, 0], form[:, 0, 1], form[:, 1, 1])
+    major = np.stack([np.cos(angle), np.sin(angle)], axis=-1)
     values, vectors = np.linalg.eigh(form)
     np.testing.assert_allclose(ratio, np.sqrt(values[:, 1] / values[:, 0]), rtol=1e-9)
     np.testing.assert_allclose(np.abs(np.sum(major * vectors[..., 1], axis=-1)), 1.0, atol=1e-9)
@@ -133,9 +134,8 @@ def test_ratio_bins():
 def test_cache_keys_and_the_bound():
     shape = (2, 3)
     ratio = np.array([[1.05, 1.5, 3.0], [3.05, np.nan, 100.0]])
-    major = np.zeros(shape + (2,))
-    major[..., 1] = 1.0                                          # 90 degrees: direction bin 45
-    footprints = Footprints(np.full(shape + (2, 2), np.nan), major, ratio)
+    angle = np.full(shape, math.pi / 2)                          # 90 degrees: direction bin 45
+    footprints = Footprints(np.full((3, 2) + shape, np.nan), ratio, angle)
     keys = samplers.footprint_choice(footprints, 1.0)
     expected_steps = ratio_bin(np.array([3.0, 3.05, 100.0]))
     assert keys[0, 0] == -1                                      # bin 0 is isotropic: MMD
@@ -207,13 +207,64 @@ def test_projection_discrepancy_against_a_dense_scan():
         assert value == pytest.approx(np.abs(empirical - area_below(unit, c)).max(), abs=3e-3)
 
 
+def edge_score(points, jacobian):
+    """Σ_i |a_i|·D_i² of one point set for one Jacobian (3, 2), from the definition, with each
+    normal a_i turned to the centre of its direction bin (as the sampler quantises it)."""
+    total = 0.0
+    for x, y in jacobian:
+        weight = math.hypot(x, y)
+        if weight > 0:
+            if y < 0:
+                x, y = -x, -y
+            diamond = 1 - x / (abs(x) + y)                     # 0 along +x, 1 along +y, 2 along -x
+            centre = (math.floor(diamond * edges.EDGE_ANGLE_BINS / 2 + 0.5) % edges.EDGE_ANGLE_BINS) * 2 / \
+                edges.EDGE_ANGLE_BINS
+            normal = np.array([[1 - centre, centre if centre <= 1 else 2 - centre]])
+            total += weight * edges.projection_discrepancy(points, normal)[0] ** 2
+    return total
+
+
+def test_direction_bins_follow_the_angle_and_their_centres_invert_them():
+    angle = np.linspace(-math.pi, math.pi, 2001)
+    unit = np.stack([np.cos(angle), np.sin(angle)], axis=-1)
+    bins = edges.direction_bins(unit[:, 0], unit[:, 1])
+    half = angle % math.pi                                      # opposite directions share a bin
+    order = np.argsort(half, kind="stable")
+    ordered, wrapped = bins[order], (bins[order] == 0) & (half[order] > math.pi / 2)
+    assert np.all(np.diff(ordered[~wrapped]) >= 0)             # monotone in the angle, but the wrap at 180
+    centres = edges.bin_normals(bins)
+    sine = np.abs(centres[:, 0] * unit[:, 1] - centres[:, 1] * unit[:, 0])
+    assert sine.max() < math.sin(math.radians(0.13))          # within half of the widest bin
+    np.testing.assert_array_equal(edges.direction_bins(*edges.bin_normals(np.arange(1024)).T), np.arange(1024))
+
+
 def test_a_line_of_points_measures_edges_across_it_and_not_along_it():
     line = samplers.lattice_points(16, (0, 1))                # x = 1/2, y = (i + 1/2)/16
     across, along = edges.projection_discrepancy(line, np.array([[0.0, 1.0], [1.0, 0.0]]))
     assert across == pytest.approx(1 / 32) and along == pytest.approx(0.5)
     jacobian = np.array([[[0.0, 3.0], [0.0, 0.0], [0.0, 0.0]]])   # edges of one family, normal along y
-    assert edges.edge_score(line, jacobian)[0] == pytest.approx(3.0 / 32 ** 2)
-    assert edges.edge_score(line, 2 * jacobian)[0] == pytest.approx(2 * edges.edge_score(line, jacobian)[0])
+    profiles = edges.DiscrepancyProfiles()
+    for scale in (1.0, 2.0):
+        weights, bins = edges.edge_rows(np.moveaxis(scale * jacobian, 0, -1))     # planes (3, 2, P)
+        assert weights.shape == (1, 1)                            # the zero rows are no edges
+        score = profiles.scores([("line", line)], np.zeros((1, 1), dtype=np.int64), weights, bins)[0, 0]
+        assert score == pytest.approx(scale * 3.0 / 32 ** 2)
+
+
+def test_a_discrepancy_profile_is_the_same_at_opposite_normals_and_equals_the_direct_scan():
+    points = samplers.lattice_points(25, rl.search(25).g)
+    bins = np.arange(0, edges.EDGE_ANGLE_BINS, 37)
+    normals = edges.bin_normals(bins)
+    direct = edges.projection_discrepancy(points, normals)
+    np.testing.assert_allclose(edges.projection_discrepancy(points, -normals), direct, atol=1e-12)
+    profiles = edges.DiscrepancyProfiles()
+    needed = np.zeros((1, edges.EDGE_ANGLE_BINS), dtype=bool)
+    needed[0, bins] = True
+    table = profiles.table([("mmd", lambda: points)], needed)
+    np.testing.assert_array_equal(table[0, bins], direct)
+    assert np.isnan(np.delete(table[0], bins)).all()             # nothing computed that was not asked for
+    again = profiles.table([("mmd", None)], needed)               # kept: the points are not needed again
+    np.testing.assert_array_equal(again, table)
 
 
 def test_the_footprint_sampler_picks_the_lowest_scoring_candidate():
@@ -223,18 +274,15 @@ def test_the_footprint_sampler_picks_the_lowest_scoring_candidate():
     pattern = samplers.make("footprint", n, 0, prepared.centre)
     footprints = prepared.centre.footprints
     keys = samplers.footprint_choice(footprints, 1.0).ravel()
-    directions = direction_bin(np.nan_to_num(footprints.major)).ravel()
+    directions = direction_bin(np.nan_to_num(footprints.angle)).ravel()
     jacobians = footprints.jacobian.reshape(-1, 3, 2)
     offsets = pattern.offsets(0, keys.size)
     checked = 0
     for pixel in np.flatnonzero(keys >= 0)[::5]:
-        size = np.abs(jacobians[pixel]).max()
-        rounded = np.rint(jacobians[pixel] / size * samplers.EDGE_QUANTUM)[None]
         candidates = [rl.search(n).g, projected_lattice(n, *divmod(int(keys[pixel]), MAX_RATIO_BIN + 1)).g,
                       rl.anisotropic_search(n, 0.0, angle=directions[pixel] * 2.0).g]
-        scores = [edges.edge_score(samplers.lattice_points(n, g), rounded)[0] for g in candidates]
-        chosen = offsets[:, pixel].T
-        chosen_score = edges.edge_score(chosen.astype(np.float64), rounded)[0]
+        scores = [edge_score(samplers.lattice_points(n, g), jacobians[pixel]) for g in candidates]
+        chosen_score = edge_score(offsets[:, pixel].T.astype(np.float64), jacobians[pixel])
         assert chosen_score == pytest.approx(min(scores), rel=1e-5)
         checked += 1
     assert checked > 10

@@ -10,12 +10,12 @@ from rank1_lattice.checkerboard import samplers
 from rank1_lattice.checkerboard.footprint import Footprints
 
 
-def pixel_centres(distance, direction, ratio=None, major=None):
-    """PixelCentres for hand-made per-pixel data (footprint form unused by the samplers)."""
+def pixel_centres(distance, direction, ratio=None, angle=None):
+    """PixelCentres for hand-made per-pixel data (gradients unused by these samplers)."""
     shape = distance.shape
     ratio = np.full(shape, np.nan) if ratio is None else ratio
-    major = np.zeros(shape + (2,)) if major is None else major
-    return samplers.PixelCentres(distance, direction, Footprints(np.full(shape + (2, 2), np.nan), major, ratio))
+    angle = np.zeros(shape) if angle is None else angle
+    return samplers.PixelCentres(distance, direction, Footprints(np.full((3, 2) + shape, np.nan), ratio, angle))
 
 
 @pytest.mark.parametrize("n", [1, 4, 12, 16, 7])

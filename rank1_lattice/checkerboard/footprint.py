@@ -24,87 +24,89 @@ import dataclasses
 
 import numpy as np
 
-from .projection import View, centre_hits
-from .scene import plane_geometry
+from .projection import PlaneMap, View, centre_hits
 
 
 @dataclasses.dataclass(frozen=True)
 class Footprints:
-    """Per pixel centre (rows bottom-up): the form M = JᵀJ (height, width, 2, 2),
-    the unit major axis on the image (height, width, 2), the axis ratio
-    (>= 1; inf where the plane is edge-on, nan on a miss) and J itself
-    (height, width, 3, 2; nan on a miss)."""
-    form: np.ndarray
-    major: np.ndarray
+    """Per pixel centre (rows bottom-up): the gradients d tex_i / d s_k as planes
+    (3, 2, height, width; nan on a miss, contiguous per entry, which is what the
+    samplers read), the axis ratio (>= 1; inf where the plane is edge-on, nan on a
+    miss) and the angle of the major axis on the image (radians, (-90, 90] degrees).
+    J itself (height, width, 3, 2), the form M = JᵀJ and the unit major axis are
+    views or computed on demand, for checks and reports."""
+    gradients: np.ndarray
     ratio: np.ndarray
-    jacobian: np.ndarray = None
+    angle: np.ndarray
+
+    @property
+    def jacobian(self):
+        return np.moveaxis(self.gradients, (0, 1), (-2, -1))
+
+    @property
+    def form(self):
+        return footprint_form(self.jacobian)
+
+    @property
+    def major(self):
+        return np.stack([np.cos(self.angle), np.sin(self.angle)], axis=-1)
 
 
-def texture_jacobian(view, plane, sx, sy):
-    """d(texture x, y, z) / d(sx, sy) at image positions (sx, sy): shape (..., 3, 2).
+def texture_gradients(view, plane, sx, sy):
+    """d(texture x, y, z) / d(sx, sy) at image positions (sx, sy): shape (3, 2, ...).
 
-    The rays are affine in s (perspective: D = D0 + sx·dD_x + sy·dD_y from a fixed
-    origin; orthographic: O = O0 + sx·dO_x + sy·dO_y along a fixed D), so each term of
-    T·dX = T·dO + t·T·dD - T·D·(n·dO + t·n·dD) / (n·D) is a few array operations.
+    The ray-differential transfer above, written through the plane's
+    homography (projection.PlaneMap, rows r_i of tex_i·w and r_w of w, all
+    affine in s): tex_i = r_i·s / r_w·s, so by the quotient rule
+    d tex_i / ds = (r_i[:2] - tex_i·r_w[:2]) / w, a few array operations per
+    pixel instead of the rays' vectors.
     """
-    point, normal, local_from_world = plane_geometry(plane)
-    texture = (np.array(plane.texture_matrix, dtype=np.float64) @ local_from_world)[:3, :3] * plane.scale
+    rows = PlaneMap.of(view, plane).rows * np.array([[plane.scale]] * 3 + [[1.0], [1.0]])
     sx, sy = np.broadcast_arrays(np.asarray(sx, dtype=np.float64), np.asarray(sy, dtype=np.float64))
-    size_x, size_y = view.pixel_size()
-    axes = (view.rotation[:, 0] * size_x, view.rotation[:, 1] * size_y)     # d(ray)/d(sx), d(ray)/d(sy)
-    origins, directions = view.rays(0.0, 0.0)                                # the ray at s = 0
-    columns = []
-    if view.orthographic:                 # dD = 0, t·dD = 0: J is the same everywhere
-        n_d = directions @ normal
-        for axis in axes:
-            column = texture @ (axis - directions * (axis @ normal) / n_d)
-            columns.append(np.broadcast_to(column, sx.shape + (3,)))
-        return np.stack(columns, axis=-1)
-    n_d = directions @ normal + sx * (axes[0] @ normal) + sy * (axes[1] @ normal)
-    t = ((point - origins) @ normal) / n_d
-    texture_d = (texture @ directions + sx[..., None] * (texture @ axes[0])
-                 + sy[..., None] * (texture @ axes[1]))                      # T·D at every s
-    for axis in axes:                     # dO = 0
-        columns.append(t[..., None] * (texture @ axis - texture_d * ((axis @ normal) / n_d)[..., None]))
-    return np.stack(columns, axis=-1)
+    inverse = 1.0 / (rows[4, 0] * sx + rows[4, 1] * sy + rows[4, 2])
+    gradients = np.empty((3, 2) + sx.shape)
+    for i in range(3):
+        tex = (rows[i, 0] * sx + rows[i, 1] * sy + rows[i, 2]) * inverse
+        for k in range(2):
+            gradients[i, k] = (rows[i, k] - tex * rows[4, k]) * inverse
+    return gradients
 
 
 def footprint_form(jacobian):
     """M = JᵀJ for Jacobians (..., 3, 2)."""
     x, y = jacobian[..., 0], jacobian[..., 1]
-    a, b, c = (x * x).sum(axis=-1), (x * y).sum(axis=-1), (y * y).sum(axis=-1)
-    return np.stack([np.stack([a, b], axis=-1), np.stack([b, c], axis=-1)], axis=-2)
+    form = np.empty(jacobian.shape[:-2] + (2, 2))
+    form[..., 0, 0] = np.einsum("...i,...i->...", x, x)
+    form[..., 0, 1] = form[..., 1, 0] = np.einsum("...i,...i->...", x, y)
+    form[..., 1, 1] = np.einsum("...i,...i->...", y, y)
+    return form
 
 
-def axes_of(form):
-    """(unit major axis (..., 2), axis ratio (...)) of forms (..., 2, 2)."""
-    a, b, c = form[..., 0, 0], form[..., 0, 1], form[..., 1, 1]
-    half_trace, root = 0.5 * (a + c), np.hypot(0.5 * (a - c), b)
-    larger, smaller = half_trace + root, half_trace - root
+def axes(a, b, c):
+    """(angle of the major axis (radians), axis ratio) of the forms [[a, b], [b, c]]."""
+    half_trace, root = 0.5 * (a + c), np.sqrt(0.25 * (a - c) * (a - c) + b * b)
     with np.errstate(divide="ignore", invalid="ignore"):
-        ratio = np.sqrt(larger / np.maximum(smaller, 0.0))
-    angle = 0.5 * np.arctan2(2.0 * b, a - c)          # direction of the larger eigenvalue
-    return np.stack([np.cos(angle), np.sin(angle)], axis=-1), ratio
+        ratio = np.sqrt((half_trace + root) / np.maximum(half_trace - root, 0.0))
+    return 0.5 * np.arctan2(2.0 * b, a - c), ratio          # the larger eigenvalue's direction
 
 
 def pixel_footprints(view, planes, plane_index):
     """Footprints at every pixel centre, given the plane each centre ray hits (-1: miss)."""
     width, height = view.resolution
     sx, sy = np.arange(width) + 0.5, (np.arange(height) + 0.5)[:, None]
-    jacobian = np.full((height, width, 3, 2), np.nan)
+    gradients = np.full((3, 2, height, width), np.nan)
     for index, plane in enumerate(planes):
         hit = plane_index == index
         if hit.any():
             with np.errstate(divide="ignore", invalid="ignore"):     # rays parallel to the plane miss it
-                jacobian[hit] = texture_jacobian(view, plane, sx, sy)[hit]
-    form = footprint_form(jacobian)
-    major, ratio = axes_of(form)
-    return Footprints(form, major, ratio, jacobian)
+                np.copyto(gradients, texture_gradients(view, plane, sx, sy), where=hit)
+    x, y = gradients[:, 0], gradients[:, 1]
+    angle, ratio = axes((x * x).sum(axis=0), (x * y).sum(axis=0), (y * y).sum(axis=0))
+    return Footprints(gradients, ratio, angle)
 
 
 def scene_footprints(scene):
     """Footprints of every pixel of `scene` (for checks and reports)."""
-    from .projection import PlaneMap
     view = View.of(scene)
     _, plane_index, _ = centre_hits(view, [PlaneMap.of(view, plane) for plane in scene.planes])
     return pixel_footprints(view, scene.planes, plane_index)

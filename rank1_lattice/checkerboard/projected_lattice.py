@@ -66,10 +66,9 @@ def ratio_bin(ratio):
     return np.where(np.isfinite(steps), np.clip(steps, 0, MAX_RATIO_BIN), MAX_RATIO_BIN).astype(np.int64)
 
 
-def direction_bin(major, bins=DIRECTION_BINS):
-    """Quantised direction of the major axes (..., 2) over 180 degrees."""
-    angle = np.degrees(np.arctan2(major[..., 1], major[..., 0])) % 180.0
-    return np.rint(angle / (180.0 / bins)).astype(np.int64) % bins
+def direction_bin(angle, bins=DIRECTION_BINS):
+    """Quantised direction over 180 degrees of axes at `angle` (radians)."""
+    return np.rint(np.asarray(angle) * (bins / np.pi)).astype(np.int64) % bins
 
 
 def integer_form(angle_degrees, ratio):

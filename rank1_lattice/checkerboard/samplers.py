@@ -39,7 +39,7 @@ import numpy as np
 
 from .. import core
 from ..errors import ParameterError
-from .edges import edge_score
+from .edges import DiscrepancyProfiles, edge_rows
 from .projected_lattice import MAX_RATIO_BIN, direction_bin, projected_lattice, ratio_bin
 
 # The one list of samplers: (name, label, description).  The CLI, the
@@ -63,10 +63,8 @@ SAMPLER_INFO = (
 SAMPLERS = tuple(name for name, _, _ in SAMPLER_INFO)
 LABELS = {name: label for name, label, _ in SAMPLER_INFO}
 PER_PIXEL = ("footprint", "footprint-isotropic", "anisotropic")      # samplers that read the pixel centres
-# The footprint sampler scores Jacobians rounded to 1/128 of their largest entry: measured on the
-# bundled scene at 512 x 256, 1/32 lost the horizon's thin footprints (1.127 x the best sampler at
-# N = 100, against 1.001 with 1/128).  Key and rounded J pack into one int64 for bins <= 360.
-EDGE_QUANTUM = 128
+# Discrepancy profiles of the footprint sampler's candidates, kept for the process (edges.py).
+EDGE_PROFILES = DiscrepancyProfiles()
 DEFAULT_DIRECTION_BINS = 90
 DEFAULT_RATIO_BOUND = 1.0
 MAX_SPP = 1 << 20
@@ -216,35 +214,35 @@ def footprint_choice(footprints, ratio_bound, bins=DEFAULT_DIRECTION_BINS):
     usable = ~np.isnan(ratio) & (ratio >= ratio_bound)
     steps = ratio_bin(np.where(usable, ratio, 1.0))
     usable &= steps > 0                       # ratio bin 0 is the isotropic form: the MMD lattice
-    key = direction_bin(np.nan_to_num(footprints.major), bins) * (MAX_RATIO_BIN + 1) + steps
+    key = direction_bin(np.nan_to_num(footprints.angle), bins) * (MAX_RATIO_BIN + 1) + steps
     return np.where(usable, key, -1)
 
 
 def _lattice_table(n, entries, rows, centre):
     """A LatticeTable from entries [(g, info)] (entries[0]: the MMD lattice) and each pixel's entry."""
-    used = np.unique(np.concatenate([[0], rows]))
+    counts = np.bincount(rows, minlength=len(entries))
+    used = np.flatnonzero(counts)
+    used = used if len(used) and used[0] == 0 else np.concatenate([[0], used])
     compact = np.zeros(len(entries), dtype=np.int64)
     compact[used] = np.arange(len(used))
-    rows = compact[rows]
-    counts = np.bincount(rows, minlength=len(used))
     table = np.stack([lattice_points(n, entries[k][0], centre) for k in used])
-    generators = [{**entries[k][1], "g": list(entries[k][0]), "pixels": int(count)}
-                  for k, count in zip(used[1:], counts[1:])]
-    return LatticeTable(table, rows, generators)
+    generators = [{**entries[k][1], "g": list(entries[k][0]), "pixels": int(counts[k])} for k in used[1:]]
+    return LatticeTable(table, compact[rows], generators)
 
 
 def _keyed_entries(n, choice, lattice_of, describe):
-    """Entries and per-pixel rows for a choice of cache keys per pixel (-1: MMD)."""
+    """Entries and per-pixel rows for a choice of cache keys per pixel (-1: MMD).  Keys are
+    small integers (< bins·(MAX_RATIO_BIN + 1)), so a lookup array replaces sorting the pixels."""
     choice = choice.ravel()
-    keys, inverse = np.unique(choice, return_inverse=True)
+    present = np.zeros(int(choice.max(initial=-1)) + 2, dtype=bool)
+    present[choice + 1] = True
     entries = [(mmd_lattice(n).g, {})]
-    key_row = np.zeros(len(keys), dtype=np.int64)
-    for i, key in enumerate(keys):
-        if key >= 0:
-            lattice = lattice_of(int(key))
-            entries.append((lattice.g, describe(lattice)))
-            key_row[i] = len(entries) - 1
-    return entries, key_row[inverse]
+    key_row = np.zeros(len(present), dtype=np.int64)
+    for key in np.flatnonzero(present[1:]):
+        lattice = lattice_of(int(key))
+        entries.append((lattice.g, describe(lattice)))
+        key_row[key + 1] = len(entries) - 1
+    return entries, key_row[choice + 1]
 
 
 def _isotropic_key(n, key, bins):
@@ -258,7 +256,7 @@ def _describe_isotropic(lattice):
 
 def _footprint_pattern(n, centres, ratio_bound, bins, centre):
     """Per pixel the candidate (MMD, isotropic on the surface, paper's w = 0 along the major axis)
-    with the lowest edge score; each distinct (candidates, rounded Jacobian) is scored once."""
+    with the lowest edge score, from each candidate's discrepancy profile (edges.py)."""
     footprints = centres.footprints
     iso_key = footprint_choice(footprints, ratio_bound, bins).ravel()
     usable = iso_key >= 0
@@ -271,27 +269,16 @@ def _footprint_pattern(n, centres, ratio_bound, bins, centre):
     offset = len(entries) - 1
     entries += line_entries[1:]
     line_row = np.where(line_row > 0, line_row + offset, 0)
-    candidates = np.stack([np.zeros_like(iso_row), iso_row, line_row], axis=1)       # (P, 3) entry rows
     rows = np.zeros(len(iso_key), dtype=np.int64)
     if usable.any():
-        jacobian = footprints.jacobian.reshape(-1, 3, 2)[usable]
-        size = np.abs(jacobian).max(axis=(1, 2), keepdims=True)
-        rounded = np.rint(jacobian / size * EDGE_QUANTUM).astype(np.int64).reshape(-1, 6)
-        # One int64 per pixel: its cache key (which fixes the candidates) and the rounded J.
-        digits = 2 * EDGE_QUANTUM + 1
-        packed = iso_key[usable]
-        for column in range(6):
-            packed = packed * digits + rounded[:, column] + EDGE_QUANTUM
-        _, first, inverse = np.unique(packed, return_index=True, return_inverse=True)
-        combo_rows = candidates[usable][first]
-        combo_jacobians = rounded[first].reshape(-1, 3, 2).astype(np.float64)
-        scores = np.full(combo_rows.shape, np.inf)
-        for entry in np.unique(combo_rows):
-            points = lattice_points(n, entries[entry][0], centre)
-            where = np.nonzero(combo_rows == entry)
-            scores[where] = edge_score(points, combo_jacobians[where[0]])
-        best = np.argmin(scores, axis=1)                      # ties: MMD, then isotropic, then the paper's
-        rows[usable] = combo_rows[np.arange(len(first)), best][inverse.ravel()]
+        candidates = np.stack([np.zeros(np.count_nonzero(usable), dtype=np.int64), iso_row[usable],
+                               line_row[usable]])                          # (3, P) entry rows
+        gradients = footprints.gradients.reshape(3, 2, -1)[:, :, usable]
+        weights, angle_bins = edge_rows(gradients)
+        point_sets = [((n, tuple(g), centre), functools.partial(lattice_points, n, g, centre)) for g, _ in entries]
+        scores = EDGE_PROFILES.scores(point_sets, candidates, weights, angle_bins)
+        best = np.argmin(scores, axis=0)                      # ties: MMD, then isotropic, then the paper's
+        rows[usable] = np.take_along_axis(candidates, best[None], axis=0)[0]
     return _lattice_table(n, entries, rows, centre)
 
 
