@@ -15,6 +15,8 @@ typedef struct {
     double dx, dy, width;
     r1_control control;
     r1_i64 steps;
+    bool rows_p;          /* the region being visited: its rows run over p (else q) */
+    r1_i64 row_min;       /* from this row: progress is the row reached */
     bool found, have_key;
     r1_i128 s;
     double similarity;
@@ -113,6 +115,41 @@ static r1_status canonical_basis(const r1_norm *w, r1_i64 n, const r1_basis *in,
     return r1_reduce(w, (r1_vec){a, (r1_i64)second}, (r1_vec){0, c}, out);
 }
 
+/* Progress of a region visit, in rows as r1_visit_region walks them: the
+ * total is set before the visit, `done` is the row the visit has reached. */
+static void begin_region(aniso_best *a, r1_i128 lo, r1_i128 hi, int fold)
+{
+    if (lo < 1)
+        lo = 1;
+    a->rows_p = a->w->x2 >= a->w->y2;
+    r1_i128 wu = a->rows_p ? a->w->x2 : a->w->y2;
+    r1_i64 umax = (r1_i64)r1_isqrt((r1_u128)(hi / wu));
+    a->row_min = 0;
+    if (fold == 2) {      /* the octant's first row, as r1_visit_region skips to it */
+        r1_i128 least = (lo + 2 * wu - 1) / (2 * wu);
+        a->row_min = least > 0 ? (r1_i64)r1_isqrt((r1_u128)(least - 1)) + 1 : 0;
+    }
+    if (a->control) {
+        a->control[1] = 0;
+        a->control[2] = umax >= a->row_min ? umax - a->row_min + 1 : 1;
+    }
+}
+
+/* Every POLL_EVERY points: report the row of v and answer "cancelled?". */
+static bool region_tick(aniso_best *a, r1_vec v)
+{
+    if ((++a->steps & POLL_EVERY) != 0)
+        return false;
+    r1_i64 row = a->rows_p ? v.p : v.q;
+    return r1_poll(a->control, (row < 0 ? -row : row) - a->row_min);
+}
+
+static r1_status visit_region(aniso_best *a, r1_i128 lo, r1_i128 hi, int fold, r1_point_visitor visit, void *ctx)
+{
+    begin_region(a, lo, hi, fold);
+    return r1_visit_region(a->w, lo, hi, fold, visit, ctx);
+}
+
 static r1_status group_lattice(void *ctx, const r1_basis *basis)
 {
     aniso_best *a = ctx;
@@ -124,7 +161,7 @@ static r1_status group_lattice(void *ctx, const r1_basis *basis)
 static r1_status group_point(void *ctx, r1_vec v, r1_i128 norm)
 {
     aniso_best *a = ctx;
-    if ((++a->steps & POLL_EVERY) == 0 && r1_poll(a->control, a->steps))
+    if (region_tick(a, v))
         return R1_ECANCELLED;
     return r1_lattices_with_shortest(a->w, a->n, v, norm, group_lattice, a);
 }
@@ -151,7 +188,7 @@ static r1_status nearest_point(void *ctx, r1_vec v, r1_i128 norm)
 {
     nearest_norm *nn = ctx;
     aniso_best *a = nn->a;
-    if ((++a->steps & POLL_EVERY) == 0 && r1_poll(a->control, a->steps))
+    if (region_tick(a, v))
         return R1_ECANCELLED;
     if (nn->found && (nn->descending ? norm <= nn->best : norm >= nn->best))
         return R1_OK;
@@ -174,7 +211,7 @@ static r1_status nearest_achievable(aniso_best *a, r1_i128 start, r1_i128 limit,
             lo = 1;
         if (hi > limit)
             hi = limit;
-        r1_status s = r1_visit_region(a->w, lo, hi, fold, nearest_point, &nn);
+        r1_status s = visit_region(a, lo, hi, fold, nearest_point, &nn);
         if (s != R1_OK)
             return s;
         if (nn.found)
@@ -205,12 +242,35 @@ static r1_status search_fast(aniso_best *a)
     if (!below && !above)
         return R1_EEMPTY;
     chosen = !above || (below && !group_better(a, s_above, s_below)) ? s_below : s_above;
-    return r1_visit_region(a->w, chosen, chosen, 0, group_point, a);
+    return visit_region(a, chosen, chosen, 0, group_point, a);
+}
+
+/* The exhaustive scan's steps: every b of every divisor pair, c = n / a of
+ * them for each divisor a, so σ(n) in all (saturated; σ(n) < 7n here).  One
+ * pass over d <= √n, polled, as the scan's own loop over divisors. */
+static r1_status set_exhaustive_total(aniso_best *a)
+{
+    if (!a->control)
+        return R1_OK;
+    r1_i64 n = a->n;
+    r1_i128 sigma = 0;
+    for (r1_i64 d = 1; d <= n / d; d++) {
+        if ((d & POLL_EVERY) == 0 && r1_poll(a->control, 0))
+            return R1_ECANCELLED;
+        if (n % d == 0)
+            sigma += d == n / d ? d : d + n / d;
+    }
+    a->control[1] = 0;
+    a->control[2] = sigma > INT64_MAX ? INT64_MAX : (r1_i64)sigma;
+    return R1_OK;
 }
 
 static r1_status search_exhaustive(aniso_best *a)
 {
     r1_i64 n = a->n;
+    r1_status total = set_exhaustive_total(a);
+    if (total != R1_OK)
+        return total;
     for (r1_i64 d = 1; d <= n / d; d++) {
         if (n % d)
             continue;
