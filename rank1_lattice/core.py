@@ -217,24 +217,37 @@ def _squares(hi, lo):
     return [(h << 64) | l for h, l in zip(hi, lo)]
 
 
+# The order in which the C core fills a batch's SearchResult fields.
+_SEARCH_FIELDS = ("n", "g", "min_dist_sq", "basis", "aspect", "method", "k", "seconds")
+assert sorted(_SEARCH_FIELDS) == sorted(name for name, _ in SearchResult._fields)
+
+
+def _batch_ns(ns):
+    """The n of a batch as int64, each one checked (a bad one is named by its index)."""
+    import array    # only here: it imports collections, a tenth of a small command's start-up
+    values = ns if isinstance(ns, (list, tuple, range)) else list(ns)
+    if all(type(n) is int for n in values):   # the fast path; bools and others are checked one by one
+        try:
+            items = array.array("q", values)
+        except OverflowError:
+            items = None
+        if items is not None and (not items or min(items) >= 1):
+            return items
+    return array.array("q", [check_n(n, f"ns[{i}]") for i, n in enumerate(values)])
+
+
 def search_many(ns, method="exact", k=6, aspect=(1, 1), threads=None, control=None):
     """search(n) for every n in ns, in one C call (the GIL released once,
     items spread over threads).  A list of SearchResult equal to the
-    per-call results (seconds: each search's own time)."""
+    per-call results (seconds: each item's own time in C; the exact
+    search's shared table is built before, docs/speed.md#the-batch-search)."""
     method = _method(method, METHODS)
     k = _integer(k, "k", 1, MAX_K) if method == "ring" else None
     x, y = check_aspect(aspect)
     threads = check_threads(threads)
-    ns = [check_n(n, f"ns[{i}]") for i, n in enumerate(ns)]
-    count = len(ns)
-    import array    # only here: it imports collections, a tenth of a small command's start-up
-    g, hi, basis = (array.array("q", bytes(8 * size * count)) for size in (2, 1, 4))
-    lo, seconds = array.array("Q", bytes(8 * count)), array.array("d", bytes(8 * count))
-    _call(_core.search_many, array.array("q", ns), count, method, k or 0, x, y, threads,
-          g, hi, lo, basis, seconds, _control(control))
-    squares = _squares(hi, lo)
-    return [SearchResult(n, (g[2 * i], g[2 * i + 1]), squares[i], _basis(basis[4 * i:4 * i + 4]), (x, y),
-                         method, k, seconds[i]) for i, n in enumerate(ns)]
+    items = _batch_ns(ns)
+    return _call(_core.search_many, items, len(items), method, k or 0, x, y, threads, _control(control),
+                 SearchResult, _SEARCH_FIELDS, (x, y), method, k)
 
 
 def _int64_array(value, name):

@@ -1,5 +1,6 @@
 /* Many min_dist or search calls in one: the caller (module.c) releases the
  * GIL once for the whole batch, and the items are spread over threads.
+ * Exact searches first share one table of candidate vectors (batch_exact.c).
  * Items are independent and each result goes to its own slot, so the
  * output does not depend on the number of threads. */
 #include <pthread.h>
@@ -14,6 +15,7 @@ typedef struct {
     r1_method method;
     r1_i64 k;
     const r1_norm *w;
+    const r1_exact_table *table;   /* exact searches: the batch's shared table, or NULL */
     const r1_i64 *n;
     size_t n_count, count;
     const r1_i64 *g_in;
@@ -61,9 +63,13 @@ static r1_status one(batch_job *job, size_t i)
     double start = now();
     /* one thread per search (the batch's threads share the items); the
      * search polls the batch's Control, so a cancel stops a long item too */
-    r1_status s = r1_search_ex(job->method, n, job->k, job->w, 1, false, job->control, &result);
-    if (job->control)
-        job->control[2] = (r1_i64)job->count;   /* the batch's total again */
+    bool answered = false;
+    r1_status s = job->table ? r1_exact_table_search(job->table, n, &answered, &result) : R1_OK;
+    if (s == R1_OK && !answered) {
+        s = r1_search_ex(job->method, n, job->k, job->w, 1, false, job->control, &result);
+        if (job->control)
+            job->control[2] = (r1_i64)job->count;   /* the batch's total again */
+    }
     job->seconds[i] = now() - start;
     if (s == R1_OK) {
         job->g_out[2 * i] = result.g.p;
@@ -148,8 +154,18 @@ r1_status r1_search_many(r1_method method, const r1_i64 *n, size_t count, r1_i64
                          int threads, r1_control c, r1_i64 *g, r1_i64 *sq_hi, uint64_t *sq_lo,
                          r1_i64 *basis, double *seconds, size_t *failed)
 {
-    batch_job job = {.search = true, .method = method, .k = k, .w = w, .n = n, .n_count = count,
-                     .count = count, .control = c, .g_out = g, .sq_hi = sq_hi, .sq_lo = sq_lo,
-                     .basis = basis, .seconds = seconds};
-    return run(&job, threads, failed);
+    r1_exact_table *table = NULL;
+    if (method == R1_EXACT) {
+        r1_status s = r1_exact_table_make(w, n, count, c, &table);
+        if (s != R1_OK) {
+            *failed = 0;
+            return s;
+        }
+    }
+    batch_job job = {.search = true, .method = method, .k = k, .w = w, .table = table, .n = n,
+                     .n_count = count, .count = count, .control = c, .g_out = g, .sq_hi = sq_hi,
+                     .sq_lo = sq_lo, .basis = basis, .seconds = seconds};
+    r1_status s = run(&job, threads, failed);
+    r1_exact_table_free(table);
+    return s;
 }

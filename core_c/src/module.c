@@ -444,9 +444,65 @@ static PyObject *py_min_dist_many(PyObject *self, PyObject *args)
     return result;
 }
 
+/* λ1² >= 0 as a Python int: the machine word where it fits. */
+static PyObject *from_halves(r1_i64 hi, uint64_t lo)
+{
+    return hi == 0 ? PyLong_FromUnsignedLongLong(lo) : from_i128((r1_i128)(((r1_u128)hi << 64) | lo));
+}
+
+/* Item i of a batch search as an instance of cls (SearchResult), made
+ * without its __init__: tp_alloc is what object.__new__(cls) calls, and each
+ * field is set as object.__setattr__ sets it (the record refuses assignment
+ * through its own __setattr__).  names: the fields n, g, min_dist_sq, basis,
+ * aspect, method, k, seconds in that order; shared: aspect, method, k. */
+static PyObject *search_record(PyObject *cls, allocfunc alloc, PyObject *names, PyObject *const shared[3],
+                               r1_i64 n, const r1_i64 *g, r1_i64 sq_hi, uint64_t sq_lo, const r1_i64 *b,
+                               double seconds)
+{
+    PyObject *values[8] = {
+        PyLong_FromLongLong(n), Py_BuildValue("(LL)", (long long)g[0], (long long)g[1]),
+        from_halves(sq_hi, sq_lo),
+        Py_BuildValue("((LL)(LL))", (long long)b[0], (long long)b[1], (long long)b[2], (long long)b[3]),
+        shared[0], shared[1], shared[2], PyFloat_FromDouble(seconds)};
+    for (int i = 4; i < 7; i++)
+        Py_INCREF(values[i]);
+    PyObject *record = values[0] && values[1] && values[2] && values[3] && values[7]
+                           ? alloc((PyTypeObject *)cls, 0) : NULL;
+    for (int i = 0; i < 8 && record; i++)
+        if (PyObject_GenericSetAttr(record, PyTuple_GetItem(names, i), values[i]) < 0)
+            Py_CLEAR(record);
+    for (int i = 0; i < 8; i++)
+        Py_XDECREF(values[i]);
+    return record;
+}
+
+static PyObject *search_records(PyObject *cls, PyObject *names, PyObject *const shared[3], const r1_i64 *ns,
+                                Py_ssize_t count, const r1_i64 *g, const r1_i64 *hi, const uint64_t *lo,
+                                const r1_i64 *basis, const double *seconds)
+{
+    allocfunc alloc = (allocfunc)PyType_GetSlot((PyTypeObject *)cls, Py_tp_alloc);
+    if (!alloc)
+        return PyErr_Format(PyExc_TypeError, "search_many: cls has no tp_alloc");
+    PyObject *list = PyList_New(count);
+    /* the records hold no reference cycles: collections while they are made
+     * would only traverse them (a tenth of the time) */
+    int collecting = PyGC_Disable();
+    for (Py_ssize_t i = 0; list && i < count; i++) {
+        PyObject *record = search_record(cls, alloc, names, shared, ns[i], g + 2 * i, hi[i], lo[i],
+                                         basis + 4 * i, seconds[i]);
+        if (!record || PyList_SetItem(list, i, record) < 0)
+            Py_CLEAR(list);
+    }
+    if (collecting)
+        PyGC_Enable();
+    return list;
+}
+
+/* search_many(n, count, method, k, x, y, threads, control, cls, names, aspect, method, k):
+ * the list of results, one cls instance per n (see search_record). */
 static PyObject *py_search_many(PyObject *self, PyObject *args)
 {
-    PyObject *n_obj, *g_obj, *hi_obj, *lo_obj, *basis_obj, *seconds_obj, *control_obj;
+    PyObject *n_obj, *control_obj, *cls, *names, *shared[3];
     Py_ssize_t count;
     long long k, x, y, threads;
     const char *method_name;
@@ -454,48 +510,77 @@ static PyObject *py_search_many(PyObject *self, PyObject *args)
     r1_norm w;
     control_hold hold;
     r1_control control;
-    Py_buffer nv, gv, hv, lv, bv, sv;
+    Py_buffer nv;
     (void)self;
     if (!PyArg_ParseTuple(args, "OnsLLLLOOOOOO", &n_obj, &count, &method_name, &k, &x, &y, &threads,
-                          &g_obj, &hi_obj, &lo_obj, &basis_obj, &seconds_obj, &control_obj) ||
+                          &control_obj, &cls, &names, &shared[0], &shared[1], &shared[2]) ||
         !parse_method(method_name, search_names, 4, &method, "method") ||
         (method == R1_RING && !check_range(k, 1, R1_MAX_K, "k")) || !make_norm(&w, x, y) ||
         !check_range(threads, 1, R1_MAX_THREADS, "threads"))
         return NULL;
+    if (!PyType_Check(cls) || !PyTuple_Check(names) || PyTuple_Size(names) != 8)
+        return PyErr_Format(PyExc_TypeError, "search_many: cls must be a class and names 8 field names");
     if (count < 0)
         return PyErr_Format(PyExc_ValueError, "count must be >= 0");
+    if ((size_t)count > PY_SSIZE_T_MAX / (9 * sizeof(r1_i64)))
+        return PyErr_NoMemory();
     if (!get_items(n_obj, &nv, count, false, "ql", "n"))
         return NULL;
-    int held = 1;
-    bool ok = get_items(g_obj, &gv, 2 * count, true, "ql", "g") && ++held &&
-              get_items(hi_obj, &hv, count, true, "ql", "sq_hi") && ++held &&
-              get_items(lo_obj, &lv, count, true, "QL", "sq_lo") && ++held &&
-              get_items(basis_obj, &bv, 4 * count, true, "ql", "basis") && ++held &&
-              get_items(seconds_obj, &sv, count, true, "d", "seconds") && ++held &&
-              get_control(control_obj, &hold, &control);
     PyObject *result = NULL;
-    if (ok) {
-        const r1_i64 *ns = nv.buf;
-        if (check_ns(ns, count)) {
-            size_t failed = 0;
-            r1_status s;
-            Py_BEGIN_ALLOW_THREADS
-            s = r1_search_many((r1_method)method, ns, (size_t)count, k, &w, (int)threads, control, gv.buf,
-                               hv.buf, lv.buf, bv.buf, sv.buf, &failed);
-            Py_END_ALLOW_THREADS
-            if (s == R1_OK) {
-                result = Py_None;
-                Py_INCREF(result);
-            } else {
-                batch_error(s, failed, "search_many");
-            }
-        }
+    const r1_i64 *ns = nv.buf;
+    /* the outputs: g (2), sq_hi, sq_lo, basis (4), seconds per item */
+    r1_i64 *out = count ? PyMem_Malloc((size_t)count * 9 * sizeof *out) : NULL;
+    if (count && !out)
+        PyErr_NoMemory();
+    else if (check_ns(ns, count) && get_control(control_obj, &hold, &control)) {
+        r1_i64 *g = out, *hi = out + 2 * count, *basis = out + 4 * count;
+        uint64_t *lo = (uint64_t *)(out + 3 * count);
+        double *seconds = (double *)(out + 8 * count);
+        size_t failed = 0;
+        r1_status s;
+        Py_BEGIN_ALLOW_THREADS
+        s = r1_search_many((r1_method)method, ns, (size_t)count, k, &w, (int)threads, control, g, hi, lo,
+                           basis, seconds, &failed);
+        Py_END_ALLOW_THREADS
         release_control(&hold);
+        if (s == R1_OK)
+            result = search_records(cls, names, shared, ns, count, g, hi, lo, basis, seconds);
+        else
+            batch_error(s, failed, "search_many");
     }
-    Py_buffer *views[] = {&nv, &gv, &hv, &lv, &bv, &sv};
-    for (int i = 0; i < held && i < 6; i++)
-        PyBuffer_Release(views[i]);
+    PyMem_Free(out);
+    PyBuffer_Release(&nv);
     return result;
+}
+
+/* Tests: the batch search's table beside the plain code (r1_exact_table_check). */
+static PyObject *py_exact_table_check(PyObject *self, PyObject *args)
+{
+    PyObject *n_obj;
+    Py_ssize_t count, checks, depth;
+    long long x, y;
+    r1_norm w;
+    Py_buffer nv;
+    r1_i64 entries, answered, checked, accepted, wrong;
+    (void)self;
+    if (!PyArg_ParseTuple(args, "OnnnLL", &n_obj, &count, &checks, &depth, &x, &y) || !make_norm(&w, x, y))
+        return NULL;
+    if (count < 0 || checks < 0 || depth < 0)
+        return PyErr_Format(PyExc_ValueError, "count, checks and depth must be >= 0");
+    if (!get_items(n_obj, &nv, count, false, "ql", "n"))
+        return NULL;
+    r1_status s = R1_EINVAL;
+    if (check_ns(nv.buf, count)) {
+        Py_BEGIN_ALLOW_THREADS
+        s = r1_exact_table_check(&w, nv.buf, (size_t)count, (size_t)checks, (size_t)depth, &entries,
+                                 &answered, &checked, &accepted, &wrong);
+        Py_END_ALLOW_THREADS
+    }
+    PyBuffer_Release(&nv);
+    if (s != R1_OK)
+        return PyErr_Occurred() ? NULL : raise_status(s, "exact_table_check");
+    return Py_BuildValue("(LLLLL)", (long long)entries, (long long)answered, (long long)checked,
+                         (long long)accepted, (long long)wrong);
 }
 
 /* Norm bounds lo, hi of one shell, 0 <= lo <= hi < 2^64. */
@@ -577,8 +662,10 @@ static PyMethodDef methods[] = {
      "_exact_shell_check(n, lo, hi, p_first, p_count) -> (candidates, passed, accepted, missed) of the fast test (tests)"},
     {"min_dist_many", py_min_dist_many, METH_VARARGS,
      "min_dist_many(n, n_count, g, count, x, y, threads, sq_hi, sq_lo, basis, control): fills the outputs"},
+    {"_exact_table_check", py_exact_table_check, METH_VARARGS,
+     "_exact_table_check(n, count, checks, depth, x, y) -> (entries, answered, checked, accepted, wrong): tests only"},
     {"search_many", py_search_many, METH_VARARGS,
-     "search_many(n, count, method, k, x, y, threads, g, sq_hi, sq_lo, basis, seconds, control): fills the outputs"},
+     "search_many(n, count, method, k, x, y, threads, control, cls, names, aspect, method, k) -> [cls, ...]"},
     {"anisotropic_search", py_anisotropic_search, METH_VARARGS,
      "anisotropic_search(n, dx, dy, width, x, y, method, control) -> (g1, g2, lambda1_sq, basis, omega, w_L, similarity)"},
     {"sequence_search", py_sequence_search, METH_VARARGS,

@@ -121,6 +121,11 @@ r1_status r1_search(r1_method method, r1_i64 n, r1_i64 k, const r1_norm *w,
 r1_status r1_search_ex(r1_method method, r1_i64 n, r1_i64 k, const r1_norm *w, int threads,
                        bool reference, r1_control c, r1_result *out);
 
+/* The exact search's answer for n when its optimum λ1² is `norm`: vs holds
+ * every vector of that norm in the search's region (the batch search). */
+r1_status r1_exact_at_norm(const r1_norm *w, r1_i64 n, r1_i128 norm, const r1_vec *vs, size_t count,
+                           r1_result *out);
+
 /* ---- exact_fast.c: the Euclidean exact search's shells, fast (docs/speed.md) ---- */
 bool r1_fast_exact_applies(const r1_norm *w, r1_i64 n);
 /* Best lattice (largest λ1², then smallest key) with a shortest vector of
@@ -144,6 +149,22 @@ r1_status r1_min_dist_many(const r1_norm *w, const r1_i64 *n, size_t n_count, co
 r1_status r1_search_many(r1_method method, const r1_i64 *n, size_t count, r1_i64 k, const r1_norm *w,
                          int threads, r1_control c, r1_i64 *g, r1_i64 *sq_hi, uint64_t *sq_lo,
                          r1_i64 *basis, double *seconds, size_t *failed);
+
+/* ---- batch_exact.c: the exact search for a batch of n from one shared table ---- */
+typedef struct r1_exact_table r1_exact_table;
+/* *out stays NULL where a table does not pay or does not fit (then search per n). */
+r1_status r1_exact_table_make(const r1_norm *w, const r1_i64 *n, size_t count, r1_control c,
+                              r1_exact_table **out);
+/* The exact search's result for n (equal to r1_search's), or *answered = false
+ * where the table cannot decide it (then run r1_search). */
+r1_status r1_exact_table_search(const r1_exact_table *t, r1_i64 n, bool *answered, r1_result *out);
+void r1_exact_table_free(r1_exact_table *t);
+/* Tests: the table's test beside the plain code on the first `depth` vectors
+ * below the bound of each of the first `checks` n; wrong (must be 0) counts
+ * disagreements. */
+r1_status r1_exact_table_check(const r1_norm *w, const r1_i64 *n, size_t count, size_t checks,
+                               size_t depth, r1_i64 *entries, r1_i64 *answered, r1_i64 *checked, r1_i64 *accepted,
+                               r1_i64 *wrong);
 
 /* ---- sequence.c ---- */
 /* d_out holds λ1²(L(base^m, g)) for m = m_min..m_max. */

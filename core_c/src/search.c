@@ -104,6 +104,23 @@ static r1_status search_exact(best_lattice *b)
     return R1_EEMPTY;
 }
 
+/* The exact search's answer once its optimum λ1² = norm is known (the
+ * batch search finds it): the best lattice having one of vs, every vector of
+ * that norm in the search's region, as a shortest vector; plain code only. */
+r1_status r1_exact_at_norm(const r1_norm *w, r1_i64 n, r1_i128 norm, const r1_vec *vs, size_t count,
+                           r1_result *out)
+{
+    best_lattice b = {.w = w, .n = n, .fold = r1_fold_for(w)};
+    for (size_t i = 0; i < count; i++) {
+        r1_status s = r1_lattices_with_shortest(w, n, vs[i], norm, exact_lattice, &b);
+        if (s != R1_OK)
+            return s;
+    }
+    if (b.found && b.best != norm)
+        return R1_EINVAL;   /* cannot happen: every lattice offered has norm1 = norm */
+    return finish(&b, out);
+}
+
 /* ---------------------------------------------------------------- ring */
 typedef struct {
     best_lattice *b;
