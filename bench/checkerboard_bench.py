@@ -2,13 +2,21 @@
 
     python bench/checkerboard_bench.py [--out bench/results] [--no-cycles] [--no-quality]
 
-Quality (checkerboard_heldout.md/.json): every sampler at N = 4..256 on the
-generated held-out scenes (checkerboard/heldout.py) and on the bundled
-scene (the only one anything was tuned on), each against its own jittered
-reference; the footprint sampler's targets (at most 1.05 x the best other
-sampler at every N, the paper's anisotropic rule counted among the others; log-log slope from 64 to 256 at least as steep as the
-jittered grid's) are measured and reported, never asserted.  Cycles is not
-in this table: it needs a .blend per scene and 10-90x the time.
+Quality (checkerboard_heldout.md/.json): every sampler and Cycles at
+N = 4..256 on the generated held-out scenes (checkerboard/heldout.py) and on
+the bundled scene (the only one anything was tuned on), each against its own
+jittered reference.  Cycles renders a .blend built from each scene's
+description (blender/checkerboard_blend.py).  The footprint sampler's
+targets (issue 14: at most 1.05 x the best of MMD, MMD shift, jittered,
+random and Cycles at every N; log-log slope from 64 to 256 at least as
+steep as the jittered grid's) are measured and reported, never asserted;
+its ratio to the best of all others, the paper's rule included, is
+reported beside.
+
+Speed of the footprint sampler against the paper's (issue 14: within 1.5x):
+one whole image each, interleaved, best of several: pixel-centre hits,
+footprints (footprint only), the sampler's set-up with its lattice searches
+cached by a first image, and the render.
 
 Baseline: the plainest vectorised numpy renderer of the same image, one
 thread: per sample a float64 camera ray, its intersection with the plane,
@@ -23,6 +31,7 @@ import argparse
 import json
 import os
 import platform
+import subprocess
 import sys
 import tempfile
 import time
@@ -37,6 +46,7 @@ from rank1_lattice.checkerboard.heldout import heldout_scenes  # noqa: E402
 from rank1_lattice.checkerboard.reference import rmse  # noqa: E402
 from rank1_lattice.fileio import atomic_output  # noqa: E402
 from rank1_lattice.checkerboard.checker import checker_factor  # noqa: E402
+from rank1_lattice.checkerboard.images import read_exr  # noqa: E402
 from rank1_lattice.checkerboard.projection import View  # noqa: E402
 from rank1_lattice.checkerboard.reference import reference  # noqa: E402
 from rank1_lattice.checkerboard.render import Prepared, render  # noqa: E402
@@ -52,6 +62,10 @@ QUALITY_RESOLUTION = (96, 48)
 QUALITY_SPP = (4, 9, 16, 25, 36, 64, 100, 144, 256)
 QUALITY_REFERENCE_SPP = 300 * 300
 TARGET_RATIO = 1.05
+SPEED_TARGET = 1.5
+# The issue's list of samplers the footprint sampler is held against; "all" adds the paper's rule.
+ISSUE_OTHERS = ("mmd", "mmd-shift", "jittered", "random", "cycles")
+BLEND_SCRIPT = os.path.join(ROOT, "rank1_lattice", "blender", "checkerboard_blend.py")
 
 
 def write_text(path, text):
@@ -64,8 +78,30 @@ def slope(errors, spp, low=64, high=256):
     return (np.log(errors[spp.index(high)]) - np.log(errors[spp.index(low)])) / (np.log(high) - np.log(low))
 
 
-def scene_quality(scene):
-    """Errors of every sampler at every N (and what the footprint rule chose) on one scene."""
+def cycles_errors(scene, ref):
+    """Cycles' error at each N of QUALITY_SPP: a .blend built from the description, rendered."""
+    with tempfile.TemporaryDirectory(prefix="rank1-heldout-") as folder:
+        description, blend = os.path.join(folder, "scene.json"), os.path.join(folder, "scene.blend")
+        write_text(description, scene.to_json())
+        build = subprocess.run(bpy_process.blender_command(BLEND_SCRIPT, [description, blend]),
+                               capture_output=True, text=True)
+        if build.returncode != 0:
+            raise RuntimeError(f"building the .blend failed: {build.stderr.strip().splitlines()[-1:]}")
+        answer = bpy_process.render_cycles(blend, folder, scene.resolution, QUALITY_SPP)
+        by_spp = {item["spp"]: item for item in answer["results"]}
+        return ([rmse(read_exr(by_spp[n]["image"]), ref) for n in QUALITY_SPP],
+                sum(item["seconds"] for item in answer["results"]), answer["blender"])
+
+
+def best_of_others(errors, others):
+    names = [name for name in others if name in errors]
+    best = [min(errors[name][i] for name in names) for i in range(len(QUALITY_SPP))]
+    best_name = [min(names, key=lambda name: errors[name][i]) for i in range(len(QUALITY_SPP))]
+    return best, [f / b for f, b in zip(errors["footprint"], best)], best_name
+
+
+def scene_quality(scene, with_cycles):
+    """Errors of every sampler (and Cycles) at every N, and what the footprint rule chose, on one scene."""
     prepared = Prepared(scene)
     ref, info = reference(prepared, QUALITY_REFERENCE_SPP)
     errors, anisotropic, kinds = {}, {}, []
@@ -81,38 +117,45 @@ def scene_quality(scene):
                 for lattice in pattern.generators:
                     chosen[lattice["kind"]] = chosen.get(lattice["kind"], 0) + lattice["pixels"] / pattern.index.size
                 kinds.append(chosen)
-    others = [name for name in samplers.SAMPLERS if not name.startswith("footprint")]   # the paper's rule included
-    best = [min(errors[name][i] for name in others) for i in range(len(QUALITY_SPP))]
-    ratio = [f / b for f, b in zip(errors["footprint"], best)]
+    cycles = {}
+    if with_cycles:
+        errors["cycles"], cycles["seconds"], cycles["blender"] = cycles_errors(scene, ref)
+    every_other = [name for name in errors if not name.startswith("footprint")]     # the paper's rule included
+    best, ratio, best_name = best_of_others(errors, ISSUE_OTHERS)
+    best_all, ratio_all, best_all_name = best_of_others(errors, every_other)
     ratios = prepared.centre.footprints.ratio
     hit = ~np.isnan(ratios)
-    return {"errors": errors, "best_other": best, "footprint_over_best": ratio,
-            "best_other_name": [min(others, key=lambda name: errors[name][i]) for i in range(len(QUALITY_SPP))],
-            "slope_64_256": {name: slope(errors[name], list(QUALITY_SPP)) for name in samplers.SAMPLERS},
+    return {"errors": errors, "best_other": best, "footprint_over_best": ratio, "best_other_name": best_name,
+            "best_of_all": best_all, "footprint_over_best_of_all": ratio_all, "best_of_all_name": best_all_name,
+            "slope_64_256": {name: slope(values, list(QUALITY_SPP)) for name, values in errors.items()},
             "anisotropic_pixels": anisotropic, "footprint_kinds": kinds, "hit_pixels": float(hit.mean()),
-            "median_axis_ratio": float(np.median(ratios[hit])) if hit.any() else None,
+            "median_axis_ratio": float(np.median(ratios[hit])) if hit.any() else None, "cycles": cycles,
             "reference_error": info["estimated_error"],
             "reference_below_smallest": min(min(e) for e in errors.values()) / max(info["estimated_error"], 1e-30)}
 
 
-def quality(bundled_scene, out_dir):
+def quality(bundled_scene, out_dir, with_cycles=True):
     scenes = [("bundled", "sample_scenes/build_checkerboard_scene.py (tuned on)", bundled_scene.with_resolution(QUALITY_RESOLUTION))]
     scenes += heldout_scenes(resolution=QUALITY_RESOLUTION)
     start = time.perf_counter()
     results = {}
     for name, summary, scene in scenes:
-        results[name] = {"summary": summary, **scene_quality(scene)}
+        results[name] = {"summary": summary, **scene_quality(scene, with_cycles)}
         print(f"quality: {name} done ({time.perf_counter() - start:.0f} s)", flush=True)
     held = [r for name, r in results.items() if name != "bundled"]
+    names = list(held[0]["errors"])
     median = {name: [float(np.median([r["errors"][name][i] for r in held])) for i in range(len(QUALITY_SPP))]
-              for name in samplers.SAMPLERS}
+              for name in names}
     met_ratio = all(v <= TARGET_RATIO for r in held for v in r["footprint_over_best"])
+    met_all = all(v <= TARGET_RATIO for r in held for v in r["footprint_over_best_of_all"])
     met_slope = all(r["slope_64_256"]["footprint"] <= r["slope_64_256"]["jittered"] for r in held)
     data = {"resolution": list(QUALITY_RESOLUTION), "spp": list(QUALITY_SPP), "reference_spp": QUALITY_REFERENCE_SPP,
             "ratio_bound": samplers.DEFAULT_RATIO_BOUND, "threshold": 4.0, "scenes": results, "heldout_median": median,
-            "targets": {"footprint_within_1.05_of_best_everywhere": met_ratio,
+            "issue_others": [name for name in ISSUE_OTHERS if name in names],
+            "targets": {"footprint_within_1.05_of_issue_list_everywhere": met_ratio,
+                        "footprint_within_1.05_of_all_others_everywhere": met_all,
                         "footprint_slope_at_least_jittered_everywhere": met_slope},
-            "seconds": time.perf_counter() - start}
+            "load_average": os.getloadavg(), "seconds": time.perf_counter() - start}
     write_text(os.path.join(out_dir, "checkerboard_heldout.json"), json.dumps(data, indent=1) + "\n")
     write_text(os.path.join(out_dir, "checkerboard_heldout.md"), quality_markdown(data))
     return data
@@ -120,45 +163,77 @@ def quality(bundled_scene, out_dir):
 
 def quality_markdown(data):
     spp = data["spp"]
+    labels = {**samplers.LABELS, "cycles": "Cycles"}
+    issue = "; ".join(labels[name] for name in data["issue_others"])
     head = "| sampler | " + " | ".join(str(n) for n in spp) + " | slope 64→256 |"
     rule = "|---|" + "---:|" * (len(spp) + 1)
     lines = [f"# Checkerboard samplers on held-out scenes ({data['resolution'][0]} x {data['resolution'][1]})", "",
              f"RMSE against a jittered reference of {data['reference_spp']} spp per scene; footprint rule: axis "
              f"ratio >= {data['ratio_bound']:g}; the paper's rule: distance > {data['threshold']:g}, w = 0. "
-             "Only the bundled scene was used for choosing settings. Cycles is not in this table "
-             "(it needs a .blend per scene). Bold: the lowest error at that N.", ""]
+             "Only the bundled scene was used for choosing settings. Cycles renders a .blend built from each "
+             "scene's description. Bold: the lowest error at that N. Load average when it finished: "
+             + ", ".join(f"{v:.1f}" for v in data["load_average"]) + ".", ""]
 
     def table(errors, extra=None):
         out = [head, rule]
-        for name in samplers.SAMPLERS:
+        for name in errors:
             cells = []
             for i in range(len(spp)):
                 value = errors[name][i]
-                low = min(errors[other][i] for other in samplers.SAMPLERS)
+                low = min(errors[other][i] for other in errors)
                 cells.append(f"**{value:.4f}**" if value == low else f"{value:.4f}")
-            slope_text = f"{slope(errors[name], spp):.2f}"
-            out.append(f"| {samplers.LABELS[name]} | " + " | ".join(cells) + f" | {slope_text} |")
-        if extra:
-            out.append("| footprint / best other | " + " | ".join(f"{v:.3f}" for v in extra) + " | |")
+            out.append(f"| {labels[name]} | " + " | ".join(cells) + f" | {slope(errors[name], spp):.2f} |")
+        for text, values in extra or ():
+            out.append(f"| {text} | " + " | ".join(f"{v:.3f}" for v in values) + " | |")
         return out
 
+    def ratio_table(key):
+        out = ["| scene | " + " | ".join(str(n) for n in spp) + " | slope 64→256 (jittered) |",
+               "|---|" + "---:|" * (len(spp) + 1)]
+        for name, r in data["scenes"].items():
+            cells = [f"**{v:.3f}**" if v > TARGET_RATIO else f"{v:.3f}" for v in r[key]]
+            slopes = r["slope_64_256"]
+            out.append(f"| {name} | " + " | ".join(cells) +
+                       f" | {slopes['footprint']:.2f} ({slopes['jittered']:.2f}) |")
+        return out
+
+    def misses(key, best_key, name_key):
+        out = []
+        for name, r in data["scenes"].items():
+            for i, value in enumerate(r[key]):
+                if name != "bundled" and value > TARGET_RATIO:
+                    out.append(f"- {name}, N = {spp[i]}: {r['errors']['footprint'][i]:.4f} against "
+                               f"{labels[r[name_key][i]]} {r[best_key][i]:.4f} ({value:.3f}).")
+        return out or ["- none."]
+
+    lines += [f"## Footprint sampler over the best of the issue's list ({issue})", "",
+              f"Bold: above {TARGET_RATIO}.", ""] + ratio_table("footprint_over_best") + [""]
+    lines += ["Held-out cases above the bound:", ""] + misses("footprint_over_best", "best_other", "best_other_name")
+    lines += ["", "## Footprint sampler over the best of all others (the paper's rule included)", ""]
+    lines += ratio_table("footprint_over_best_of_all") + ["", "Held-out cases above the bound:", ""]
+    lines += misses("footprint_over_best_of_all", "best_of_all", "best_of_all_name") + [""]
     lines += ["## Median over the held-out scenes", ""] + table(data["heldout_median"]) + [""]
     for name, r in data["scenes"].items():
         fraction = r["anisotropic_pixels"]
         chosen = [", ".join(f"{kind} {100 * share:.0f}%" for kind, share in sorted(r["footprint_kinds"][i].items()))
                   or "MMD everywhere" for i in range(len(spp))]
+        cycles = (f" Cycles {r['cycles']['blender']}, {r['cycles']['seconds']:.1f} s for all N."
+                  if r["cycles"] else "")
         lines += [f"## {name}: {r['summary']}", "",
                   f"Plane in {100 * r['hit_pixels']:.0f}% of the pixels, median footprint axis ratio "
                   f"{r['median_axis_ratio'] or float('nan'):.2f}. The paper's rule makes "
                   f"{100 * fraction['anisotropic'][0]:.0f}% of the pixels anisotropic; the footprint sampler's edge "
                   f"score picks, of all pixels, at N = {spp[2]}: {chosen[2]}; at N = {spp[-1]}: {chosen[-1]} (the rest "
                   f"MMD). Reference's own error {r['reference_error']:.1e} ({r['reference_below_smallest']:.0f}x "
-                  f"below the smallest error).", ""]
-        lines += table(r["errors"], r["footprint_over_best"]) + [""]
+                  f"below the smallest error).{cycles}", ""]
+        lines += table(r["errors"], [("footprint / best of the issue's list", r["footprint_over_best"]),
+                                     ("footprint / best of all others", r["footprint_over_best_of_all"])]) + [""]
     targets = data["targets"]
     lines += ["## Targets (measured)", "",
-              f"- Footprint sampler within {TARGET_RATIO} x the best other sampler at every N on every held-out scene: "
-              f"{'met' if targets['footprint_within_1.05_of_best_everywhere'] else 'NOT met'}.",
+              f"- Footprint sampler within {TARGET_RATIO} x the best of the issue's list at every N on every held-out "
+              f"scene: {'met' if targets['footprint_within_1.05_of_issue_list_everywhere'] else 'NOT met'} "
+              f"(against all others, the paper's rule included: "
+              f"{'met' if targets['footprint_within_1.05_of_all_others_everywhere'] else 'NOT met'}).",
               f"- Its log-log slope from 64 to 256 at least as steep as the jittered grid's on every held-out scene: "
               f"{'met' if targets['footprint_slope_at_least_jittered_everywhere'] else 'NOT met'}.", ""]
     return "\n".join(lines)
@@ -197,6 +272,23 @@ def best_of(repeats, function):
     return min(times)
 
 
+def whole_images(scene, names, repeats=7):
+    """Best seconds of one whole image per sampler, measured interleaved (the machine is shared):
+    a fresh Prepared (pixel-centre hits, footprints when asked), the sampler's set-up and the render."""
+    def image(name):
+        prepared = Prepared(scene)
+        render(prepared, samplers.make(name, SPP, 0, prepared.centre, 4.0))
+    for name in names:
+        image(name)                                     # lattice searches and profiles: cached from here on
+    times = {name: [] for name in names}
+    for _ in range(repeats):
+        for name in names:
+            start = time.perf_counter()
+            image(name)
+            times[name].append(time.perf_counter() - start)
+    return {name: min(values) for name, values in times.items()}
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", default=os.path.join(ROOT, "bench", "results"))
@@ -206,6 +298,7 @@ def main():
     scene = scene_from_dict(bpy_process.export_scene(SCENE)).with_resolution(RESOLUTION)
     prepared = Prepared(scene)
     samples = RESOLUTION[0] * RESOLUTION[1] * SPP
+    load_before = os.getloadavg()
     baseline = best_of(2, lambda: baseline_render(scene, SPP))
     rows = []
     setup = {}
@@ -224,6 +317,7 @@ def main():
         rows.append({"what": f"engine {name}, {SPP} spp", "seconds": seconds, "samples_per_second": samples / seconds,
                      "speedup_over_baseline": baseline / seconds, "setup_seconds": setup[name],
                      "per_image_setup_seconds": again})
+    whole = whole_images(scene, ("footprint", "anisotropic"))
     if not args.no_cycles:
         with tempfile.TemporaryDirectory() as folder:
             cycles = bpy_process.render_cycles(SCENE, folder, RESOLUTION, [SPP, SPP])["results"]
@@ -240,19 +334,19 @@ def main():
     engine16 = next(r for r in rows if r["what"].startswith("engine anisotropic"))
     footprint16 = next(r for r in rows if r["what"].startswith("engine footprint,"))
 
-    def per_image(row, extra=0.0):
-        return row["seconds"] + row["per_image_setup_seconds"] + centre_seconds + extra
     result = {
         "resolution": list(RESOLUTION), "spp": SPP, "cpus": os.cpu_count(), "machine": platform.machine(),
-        "python": platform.python_version(),
+        "python": platform.python_version(), "load_average_before": load_before,
+        "load_average_after": os.getloadavg(),
         "baseline": {"what": "plain numpy ray tracing, float64, one thread, jittered 16 spp", "seconds": baseline,
                      "samples_per_second": samples / baseline},
         "rows": rows,
         "targets": {"engine_16spp_seconds": 0.2, "engine_16spp_measured": engine16["seconds"],
                     "footprint_over_anisotropic": footprint16["seconds"] / engine16["seconds"],
-                    "footprint_over_anisotropic_per_image": per_image(footprint16, footprint_seconds) / per_image(engine16),
+                    "whole_image_seconds": whole,
+                    "footprint_over_anisotropic_per_image": whole["footprint"] / whole["anisotropic"],
                     "pixel_centres_seconds": centre_seconds, "footprints_seconds": footprint_seconds,
-                    "footprint_over_anisotropic_target": 1.5,
+                    "footprint_over_anisotropic_target": SPEED_TARGET,
                     "reference_4096spp_seconds": 30.0, "reference_4096spp_measured": ref_seconds},
     }
     os.makedirs(args.out, exist_ok=True)
@@ -268,16 +362,22 @@ def main():
                      f"{row['speedup_over_baseline']:.1f}x | {setup_text} |")
     lines += ["", f"Targets of issue 5: {SPP} spp within 0.2 s (measured {engine16['seconds']:.3f} s for the "
                   f"anisotropic sampler); reference at {REFERENCE_SPP} spp within 30 s (measured {ref_seconds:.1f} s).",
-              f"Target of issue 14: the footprint sampler renders within 1.5x of the paper's anisotropic sampler "
-              f"(measured: {footprint16['seconds'] / engine16['seconds']:.2f}x for sampling and shading; "
-              f"{per_image(footprint16, footprint_seconds) / per_image(engine16):.2f}x per image, counting each "
-              f"sampler's set-up with its lattice searches cached, the pixel-centre hits ({centre_seconds:.3f} s, both) "
-              f"and the footprints ({footprint_seconds:.3f} s, footprint only); the first image also searches: "
-              f"{footprint16['setup_seconds']:.2f} s against {engine16['setup_seconds']:.2f} s)."]
+              f"Target of issue 14: the footprint sampler renders within {SPEED_TARGET}x of the paper's anisotropic "
+              f"sampler. One whole image each (pixel-centre hits, footprints, set-up with the lattice searches cached "
+              f"by a first image, render), interleaved, best of 7: footprint {whole['footprint']:.3f} s, paper "
+              f"{whole['anisotropic']:.3f} s, {whole['footprint'] / whole['anisotropic']:.2f}x "
+              f"({'met' if whole['footprint'] / whole['anisotropic'] <= SPEED_TARGET else 'NOT met'}). "
+              f"Its parts, measured apart: sampling and shading {footprint16['seconds'] / engine16['seconds']:.2f}x; "
+              f"pixel-centre hits {centre_seconds:.3f} s (both); footprints {footprint_seconds:.3f} s (footprint "
+              f"only); set-up {footprint16['per_image_setup_seconds']:.3f} s against "
+              f"{engine16['per_image_setup_seconds']:.3f} s; the first image also searches its lattices and fills its "
+              f"discrepancy profiles: {footprint16['setup_seconds']:.2f} s against {engine16['setup_seconds']:.2f} s.",
+              "", "Load average (1, 5, 15 min) before: " + ", ".join(f"{v:.1f}" for v in load_before) +
+              "; after: " + ", ".join(f"{v:.1f}" for v in result["load_average_after"]) + "."]
     write_text(os.path.join(args.out, "checkerboard.md"), "\n".join(lines) + "\n")
     print("\n".join(lines))
     if not args.no_quality:
-        data = quality(scene, args.out)
+        data = quality(scene, args.out, with_cycles=not args.no_cycles)
         print(json.dumps(data["targets"]))
 
 
