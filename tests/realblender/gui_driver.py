@@ -194,6 +194,72 @@ def point_set_and_redo():
     shot("point_set_redo")
 
 
+def _source_state(name):
+    """What the scatter must leave alone: the source's mesh, modifiers and transform (its
+    stored location, rotation and scale: matrix_world is recomputed after an undo only when
+    the depsgraph next runs)."""
+    obj = bpy.data.objects.get(name)
+    if obj is None:
+        return None
+    mesh = obj.data
+    return (len(mesh.vertices), len(mesh.polygons), round(sum(v.co.x + 2 * v.co.y + 3 * v.co.z for v in mesh.vertices), 9),
+            len(obj.modifiers), tuple(round(x, 9) for v in (obj.location, obj.rotation_euler, obj.scale) for x in v))
+
+
+def _scatter_points(name):
+    obj = bpy.data.objects.get(name)
+    return len(obj.data.attributes["index"].data) if obj is not None and "index" in obj.data.attributes else None
+
+
+def scatter_and_redo():
+    """Rank-1 Scatter's undo and redo panel work like Add > Mesh > Rank-1 Point Set's."""
+    with override('VIEW_3D'):
+        bpy.ops.mesh.primitive_uv_sphere_add('EXEC_DEFAULT', True, location=(0, 0, 3))
+    yield 0.5
+    source = bpy.context.active_object.name                     # by name: undo replaces the ID pointers
+    before_state, before = _source_state(source), sorted(o.name for o in bpy.data.objects)
+    with override('VIEW_3D'):
+        bpy.ops.rank1.scatter('INVOKE_DEFAULT', True, count=2000)       # undo=True: as from the menu
+    yield 0.5
+    made = bpy.context.active_object
+    name = made.name if made is not None else ""
+    added = sorted(set(o.name for o in bpy.data.objects) - set(before))
+    first = _scatter_points(name)
+    result("scatter_added_one_object", added == [name] and first is not None and 0 < first <= 2000,
+           f"added {added}, {first} points")
+    last = bpy.context.window_manager.operators[-1]
+    result("scatter_is_the_last_operator", last.bl_idname == "RANK1_OT_scatter", last.bl_idname)
+    # The Adjust Last Operation panel: change a property, then undo and redo.  undo=True as
+    # the panel does: with False the repeated operator pushes no undo step, and Ctrl-Z then
+    # goes back one step too far.
+    last.properties.placement, last.properties.count = 'AREA', 1500
+    with override('VIEW_3D'):
+        bpy.ops.ed.undo_redo('EXEC_DEFAULT', True)
+    yield 0.5
+    redone = sorted(set(o.name for o in bpy.data.objects) - set(before))
+    points = _scatter_points(redone[0]) if len(redone) == 1 else None
+    recorded = bpy.data.objects[redone[0]].get("rank1_scatter") if len(redone) == 1 else None
+    result("scatter_redo_replaces_the_object", len(redone) == 1, f"new objects after redo: {redone}")
+    result("scatter_redo_changes_the_result", points == 1500 and points != first,
+           f"{first} UV points -> {points} area points after redo ({recorded})")
+    result("scatter_redo_leaves_the_source_untouched", _source_state(source) == before_state,
+           f"{before_state} -> {_source_state(source)}")
+    shot("scatter_redo")
+    press("ctrl+z")                                            # a real Ctrl-Z in the 3D view
+    yield 1.0
+    now = sorted(o.name for o in bpy.data.objects)
+    state = _source_state(source)
+    result("scatter_ctrl_z_restores", now == before and state == before_state,
+           f"objects {now} (before the scatter {before}), source {state} (before {before_state})")
+    press("ctrl+shift+z")
+    yield 1.0
+    again = sorted(set(o.name for o in bpy.data.objects) - set(before))
+    result("scatter_ctrl_shift_z_brings_back_the_redone_result",
+           len(again) == 1 and _scatter_points(again[0]) == 1500, f"new objects {again}")
+    press("ctrl+z")
+    yield 1.0
+
+
 def bake():
     window().workspace = bpy.data.workspaces["UV Editing"]
     yield 1.0
@@ -365,7 +431,7 @@ def save_and_reopen_mid_run():
     yield 2.0
 
 
-SCENARIOS = [software_opengl, settings_without_keyframes, search, point_set_and_redo, bake, checkerboard, save_and_reopen_mid_run]
+SCENARIOS = [software_opengl, settings_without_keyframes, search, point_set_and_redo, scatter_and_redo, bake, checkerboard, save_and_reopen_mid_run]
 if os.environ.get("RANK1_GUI_ONLY"):          # while debugging one scenario
     SCENARIOS = [f for f in SCENARIOS if f.__name__ in os.environ["RANK1_GUI_ONLY"].split(",")]
 
