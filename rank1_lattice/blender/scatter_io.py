@@ -52,6 +52,22 @@ def _get(collection, key, count, dtype, width=1):
     return values.reshape(count, width) if width > 1 else values
 
 
+# Plain arrays where this Blender has them: a loop triangle's own fields are computed one
+# triangle at a time by foreach_get (about 0.1 s for 200,000 triangles), an attribute is copied.
+def _corner_vertices(mesh):
+    layer = mesh.attributes.get(".corner_vert")
+    if layer is not None:
+        return _get(layer.data, "value", len(mesh.loops), np.int32)
+    return _get(mesh.loops, "vertex_index", len(mesh.loops), np.int32)
+
+
+def _triangle_polygons(mesh, tris, count):
+    polygons = getattr(mesh, "loop_triangle_polygons", None)
+    if polygons is not None:
+        return _get(polygons, "value", count, np.int32)
+    return _get(tris, "polygon_index", count, np.int32)
+
+
 def read_surface(obj, depsgraph, uv_map=None, use_uv=True, smooth_normals=False):
     """(Surface, uv map name or None) of the evaluated mesh of `obj`, in object space."""
     check_mesh_object(obj)
@@ -64,9 +80,9 @@ def read_surface(obj, depsgraph, uv_map=None, use_uv=True, smooth_normals=False)
         tris = mesh.loop_triangles
         count = len(tris)
         vertices = _get(mesh.vertices, "co", len(mesh.vertices), np.float32, 3)
-        triangles = _get(tris, "vertices", count, np.int32, 3)
         loops = _get(tris, "loops", count, np.int32, 3)
-        faces = _get(tris, "polygon_index", count, np.int32)
+        triangles = _corner_vertices(mesh)[loops]
+        faces = _triangle_polygons(mesh, tris, count)
         name = uv = None
         if use_uv:
             name = uv_map_name(mesh, uv_map)
