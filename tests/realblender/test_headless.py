@@ -95,6 +95,37 @@ def test_command_checkerboard(user_blender, scene, tmp_path):
     assert not console_problems(run.output), console_problems(run.output)
 
 
+SCATTER_SCENE = ("import bpy, sys; bpy.ops.wm.read_factory_settings(use_empty=True); "
+                 "bpy.ops.mesh.primitive_uv_sphere_add(); bpy.context.active_object.name = 'Rock'; "
+                 "bpy.ops.wm.save_as_mainfile(filepath=sys.argv[-1])")
+SCATTER_READ = ("import bpy, sys; bpy.ops.wm.open_mainfile(filepath=sys.argv[-1]); o = bpy.data.objects[{name!r}]; "
+                "print('SCATTERED', len(o.data.attributes['index'].data), o.data.attributes['index'].data_type, "
+                "o.parent is None and tuple(o.matrix_world.translation) == tuple(bpy.data.objects['Rock'].matrix_world.translation))")
+
+
+def test_command_scatter(user_blender, tmp_path):
+    """`blender --command rank1 scatter` of the installed zip: the scene is written with the points."""
+    scene, out = tmp_path / "rock.blend", tmp_path / "rock_points.blend"
+    built = user_blender.run("-b", "--factory-startup", "--python-exit-code", "1", "--python-expr", SCATTER_SCENE,
+                             "--", str(scene))
+    assert built.returncode == 0 and scene.is_file(), built.output
+    run = rank1(user_blender, "scatter", str(scene), "--object", "Rock", "--count", "3000", "--out", str(out), "--json")
+    assert run.returncode == 0 and out.is_file(), run.output
+    answer = json_lines(run)[-1]
+    assert answer["lattice"]["count"] == 3000 and answer["lattice"]["searched"], answer
+    assert 0 < answer["points"] <= 3000 and answer["points"] + answer["dropped"] == 3000, answer
+    read = user_blender.run("-b", "--factory-startup", "--python-expr", SCATTER_READ.format(name=answer["object"]),
+                            "--", str(out))
+    line = next(line for line in read.stdout.splitlines() if line.startswith("SCATTERED"))
+    assert line == f"SCATTERED {answer['points']} INT True", read.output
+    again = rank1(user_blender, "scatter", str(scene), "--object", "Rock", "--count", "10", "--out", str(out))
+    assert again.returncode == 2 and "exists; pass --overwrite" in again.stderr and "Traceback" not in again.output
+    area = rank1(user_blender, "scatter", str(scene), "--object", "Rock", "--count", "500", "--area", "--sequence",
+                 "--out", str(tmp_path / "seq.blend"), "--json")
+    assert area.returncode == 0 and json_lines(area)[-1]["points"] == 500, area.output
+    assert not console_problems(run.output + area.output), console_problems(run.output + area.output)
+
+
 def test_command_reproduce(user_blender, tmp_path):
     run = rank1(user_blender, "reproduce", "--out", str(tmp_path / "paper"))
     assert run.returncode == 0 and (tmp_path / "paper" / "reproduce.md").is_file(), run.output
