@@ -78,13 +78,16 @@ def batch():
         rows.append({"call": f"min_dist_many, 10^5 generators, n = {n}, {threads} thread(s)", "seconds": wall,
                      "baseline": "min_dist in a Python loop", "baseline_seconds": loop_wall,
                      "speedup": loop_wall / wall, "equal": squares.tolist() == loop, "target": 10.0})
-    ns = range(4, 20004)
-    loop_wall, _, loop = timed(lambda: [r1.search(n).g for n in ns], repeats=2)
-    for threads in (1, 2):
-        wall, _, many = timed(lambda: r1.search_many(ns, threads=threads), repeats=2)
-        rows.append({"call": f"search_many(range(4, 20004)), exact, {threads} thread(s)", "seconds": wall,
-                     "baseline": "search in a Python loop", "baseline_seconds": loop_wall,
-                     "speedup": loop_wall / wall, "equal": [r.g for r in many] == loop, "target": 10.0})
+    # the exact batch: one shared table for the small range; a thin one high up
+    def fields(results):
+        return [(r.n, r.g, r.min_dist_sq, r.basis) for r in results]
+    for ns, name in ((range(4, 20004), "range(4, 20004)"), (range(10**6, 10**6 + 2000), "range(10^6, 10^6 + 2000)")):
+        loop_wall, _, loop = timed(lambda: [r1.search(n) for n in ns], repeats=2)
+        for threads in (1, 2):
+            wall, _, many = timed(lambda: r1.search_many(ns, threads=threads), repeats=3)
+            rows.append({"call": f"search_many({name}), exact, {threads} thread(s)", "seconds": wall,
+                         "baseline": "search in a Python loop", "baseline_seconds": loop_wall,
+                         "speedup": loop_wall / wall, "equal": fields(many) == fields(loop), "target": 10.0})
     return rows
 
 

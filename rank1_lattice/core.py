@@ -226,7 +226,7 @@ def _batch_ns(ns):
     """The n of a batch as int64, each one checked (a bad one is named by its index)."""
     import array    # only here: it imports collections, a tenth of a small command's start-up
     values = ns if isinstance(ns, (list, tuple, range)) else list(ns)
-    if all(type(n) is int for n in values):   # the fast path; bools and others are checked one by one
+    if set(map(type, values)) <= {int}:   # the fast path; bools and others are checked one by one
         try:
             items = array.array("q", values)
         except OverflowError:

@@ -31,14 +31,13 @@
 
 #define TABLE_MAX_ENTRIES ((size_t)1 << 21)   /* 20 bytes each: 40 MiB at most */
 #define TABLE_MAX_NORM ((r1_i128)UINT32_MAX)   /* norms, c_v and n·c_v fit 32/64-bit words */
-#define NON_PRIMITIVE UINT32_MAX   /* in c_shoup; a primitive vector's is < 2^32 − 1 since c_v < N1 < 2^32 */
 #define MAX_AT_NORM 256            /* vectors of the optimal norm handed to the plain code at once */
 #define POLL_EVERY 0xFFFF
 
 typedef struct {
     uint32_t norm;      /* N1 */
-    uint32_t c;         /* c_v, of v0 = v/h modulo ‖v0‖² where h > 1 */
-    uint32_t c_shoup;   /* floor(c_v·2^32 / N1), or NON_PRIMITIVE */
+    uint32_t c;         /* c_v; where h > 1, that of v0 = v/h modulo N0 = ‖v0‖² */
+    uint32_t c_shoup;   /* floor(c_v·2^32 / N1); where h > 1, N0 */
     uint16_t p, q;      /* p, q >= 0 (the search's fold 1 or 2) and p², q² <= N1 < 2^32 */
     uint16_t h;         /* gcd(p, q) */
 } entry;
@@ -103,7 +102,7 @@ static r1_status add_vector(void *ctx, r1_vec v, r1_i128 norm)
         c += norm0;
     e->h = (uint16_t)h;
     e->c = (uint32_t)c;
-    e->c_shoup = h == 1 ? (uint32_t)(((uint64_t)e->c << 32) / e->norm) : NON_PRIMITIVE;
+    e->c_shoup = h == 1 ? (uint32_t)(((uint64_t)e->c << 32) / e->norm) : (uint32_t)norm0;
     return R1_OK;
 }
 
@@ -142,9 +141,10 @@ r1_status r1_exact_table_make(const r1_norm *w, const r1_i64 *n, size_t count, r
     if (lo < 1)
         lo = 1;
     /* Worth it when the table costs less than the per-n searches: measured,
-     * a vector of the table about 230 ns, a per-n search about 37 ns·sqrt(B)
+     * a vector of the table about 230 ns, a per-n search about 50 ns·sqrt(B)
      * (one shell of the fast scan), and the table holds as many vectors per
-     * unit of norm as the shells: so 3·(hi − lo) <= count·sqrt(hi). */
+     * unit of norm as the shells: 3·(hi − lo) <= count·sqrt(hi) keeps a
+     * margin on the per-n side. */
     if (eligible < 2 || hi < lo || 3 * (hi - lo) > (r1_i128)eligible * (r1_i128)r1_isqrt((r1_u128)hi))
         return R1_OK;
     r1_exact_table *t = calloc(1, sizeof *t);
@@ -180,7 +180,7 @@ static r1_status note_lattice(void *ctx, const r1_basis *basis)
  * condition on t is left to the plain code.) */
 static bool may_be_shortest_multiple(const entry *e, uint64_t big_n, uint64_t det)
 {
-    uint64_t h = e->h, norm = e->norm, norm0 = norm / (h * h), m = h * norm0, half = m / 2;
+    uint64_t h = e->h, norm = e->norm, norm0 = e->c_shoup, m = h * norm0, half = m / 2;
     uint64_t a = big_n % norm0 * e->c % norm0, best;   /* big_n < 2^32, c0 < norm0 */
     if (a > half) {
         best = m - a;
@@ -201,7 +201,7 @@ static inline r1_status is_shortest(const r1_exact_table *t, const entry *e, r1_
 {
     uint64_t norm = e->norm;
     *yes = false;
-    if (e->c_shoup == NON_PRIMITIVE) {
+    if (e->h != 1) {
         uint64_t h = e->h;
         if ((uint64_t)n % h != 0)
             return R1_OK;   /* no lattice of determinant n holds v = h·v0 as a primitive vector */

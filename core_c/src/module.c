@@ -450,6 +450,25 @@ static PyObject *from_halves(r1_i64 hi, uint64_t lo)
     return hi == 0 ? PyLong_FromUnsignedLongLong(lo) : from_i128((r1_i128)(((r1_u128)hi << 64) | lo));
 }
 
+/* (a, b), taking both references (NULL if either is) */
+static PyObject *pair_of(PyObject *a, PyObject *b)
+{
+    PyObject *t = a && b ? PyTuple_New(2) : NULL;
+    if (!t) {
+        Py_XDECREF(a);
+        Py_XDECREF(b);
+        return NULL;
+    }
+    PyTuple_SetItem(t, 0, a);
+    PyTuple_SetItem(t, 1, b);
+    return t;
+}
+
+static PyObject *int_pair(r1_i64 a, r1_i64 b)
+{
+    return pair_of(PyLong_FromLongLong(a), PyLong_FromLongLong(b));
+}
+
 /* Item i of a batch search as an instance of cls (SearchResult), made
  * without its __init__: tp_alloc is what object.__new__(cls) calls, and each
  * field is set as object.__setattr__ sets it (the record refuses assignment
@@ -460,10 +479,9 @@ static PyObject *search_record(PyObject *cls, allocfunc alloc, PyObject *names, 
                                double seconds)
 {
     PyObject *values[8] = {
-        PyLong_FromLongLong(n), Py_BuildValue("(LL)", (long long)g[0], (long long)g[1]),
-        from_halves(sq_hi, sq_lo),
-        Py_BuildValue("((LL)(LL))", (long long)b[0], (long long)b[1], (long long)b[2], (long long)b[3]),
-        shared[0], shared[1], shared[2], PyFloat_FromDouble(seconds)};
+        PyLong_FromLongLong(n), int_pair(g[0], g[1]), from_halves(sq_hi, sq_lo),
+        pair_of(int_pair(b[0], b[1]), int_pair(b[2], b[3])), shared[0], shared[1], shared[2],
+        PyFloat_FromDouble(seconds)};
     for (int i = 4; i < 7; i++)
         Py_INCREF(values[i]);
     PyObject *record = values[0] && values[1] && values[2] && values[3] && values[7]

@@ -96,7 +96,7 @@ r1_status r1_lattices_with_shortest(const r1_norm *w, r1_i64 n, r1_vec b1, r1_i1
     }
     for (r1_i64 t = 0; t < h; t++) {
         r1_vec b2 = {r0 + t * p, s0 + t * q};
-        if (r1_gcd(r1_gcd(h, b2.p), b2.q) != 1)
+        if (h != 1 && r1_gcd(r1_gcd(h, b2.p), b2.q) != 1)
             continue;           /* the gcd of all entries must be 1: a rank-1 lattice */
         r1_i128 norm2;
         r1_status s = size_reduce(w, b1, norm1, &b2, &norm2);
