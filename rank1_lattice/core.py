@@ -75,7 +75,6 @@ class SequenceResult(Record):
     FIELDS = (
         ("g", REQUIRED),
         ("d", REQUIRED),            # exact λ1²(L(b^m, g)) for m = m_min..m_max (Table 1's integers)
-        ("objective_fraction", REQUIRED),   # Σ λ1²_m / b^m, exact (a fractions.Fraction)
         ("base", REQUIRED),
         ("m_min", REQUIRED),
         ("m_max", REQUIRED),
@@ -84,8 +83,24 @@ class SequenceResult(Record):
     )
 
     @property
+    def objective_ratio(self):
+        """Σ λ1²_m / b^m, exact, as (numerator, denominator) in lowest terms."""
+        scale = self.base ** self.m_max
+        numerator = sum(dm * self.base ** (self.m_max - m) for m, dm in zip(range(self.m_min, self.m_max + 1), self.d))
+        common = math.gcd(numerator, scale)
+        return numerator // common, scale // common
+
+    @property
+    def objective_fraction(self):
+        """The objective as a fractions.Fraction (imported here: with decimal and re it
+        would cost a command-line sequence search most of its start-up)."""
+        from fractions import Fraction
+        return Fraction(*self.objective_ratio)
+
+    @property
     def objective(self):
-        return float(self.objective_fraction)
+        numerator, denominator = self.objective_ratio
+        return numerator / denominator      # exact integers: a correctly rounded float
 
 
 # ----------------------------------------------------------------- checks
@@ -353,9 +368,7 @@ def sequence_search(base, m_max, m_min=1, method="restricted", initial=None, k=6
     r1, r2, d = _call(_core.sequence_search, base, m_min, m_max, method, k,
                       initial is not None, g1, g2, _control(control))
     seconds = time.perf_counter() - start
-    from fractions import Fraction   # only here: its import costs start-up time
-    objective = sum(Fraction(dm, base ** m) for m, dm in zip(range(m_min, m_max + 1), d))
-    return SequenceResult((r1, r2), list(d), objective, base, m_min, m_max, method, seconds)
+    return SequenceResult((r1, r2), list(d), base, m_min, m_max, method, seconds)
 
 
 def _dtype(dtype, count, name="count"):
