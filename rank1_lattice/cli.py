@@ -8,8 +8,12 @@ stderr, and {"error": ...} on stdout with --json.  Ctrl-C: exit status 130
 (the shell's convention for SIGINT), one line, no partial output file.  No
 tracebacks.  Long commands draw a progress line on stderr when it is a
 terminal (rank1_lattice.progress), unless --quiet.
+
+A module that also describes its commands as data (cli_lattice.COMMANDS)
+gets the fast path: cli_fast parses a plain, valid argument list without
+argparse, whose import is most of a small command's start-up; help, errors
+and anything unusual go to argparse, so every message is argparse's own.
 """
-import argparse
 import importlib
 import os
 import sys
@@ -27,41 +31,56 @@ COMMANDS = {
 PROGRAM = "rank1"
 EXIT_USAGE = 2
 EXIT_INTERRUPTED = 130      # 128 + SIGINT
+# The options every command takes, as add_argument(flag, **spec) pairs.
+COMMON_OPTIONS = (
+    ("--json", {"action": "store_true", "help": "print one JSON object per line"}),
+    ("--quiet", {"action": "store_true", "help": "no progress line on stderr"}),
+)
 
 
-class _Formatter(argparse.HelpFormatter):
-    """argparse's formatter, sized as shutil.get_terminal_size() would size it, without
-    importing shutil (with bz2 and lzma, a fifth of the start-up of a small search)."""
-    def __init__(self, prog, indent_increment=2, max_help_position=24, width=None):
-        if width is None:
-            try:
-                columns = int(os.environ.get("COLUMNS", 0)) or os.get_terminal_size(sys.__stdout__.fileno()).columns
-            except (AttributeError, ValueError, OSError):
-                columns = 80
-            width = columns - 2
-        super().__init__(prog, indent_increment, max_help_position, width)
+def _parser_class():
+    """argparse's parser with a sized formatter and one-line errors, made when
+    first needed: argparse (with re, enum, gettext and locale) is imported only
+    by the argparse path."""
+    import argparse
 
+    class Formatter(argparse.HelpFormatter):
+        """Sized as shutil.get_terminal_size() would size it, without importing
+        shutil (with bz2 and lzma, a fifth of the start-up of a small search)."""
+        def __init__(self, prog, indent_increment=2, max_help_position=24, width=None):
+            if width is None:
+                try:
+                    columns = (int(os.environ.get("COLUMNS", 0))
+                               or os.get_terminal_size(sys.__stdout__.fileno()).columns)
+                except (AttributeError, ValueError, OSError):
+                    columns = 80
+                width = columns - 2
+            super().__init__(prog, indent_increment, max_help_position, width)
 
-class _Parser(argparse.ArgumentParser):
-    def __init__(self, *args, **kwargs):
-        kwargs.setdefault("formatter_class", _Formatter)
-        super().__init__(*args, **kwargs)
+    class Parser(argparse.ArgumentParser):
+        def __init__(self, *args, **kwargs):
+            kwargs.setdefault("formatter_class", Formatter)
+            super().__init__(*args, **kwargs)
 
-    def error(self, message):
-        # "argument --n: --n must be ..." says the name twice; keep one.
-        head, _, rest = message.partition(": ")
-        if head.startswith("argument ") and head.split()[-1].split("/")[0] in rest:
-            message = rest
-        raise ParameterError(f"{self.prog}: {message}")
+        def error(self, message):
+            # "argument --n: --n must be ..." says the name twice; keep one.
+            head, _, rest = message.partition(": ")
+            if head.startswith("argument ") and head.split()[-1].split("/")[0] in rest:
+                message = rest
+            raise ParameterError(f"{self.prog}: {message}")
+
+    return Parser
 
 
 def build_parser(command=None):
-    """The parser for one command (or for all, for --help and errors)."""
-    parser = _Parser(prog=PROGRAM, description="Exact 2D rank-1 lattices: search, points, textures, anti-aliasing.")
-    common = _Parser(add_help=False)
-    common.add_argument("--json", action="store_true", help="print one JSON object per line")
-    common.add_argument("--quiet", action="store_true", help="no progress line on stderr")
-    subparsers = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    """The argparse parser for one command (or for all, for --help and errors)."""
+    parser_class = _parser_class()
+    parser = parser_class(prog=PROGRAM,
+                          description="Exact 2D rank-1 lattices: search, points, textures, anti-aliasing.")
+    common = parser_class(add_help=False)
+    for flag, spec in COMMON_OPTIONS:
+        common.add_argument(flag, **spec)
+    subparsers = parser.add_subparsers(dest="command", required=True, parser_class=parser_class)
     if command in COMMANDS:
         module = importlib.import_module(COMMANDS[command], __package__)
         if module.__name__.endswith(".cli_lattice"):       # five commands: add only the one run
@@ -72,6 +91,19 @@ def build_parser(command=None):
         for name in dict.fromkeys(COMMANDS.values()):
             importlib.import_module(name, __package__).add_commands(subparsers, common)
     return parser
+
+
+def parse(argv):
+    """The parsed arguments: by cli_fast where it can, else by argparse."""
+    if argv and argv[0] in COMMANDS:
+        described = getattr(importlib.import_module(COMMANDS[argv[0]], __package__), "COMMANDS", {})
+        if argv[0] in described:
+            from . import cli_fast
+            _, handler, options = described[argv[0]]
+            args = cli_fast.parse(argv, handler, COMMON_OPTIONS + options)
+            if args is not None:
+                return args
+    return build_parser(argv[0] if argv else None).parse_args(argv)
 
 
 def _print_human(record, stream):
@@ -87,7 +119,7 @@ def main(argv=None):
     try:
         from . import progress
         progress.configure(quiet="--quiet" in argv)
-        args = build_parser(argv[0] if argv else None).parse_args(argv)
+        args = parse(argv)
         if args.json:
             import json
         for record in args.handler(args):
@@ -110,15 +142,21 @@ def main(argv=None):
 
 
 # argparse types: ArgumentTypeError keeps our message (a ValueError would not).
+def bad_value(message):
+    """An argparse.ArgumentTypeError: argparse shows its message as it is."""
+    import argparse     # here: the fast path meets a bad value only to hand it to argparse
+    return argparse.ArgumentTypeError(message)
+
+
 def integer(name, low, high):
     """An argparse type for an integer in low..high that names the parameter and its range."""
     def parse(text):
         try:
             value = int(text, 10)
         except ValueError:
-            raise argparse.ArgumentTypeError(f"{name} must be an integer in {low}..{high}, got {text!r}") from None
+            raise bad_value(f"{name} must be an integer in {low}..{high}, got {text!r}") from None
         if not low <= value <= high:
-            raise argparse.ArgumentTypeError(f"{name} must be an integer in {low}..{high}, got {value}")
+            raise bad_value(f"{name} must be an integer in {low}..{high}, got {value}")
         return value
     return parse
 
@@ -137,11 +175,11 @@ def int_pair(name, separator=",", low=-(1 << 63) + 1, high=(1 << 63) - 1):
         try:
             a, b = (int(part, 10) for part in parts)
         except ValueError:
-            raise argparse.ArgumentTypeError(
+            raise bad_value(
                 f"{name} must be two integers written A{separator}B, got {text!r}") from None
         for value in (a, b):
             if not low <= value <= high:
-                raise argparse.ArgumentTypeError(f"{name} components must be in {low}..{high}, got {text!r}")
+                raise bad_value(f"{name} components must be in {low}..{high}, got {text!r}")
         return a, b
     return parse
 
@@ -151,8 +189,8 @@ def real(name, low=float("-inf"), high=float("inf")):
         try:
             value = float(text)
         except ValueError:
-            raise argparse.ArgumentTypeError(f"{name} must be a number in [{low}, {high}], got {text!r}") from None
+            raise bad_value(f"{name} must be a number in [{low}, {high}], got {text!r}") from None
         if not (low <= value <= high):  # also refuses NaN
-            raise argparse.ArgumentTypeError(f"{name} must be a finite number in [{low}, {high}], got {text!r}")
+            raise bad_value(f"{name} must be a finite number in [{low}, {high}], got {text!r}")
         return value
     return parse

@@ -1,30 +1,36 @@
 """CLI commands over the exact core: search, mindist, sequence, anisotropic, points.
 
 Only `points` imports numpy (inside the command), so the others start fast.
-Long work runs through run_interruptible: a progress line on a terminal, and
-Ctrl-C cancels the core through the Control.
+Each command is data (COMMANDS: help, handler, options), read by
+add_commands for argparse and by cli_fast, which parses a plain invocation
+without importing argparse.  Long work runs through run_interruptible: a
+progress line on a terminal, and Ctrl-C cancels the core through the Control.
 """
-import argparse
-
 from . import core
-from .cli import int_pair, integer, positive_int, real
+from .cli import bad_value, int_pair, integer, positive_int, real
 from .control import run_interruptible
 from .errors import ParameterError
 from .limits import INT64_MAX, MAX_ASPECT, MAX_BASE, MAX_K, MAX_M, MAX_N, MAX_THREADS
 
 
+def _count(text):
+    """text as an integer in 1..MAX_N, or None."""
+    try:
+        value = int(text, 10)
+    except ValueError:
+        return None
+    return value if 1 <= value <= MAX_N else None
+
+
 def n_range(text):
     """N or an inclusive range A-B."""
     first, dash, last = text.partition("-")
-    parse = positive_int("--n", 1, MAX_N)
-    try:
-        low = parse(first)
-        high = parse(last) if dash else low
-    except argparse.ArgumentTypeError:
-        raise argparse.ArgumentTypeError(
-            f"--n must be an integer in 1..{MAX_N} or a range A-B, got {text!r}") from None
+    low = _count(first)
+    high = _count(last) if dash else low
+    if low is None or high is None:
+        raise bad_value(f"--n must be an integer in 1..{MAX_N} or a range A-B, got {text!r}")
     if high < low:
-        raise argparse.ArgumentTypeError(f"--n range A-B needs A <= B, got {text!r}")
+        raise bad_value(f"--n range A-B needs A <= B, got {text!r}")
     return range(low, high + 1)
 
 
@@ -77,6 +83,11 @@ def run_mindist(args):
     yield _lattice_record(core.min_dist(args.n, args.g, args.aspect))
 
 
+def _ratio_text(numerator, denominator):
+    """As str(Fraction) writes it, without importing fractions."""
+    return f"{numerator}/{denominator}" if denominator != 1 else str(numerator)
+
+
 def run_sequence(args):
     result = run_interruptible(core.sequence_search, args.base, args.m_max, args.m_min,
                                args.method, args.initial, args.k,
@@ -86,7 +97,7 @@ def run_sequence(args):
         "d": result.d,
         "m": list(range(result.m_min, result.m_max + 1)),
         "objective": result.objective,
-        "objective_exact": str(result.objective_fraction),
+        "objective_exact": _ratio_text(*result.objective_ratio),
         "base": result.base,
         "method": result.method,
         "seconds": result.seconds,
@@ -122,50 +133,56 @@ def run_points(args):
     yield {"out": args.out, "count": len(array), "dtype": str(array.dtype), "g": list(args.g)}
 
 
+# Each command: its help, its handler and its options as add_argument(flag, **spec)
+# pairs (the keys cli_fast knows: type, required, default, choices, action, help).
+COMMANDS = {
+    "search": ("search the MMD rank-1 lattice for n points", run_search, (
+        ("--n", dict(type=n_range, required=True, help="number of points, or an inclusive range A-B")),
+        ("--method", dict(choices=core.METHODS, default="exact")),
+        ("--k", dict(type=positive_int("--k", 1, MAX_K), default=6, help=f"ring width 1..{MAX_K} (method ring)")),
+        ("--aspect", dict(type=ASPECT, default=(1, 1),
+                          help=f"domain aspect X:Y, each 1..{MAX_ASPECT} (weighted norm)")),
+        ("--threads", dict(type=positive_int("--threads", 1, MAX_THREADS), default=None,
+                           help=f"threads 1..{MAX_THREADS} (default: every CPU; the result never depends on it)")),
+    )),
+    "mindist": ("exact minimum distance of L(n, g)", run_mindist, (
+        ("--n", dict(type=positive_int("--n", 1, MAX_N), required=True, help=f"points, 1..{MAX_N}")),
+        ("--g", dict(type=GENERATOR, required=True, help="generator G1,G2")),
+        ("--aspect", dict(type=ASPECT, default=(1, 1))),
+    )),
+    "sequence": ("MMD rank-1 lattice sequence (Section 2.2)", run_sequence, (
+        ("--base", dict(type=positive_int("--base", 2, MAX_BASE), required=True,
+                        help=f"base b, 2..{MAX_BASE} with b^m_max <= {INT64_MAX}")),
+        ("--m-max", dict(type=positive_int("--m-max", 1, MAX_M), required=True, help=f"1..{MAX_M}")),
+        ("--m-min", dict(type=integer("--m-min", 0, MAX_M), default=1, help="0..m_max")),
+        ("--method", dict(choices=core.SEQUENCE_METHODS, default="restricted")),
+        ("--initial", dict(type=int_pair("--initial"), help="initial generator G1,G2 (method initial)")),
+        ("--k", dict(type=positive_int("--k", 1, MAX_K), default=6, help=f"ring width 1..{MAX_K} (method restricted)")),
+    )),
+    "anisotropic": ("lattice matching a spectrum (Section 3)", run_anisotropic, (
+        ("--n", dict(type=positive_int("--n", 1, MAX_N), required=True, help=f"points, 1..{MAX_N}")),
+        ("--angle", dict(type=real("--angle", -360.0, 360.0), required=True, help="direction d in degrees")),
+        ("--width", dict(type=real("--width", 0.0, 1.0), required=True, help="w: 0 most anisotropic, 1 isotropic")),
+        ("--aspect", dict(type=ASPECT, default=(1, 1))),
+        ("--method", dict(choices=core.ANISOTROPIC_METHODS, default="fast")),
+    )),
+    "points": ("write lattice or sequence points to .npy", run_points, (
+        ("--n", dict(type=positive_int("--n", 1, MAX_N), help=f"lattice with n points, 1..{MAX_N}")),
+        ("--base", dict(type=positive_int("--base", 2, MAX_BASE), help="lattice sequence in this base")),
+        ("--count", dict(type=integer("--count", 0, INT64_MAX), help="sequence points to write")),
+        ("--g", dict(type=GENERATOR, required=True)),
+        ("--dtype", dict(choices=("float64", "float32"), default="float64")),
+        ("--out", dict(required=True, help="output .npy file")),
+        ("--overwrite", dict(action="store_true", help="replace an existing --out file")),
+    )),
+}
+
+
 def add_commands(subparsers, common, command=None):
     """The lattice commands (only `command`'s, when given: argparse costs start-up)."""
-    if command in (None, "search"):
-        p = subparsers.add_parser("search", parents=[common], help="search the MMD rank-1 lattice for n points")
-        p.add_argument("--n", type=n_range, required=True, help="number of points, or an inclusive range A-B")
-        p.add_argument("--method", choices=core.METHODS, default="exact")
-        p.add_argument("--k", type=positive_int("--k", 1, MAX_K), default=6, help=f"ring width 1..{MAX_K} (method ring)")
-        p.add_argument("--aspect", type=ASPECT, default=(1, 1),
-                       help=f"domain aspect X:Y, each 1..{MAX_ASPECT} (weighted norm)")
-        p.add_argument("--threads", type=positive_int("--threads", 1, MAX_THREADS), default=None,
-                       help=f"threads 1..{MAX_THREADS} (default: every CPU; the result never depends on it)")
-        p.set_defaults(handler=run_search)
-    if command in (None, "mindist"):
-        p = subparsers.add_parser("mindist", parents=[common], help="exact minimum distance of L(n, g)")
-        p.add_argument("--n", type=positive_int("--n", 1, MAX_N), required=True, help=f"points, 1..{MAX_N}")
-        p.add_argument("--g", type=GENERATOR, required=True, help="generator G1,G2")
-        p.add_argument("--aspect", type=ASPECT, default=(1, 1))
-        p.set_defaults(handler=run_mindist)
-    if command in (None, "sequence"):
-        p = subparsers.add_parser("sequence", parents=[common], help="MMD rank-1 lattice sequence (Section 2.2)")
-        p.add_argument("--base", type=positive_int("--base", 2, MAX_BASE), required=True,
-                       help=f"base b, 2..{MAX_BASE} with b^m_max <= {INT64_MAX}")
-        p.add_argument("--m-max", type=positive_int("--m-max", 1, MAX_M), required=True, help=f"1..{MAX_M}")
-        p.add_argument("--m-min", type=integer("--m-min", 0, MAX_M), default=1, help="0..m_max")
-        p.add_argument("--method", choices=core.SEQUENCE_METHODS, default="restricted")
-        p.add_argument("--initial", type=int_pair("--initial"), help="initial generator G1,G2 (method initial)")
-        p.add_argument("--k", type=positive_int("--k", 1, MAX_K), default=6,
-                       help=f"ring width 1..{MAX_K} (method restricted)")
-        p.set_defaults(handler=run_sequence)
-    if command in (None, "anisotropic"):
-        p = subparsers.add_parser("anisotropic", parents=[common], help="lattice matching a spectrum (Section 3)")
-        p.add_argument("--n", type=positive_int("--n", 1, MAX_N), required=True, help=f"points, 1..{MAX_N}")
-        p.add_argument("--angle", type=real("--angle", -360.0, 360.0), required=True, help="direction d in degrees")
-        p.add_argument("--width", type=real("--width", 0.0, 1.0), required=True, help="w: 0 most anisotropic, 1 isotropic")
-        p.add_argument("--aspect", type=ASPECT, default=(1, 1))
-        p.add_argument("--method", choices=core.ANISOTROPIC_METHODS, default="fast")
-        p.set_defaults(handler=run_anisotropic)
-    if command in (None, "points"):
-        p = subparsers.add_parser("points", parents=[common], help="write lattice or sequence points to .npy")
-        p.add_argument("--n", type=positive_int("--n", 1, MAX_N), help=f"lattice with n points, 1..{MAX_N}")
-        p.add_argument("--base", type=positive_int("--base", 2, MAX_BASE), help="lattice sequence in this base")
-        p.add_argument("--count", type=integer("--count", 0, INT64_MAX), help="sequence points to write")
-        p.add_argument("--g", type=GENERATOR, required=True)
-        p.add_argument("--dtype", choices=("float64", "float32"), default="float64")
-        p.add_argument("--out", required=True, help="output .npy file")
-        p.add_argument("--overwrite", action="store_true", help="replace an existing --out file")
-        p.set_defaults(handler=run_points)
+    for name, (help_text, handler, options) in COMMANDS.items():
+        if command in (None, name):
+            parser = subparsers.add_parser(name, parents=[common], help=help_text)
+            for flag, spec in options:
+                parser.add_argument(flag, **spec)
+            parser.set_defaults(handler=handler)

@@ -3,16 +3,16 @@
 A Control is a small shared int64 array [cancel, done, total]: the C core
 reads `cancel` and writes `done`/`total` while it runs with the GIL
 released, so another thread (a Blender modal timer, a CLI waiting on
-Ctrl-C) can watch progress and cancel.  It is a stdlib array, not numpy, so
-commands that need no numpy start without it.
+Ctrl-C) can watch progress and cancel.  It is a memoryview over 24 bytes,
+neither numpy nor the array module (which imports collections): a command
+that needs neither starts without them.
 """
-import array
-import threading
+import _thread    # not threading: it costs a small command a tenth of its start-up
 
 
 class Control:
     def __init__(self, what=""):
-        self.array = array.array("q", (0, 0, 0))
+        self.array = memoryview(bytearray(24)).cast("q")
         self.what = what            # what the work is doing, for progress lines
 
     def cancel(self):
@@ -56,23 +56,26 @@ def run_interruptible(function, *args, control=None, what=None, **kwargs):
     if what:
         control.what = what
     outcome = {}
+    finished = _thread.allocate_lock()     # held until the worker ends
+    finished.acquire()
 
     def work():
         try:
             outcome["value"] = function(*args, control=control, **kwargs)
         except BaseException as error:  # handed back to the caller below
             outcome["error"] = error
+        finally:
+            finished.release()
 
-    worker = threading.Thread(target=work, daemon=True)
     line = progress.line_for(control)
-    worker.start()
+    _thread.start_new_thread(work, ())
     try:
-        while worker.is_alive():
-            worker.join(0.05)
+        # a timed acquire returns early on a signal, so Ctrl-C is seen at once
+        while not finished.acquire(timeout=0.05):
             line.update()
     except KeyboardInterrupt:
         control.cancel()
-        worker.join()
+        finished.acquire()
         raise
     finally:
         line.close()
