@@ -13,13 +13,21 @@ about 10 s here; 121071 covers every n of the paper's range in about
 6 minutes); --figure4-samples 0 keeps [4, n_max] only.
 matplotlib is imported inside the command, so importing rank1_lattice
 never needs it.
+
+Progress: each stage reports to one Control (what, done, total), drawn as
+the command line's progress line (docs/speed.md#progress-and-ctrl-c).  The
+work stays on the main thread, where Ctrl-C raises at once, and a second
+thread draws the line; the records are printed after the line is gone.
 """
+import contextlib
 import math
 import os
 import random
+import threading
 
 from . import core
 from .cli import integer, positive_int
+from .control import Control
 from .fileio import atomic_output, check_output_path, make_output_folder
 
 FIGURE4_END = 131072          # the paper's Figure 4 covers n in [4, 131072)
@@ -66,25 +74,62 @@ def reproduce_command(args):
     for path in texture_compare.outputs(os.path.join(folder, TEXTURE_FOLDER), [n for n, _ in texture_compare.SAMPLES]):
         if os.path.exists(path):
             check_output_path(path, args.overwrite, "--out")
-    for record in reproduce(folder, args.n_max, args.figure4_samples, args.overwrite):
-        yield record
+    control = Control("reproduce")
+    with _drawn(control):
+        records = list(reproduce(folder, args.n_max, args.figure4_samples, args.overwrite, control))
+    yield from records
 
 
-def reproduce(folder, n_max=10000, figure4_samples=6000, overwrite=False):
-    """Compute everything, write the plots and reproduce.md; yield one record per section."""
-    rows = section_2_1_rows(n_max)
+@contextlib.contextmanager
+def _drawn(control):
+    """Draw `control` as the progress line from a second thread while the
+    body works (nothing where the line is off: not a terminal, or --quiet)."""
+    from . import progress
+    line = progress.line_for(control)
+    if not line.active:
+        yield
+        return
+    stop = threading.Event()
+
+    def draw():
+        while not stop.wait(progress.MIN_INTERVAL / 2):
+            line.update()
+
+    drawer = threading.Thread(target=draw, daemon=True)
+    drawer.start()
+    try:
+        yield
+    finally:
+        stop.set()
+        drawer.join()
+        line.close()
+
+
+def _stage(control, what, total=0):
+    control.what = f"reproduce: {what}"
+    control.report(0, total)
+
+
+def reproduce(folder, n_max=10000, figure4_samples=6000, overwrite=False, control=None):
+    """Compute everything, write the plots and reproduce.md; yield one record per section.
+    Each stage reports its progress to `control` (a Control)."""
+    control = control or Control()
+    rows = section_2_1_rows(n_max, control)
     stats = section_2_1_statistics(rows)
     yield {"section": "2.1", **stats}
-    figure4 = figure4_points(rows, n_max, figure4_samples)
+    figure4 = figure4_points(rows, n_max, figure4_samples, control)
     yield {"section": "figure 4", "count": len(figure4), "n_last": figure4[-1][0],
            "min_ratio": min(r for _, r in figure4), "max_ratio": max(r for _, r in figure4)}
+    _stage(control, "Table 1 and the Section 2.2 sequences")
     table1 = table_1()
     yield {"section": "table 1", **{k: {"g": list(v[0]), "d": v[1]} for k, v in table1.items()}}
     claim = restricted_equals_exhaustive()
     yield {"section": "2.2", "cases": len(claim), "equal": sum(same for *_, same in claim)}
+    _stage(control, "plots of Figures 2 and 4")
     plots = _plots(folder, rows, figure4, overwrite)
     from .texture import compare as texture_compare   # OpenImageIO only when reproducing
-    textures = texture_compare.reproduce(os.path.join(folder, TEXTURE_FOLDER), overwrite)
+    _stage(control, "lattice textures (Figures 13, 14), images x n")
+    textures = texture_compare.reproduce(os.path.join(folder, TEXTURE_FOLDER), overwrite, control)
     yield {"section": "5.2", "files": textures["files"]}
     markdown = _markdown(n_max, figure4_samples, stats, figure4, table1, claim, plots)
     markdown += (f"\n## Lattice textures (Section 5.2, Figures 13 and 14)\n\n"
@@ -98,10 +143,13 @@ def reproduce(folder, n_max=10000, figure4_samples=6000, overwrite=False):
 
 
 # ----------------------------------------------------------------- Section 2.1
-def section_2_1_rows(n_max):
+def section_2_1_rows(n_max, control=None):
     """Per n: exhaustive, exact, ring k=6 and Korobov answers (exact integers)."""
+    control = control or Control()
+    _stage(control, f"Section 2.1, four searches for each n = 4..{n_max}", n_max - 3)
     rows = []
     for n in range(4, n_max + 1):
+        control.report(n - 4)
         exhaustive = core.search(n, "exhaustive")
         rows.append({
             "n": n,
@@ -164,11 +212,15 @@ def figure2_points(rows):
             for r in rows]
 
 
-def figure4_points(rows, n_max, samples):
+def figure4_points(rows, n_max, samples, control=None):
     """(n, MMD_k / MMD_r) for every n <= n_max and a seeded sample of larger n below 131072."""
+    control = control or Control()
     points = [(r["n"], math.sqrt(r["korobov"].min_dist_sq / r["ring"].min_dist_sq)) for r in rows]
     above = range(n_max + 1, FIGURE4_END)
-    for n in sorted(random.Random(2009).sample(above, min(samples, len(above)))):
+    sampled = sorted(random.Random(2009).sample(above, min(samples, len(above))))
+    _stage(control, f"Figure 4, Korobov and ring searches for {len(sampled)} sampled n", len(sampled))
+    for done, n in enumerate(sampled):
+        control.report(done)
         korobov, ring = core.search(n, "korobov"), core.search(n, "ring", k=RING_K)
         points.append((n, math.sqrt(korobov.min_dist_sq / ring.min_dist_sq)))
     return points

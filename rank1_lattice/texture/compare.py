@@ -252,12 +252,12 @@ def outputs(out_dir, names):
     return [os.path.join(out_dir, f) for f in files]
 
 
-def run(out_dir, samples=None, ns=NS, sheet_n=SHEET_N, overwrite=False, extra_markdown=""):
+def run(out_dir, samples=None, ns=NS, sheet_n=SHEET_N, overwrite=False, extra_markdown="", control=None):
     """Run the comparison; write texture.json, texture.md, plots and crop sheets into out_dir.
 
     Every output is checked before the work starts and written atomically;
     existing files are replaced only with overwrite.  Paths in the JSON are
-    relative to out_dir.
+    relative to out_dir.  A Control, if given, is told the (image, n) steps done.
     """
     samples = samples or sample_paths()
     for path in outputs(out_dir, [name for name, _ in samples]):
@@ -266,10 +266,12 @@ def run(out_dir, samples=None, ns=NS, sheet_n=SHEET_N, overwrite=False, extra_ma
     figures = os.path.join(out_dir, FIGURES)
     os.makedirs(figures, exist_ok=True)
     results, files = {}, []
-    for name, path in samples:
+    for index, (name, path) in enumerate(samples):
         image = image_io.read_image(path)
         rows = []
-        for n in ns:
+        for step, n in enumerate(ns):
+            if control is not None:
+                control.report(index * len(ns) + step, len(samples) * len(ns))
             if n > image.width * image.height:
                 continue
             row, pictures = compare_image(image, n, keep=True)
@@ -301,9 +303,9 @@ def write_text(path, text, overwrite=False):
     return path
 
 
-def reproduce(out_dir, overwrite=False):
+def reproduce(out_dir, overwrite=False, control=None):
     """Hook for `rank1 reproduce`: the Figure 13/14 comparison into out_dir."""
-    return run(out_dir, overwrite=overwrite)
+    return run(out_dir, overwrite=overwrite, control=control)
 
 
 def demo(out_dir, n=SHEET_N):
