@@ -138,10 +138,13 @@ def comparison(scene, out_dir, spp_list=DEFAULT_SPP, names=samplers.SAMPLERS, th
     _prepare_out(out_dir, paths, overwrite, images)
     report = report or (lambda record: None)
 
-    def check_cancel():
-        if control is not None and control.cancelled:
-            raise Cancelled("comparison cancelled")
+    def check_cancel(what):
+        if control is not None:
+            if control.cancelled:
+                raise Cancelled("comparison cancelled")
+            control.what = f"checkerboard: {what}"     # for the command line's progress line
 
+    check_cancel(f"reference, {reference_spp} spp")
     ref_image, ref_info = reference(prepared, reference_spp, seed, cache_dir, control)
     if images:
         write_exr(ref_image, paths["reference"], overwrite)
@@ -151,7 +154,7 @@ def comparison(scene, out_dir, spp_list=DEFAULT_SPP, names=samplers.SAMPLERS, th
     for name in names:
         results[name] = []
         for n in spp_list:
-            check_cancel()
+            check_cancel(f"{name}, {n} spp")
             start = time.perf_counter()
             pattern = samplers.make(name, n, seed, prepared.centre, threshold, centre=centre, width=width,
                                     ratio_bound=ratio_bound)
@@ -171,7 +174,7 @@ def comparison(scene, out_dir, spp_list=DEFAULT_SPP, names=samplers.SAMPLERS, th
                 sheet_images.append((f"{name}, {n} spp", image))
     cycles_info = None
     if blend_path is not None:
-        check_cancel()
+        check_cancel("Cycles")
         cycles_info = _cycles(blend_path, prepared, spp_list, paths, ref_image, overwrite, control, images)
         results["cycles"] = cycles_info.pop("results")
         for record in results["cycles"]:
