@@ -67,6 +67,7 @@ def timed(function, repeats=3):
 
 
 def batch():
+    load = round(os.getloadavg()[0], 2)
     rng = np.random.default_rng(1)
     n = 999_983
     g = rng.integers(1, n, size=(100_000, 2))
@@ -88,6 +89,8 @@ def batch():
             rows.append({"call": f"search_many({name}), exact, {threads} thread(s)", "seconds": wall,
                          "baseline": "search in a Python loop", "baseline_seconds": loop_wall,
                          "speedup": loop_wall / wall, "equal": fields(many) == fields(loop), "target": 10.0})
+    for row in rows:
+        row["load"] = load   # other work on the machine slows the loop and the batch alike
     return rows
 
 
@@ -169,8 +172,11 @@ def markdown(result):
     for row in result["startup"]:
         lines.append(f"| `{row['command']}` | {_t(row['seconds'])} | {_t(row['python_c_pass'])} | "
                      f"{_t(row['over_pass'])} | ≤ 25 ms |")
-    lines += ["", "## Batch calls against the per-call Python loop", "",
-              "| call | time | baseline | baseline time | speed-up | equal | target |", "|---|---|---|---|---|---|---|"]
+    batch_load = result["batch"][0].get("load") if result["batch"] else None
+    lines += ["", "## Batch calls against the per-call Python loop", ""]
+    if batch_load is not None:
+        lines += [f"Load average (1 min) when this section started: {batch_load}.", ""]
+    lines += ["| call | time | baseline | baseline time | speed-up | equal | target |", "|---|---|---|---|---|---|---|"]
     for row in result["batch"]:
         lines.append(f"| {row['call']} | {_t(row['seconds'])} | {row['baseline']} | {_t(row['baseline_seconds'])} | "
                      f"{row['speedup']:.1f}× | {'yes' if row['equal'] else 'NO'} | ≥ 10× |")

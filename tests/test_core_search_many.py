@@ -14,7 +14,7 @@ from rank1_lattice import Control
 
 import oracle
 
-ASPECTS = [(1, 1), (2, 1), (1, 3), (3, 2)]
+ASPECTS = [(1, 1), (2, 1), (1, 3), (3, 2), (1, 7)]
 
 
 def _fields(result):

@@ -155,6 +155,8 @@ r1_status r1_search_many(r1_method method, const r1_i64 *n, size_t count, r1_i64
                          r1_i64 *basis, double *seconds, size_t *failed)
 {
     r1_exact_table *table = NULL;
+    if (c)
+        c[2] = (r1_i64)count;   /* the total already while the table is made */
     if (method == R1_EXACT) {
         r1_status s = r1_exact_table_make(w, n, count, c, &table);
         if (s != R1_OK) {
