@@ -10,7 +10,7 @@
  * of its lattice iff u² + (XYn)² >= N1²: the condition the plain code
  * (r1_lattices_with_shortest) decides by size-reducing w.  Everything that
  * depends on v alone is computed once for the whole batch; per n and per
- * vector the test is two multiplications and a comparison.
+ * vector the test is a few multiplications and a comparison, no division.
  *
  * The table holds every vector of the search's region (r1_visit_region,
  * the same set the plain scan visits) with norm in [lo, hi], sorted by
@@ -21,9 +21,8 @@
  * itself.  The answer is then built by the plain code (r1_exact_at_norm)
  * from every vector of that norm the test accepts (the others have no
  * lattice to give), so the optimal lattices and the tie-break are the plain
- * search's.  An n whose
- * walk leaves the table, or whose bound is outside it, is not answered
- * here: the caller runs the per-n search. */
+ * search's.  An n whose walk leaves the table, or whose bound is outside
+ * it, is not answered here: the caller runs the per-n search. */
 #include <math.h>
 #include <stdlib.h>
 
@@ -208,7 +207,8 @@ static inline r1_status is_shortest(const r1_exact_table *t, const entry *e, r1_
         if (norm > det && !may_be_shortest_multiple(e, (uint64_t)n / h, det))
             return R1_OK;
         any_lattice found = {false};
-        r1_status s = r1_lattices_with_shortest(&t->w, n, (r1_vec){e->p, e->q}, norm, note_lattice, &found);
+        r1_status s = r1_lattices_with_shortest(&t->w, n, (r1_vec){e->p, e->q}, norm, note_lattice,
+                                                &found);
         *yes = found.any;
         return s;
     }
@@ -276,13 +276,13 @@ r1_status r1_exact_table_search(const r1_exact_table *t, r1_i64 n, bool *answere
 
 /* Tests: builds the batch's table and, for each of its first `checks` n,
  * puts the table's test beside the plain code on the first `depth` vectors
- * at or below n's bound:
- * `checked` pairs, `accepted` by the plain code (some lattice of determinant
- * n has the vector as a shortest vector), `wrong` where the table's test
- * says otherwise (must be 0); `answered`: the n the table answers. */
+ * at or below n's bound: `checked` pairs, `accepted` by the plain code (some
+ * lattice of determinant n has the vector as a shortest vector), `wrong`
+ * where the table's test says otherwise (must be 0); `answered`: the n the
+ * table answers. */
 r1_status r1_exact_table_check(const r1_norm *w, const r1_i64 *n, size_t count, size_t checks,
-                               size_t depth, r1_i64 *entries, r1_i64 *answered, r1_i64 *checked, r1_i64 *accepted,
-                               r1_i64 *wrong)
+                               size_t depth, r1_i64 *entries, r1_i64 *answered, r1_i64 *checked,
+                               r1_i64 *accepted, r1_i64 *wrong)
 {
     *entries = *answered = *checked = *accepted = *wrong = 0;
     r1_exact_table *t;

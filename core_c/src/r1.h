@@ -163,8 +163,8 @@ void r1_exact_table_free(r1_exact_table *t);
  * below the bound of each of the first `checks` n; wrong (must be 0) counts
  * disagreements. */
 r1_status r1_exact_table_check(const r1_norm *w, const r1_i64 *n, size_t count, size_t checks,
-                               size_t depth, r1_i64 *entries, r1_i64 *answered, r1_i64 *checked, r1_i64 *accepted,
-                               r1_i64 *wrong);
+                               size_t depth, r1_i64 *entries, r1_i64 *answered, r1_i64 *checked,
+                               r1_i64 *accepted, r1_i64 *wrong);
 
 /* ---- sequence.c ---- */
 /* d_out holds λ1²(L(base^m, g)) for m = m_min..m_max. */
