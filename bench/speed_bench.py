@@ -7,11 +7,14 @@ Python loop for the batch calls, the plain single-threaded scan for the
 exact search, min_dist for fpylll's LLL.  Nothing is asserted.
 
     python bench/speed_bench.py --out bench/results
+    python bench/speed_bench.py --section startup    # one section; the others keep their rows
 """
 import argparse
 import json
 import os
 import platform
+import resource
+import shutil
 import statistics
 import subprocess
 import sys
@@ -25,33 +28,73 @@ import rank1_lattice as r1  # noqa: E402
 from rank1_lattice.fileio import atomic_output  # noqa: E402
 from core_bench import cancelled_after  # noqa: E402  (bench/ is the script's folder)
 
-STARTUP_RUNS = 21
-COMMANDS = {
-    "search": ["search", "--n", "56"],
-    "mindist": ["mindist", "--n", "56", "--g", "4,7"],
-    "sequence": ["sequence", "--base", "3", "--m-max", "7"],
-    "anisotropic": ["anisotropic", "--n", "56", "--angle", "303", "--width", "0.3"],
+STARTUP_RUNS = 41
+# command: (arguments, target in seconds or None); {tmp} is a scratch folder
+STARTUP = {
+    "search": (["search", "--n", "56"], 0.025),
+    "mindist": (["mindist", "--n", "56", "--g", "4,7"], 0.025),
+    "sequence": (["sequence", "--base", "3", "--m-max", "7"], 0.025),
+    "anisotropic": (["anisotropic", "--n", "56", "--angle", "303", "--width", "0.3"], 0.025),
+    "search --json": (["search", "--n", "56", "--json"], None),            # json imports re
+    "points": (["points", "--n", "56", "--g", "1,17", "--out", "{tmp}/p.npy", "--overwrite"], None),  # numpy
 }
+PYCACHE = os.path.join(ROOT, "build", "bench-pycache")
+SECTIONS = ("startup", "batch", "top", "fpylll")
 FPYLLL_VENV = os.path.join(ROOT, "build", "fpylll-venv")
 
 
-def median_wall(argv, runs=STARTUP_RUNS):
-    times = []
-    for _ in range(runs):
-        start = time.perf_counter()
-        subprocess.run(argv, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=True)
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
+def _one_run(argv, env):
+    """Wall and CPU (user + system) seconds of one child process."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    start = time.perf_counter()
+    subprocess.run(argv, cwd=ROOT, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=True)
+    wall = time.perf_counter() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return wall, after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime
+
+
+def _startup_envs():
+    """Two environments: bytecode cached, as an installed package has it (written
+    under build/ by a first run), and this package's bytecode missing, as here
+    with PYTHONDONTWRITEBYTECODE=1 and no __pycache__ (the standard library's
+    cached in both)."""
+    cached = dict(os.environ, PYTHONPYCACHEPREFIX=PYCACHE)
+    cached.pop("PYTHONDONTWRITEBYTECODE", None)
+    for args, _ in STARTUP.values():
+        subprocess.run([sys.executable, "-m", "rank1_lattice", *_fill(args)], cwd=ROOT, env=cached,
+                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=True)
+    subprocess.run([sys.executable, "-c", "pass"], env=cached, check=True)
+    uncached_dir = PYCACHE + "-without-rank1_lattice"
+    shutil.rmtree(uncached_dir, ignore_errors=True)
+    shutil.copytree(PYCACHE, uncached_dir)
+    shutil.rmtree(uncached_dir + os.path.join(ROOT, "rank1_lattice"), ignore_errors=True)
+    return cached, dict(os.environ, PYTHONPYCACHEPREFIX=uncached_dir, PYTHONDONTWRITEBYTECODE="1")
+
+
+def _fill(args):
+    scratch = os.path.join(ROOT, "build", "bench-startup")
+    os.makedirs(scratch, exist_ok=True)
+    return [a.replace("{tmp}", scratch) for a in args]
 
 
 def startup():
+    """Each command beside `python -c pass`, the two alternating run by run so
+    both see the same load; medians of wall and CPU time."""
+    load = round(os.getloadavg()[0], 2)
+    cached, uncached = _startup_envs()
+    cases = [(name, args, target, cached, True) for name, (args, target) in STARTUP.items()]
+    cases.append(("search", STARTUP["search"][0], None, uncached, False))
     rows = []
-    for name, args in COMMANDS.items():
-        # interleaved: the baseline sees the same load as the command
-        base = median_wall([sys.executable, "-c", "pass"])
-        command = median_wall([sys.executable, "-m", "rank1_lattice", *args])
-        rows.append({"command": name, "seconds": command, "python_c_pass": base,
-                     "over_pass": command - base, "target": 0.025})
+    for name, args, target, env, bytecode in cases:
+        command, base = [], []
+        for _ in range(STARTUP_RUNS):
+            base.append(_one_run([sys.executable, "-c", "pass"], env))
+            command.append(_one_run([sys.executable, "-m", "rank1_lattice", *_fill(args)], env))
+        wall, cpu = (statistics.median(t[k] for t in command) for k in (0, 1))
+        base_wall, base_cpu = (statistics.median(t[k] for t in base) for k in (0, 1))
+        rows.append({"command": name, "argv": args, "bytecode_cached": bytecode, "seconds": wall, "cpu": cpu,
+                     "python_c_pass": base_wall, "python_c_pass_cpu": base_cpu, "over_pass": wall - base_wall,
+                     "target": target, "runs": STARTUP_RUNS, "load": load})
     return rows
 
 
@@ -161,17 +204,34 @@ def _t(seconds):
     return f"{seconds * 1e3:.1f} ms" if seconds < 1 else f"{seconds:.2f} s"
 
 
+def _startup_markdown(rows):
+    if not rows:
+        return []
+    first = rows[0]
+    lines = [f"## Start-up, process to process (median of {first.get('runs', 21)} runs, "
+             "`python -c pass` run between them)", ""]
+    if "load" in first:
+        lines += [f"Load average (1 min) when this section started: {first['load']}. Bytecode cached "
+                  "(PYTHONPYCACHEPREFIX under build/, as an installed package has it) unless the row says "
+                  "otherwise; CPU: user + system time of the child.", ""]
+    lines += ["| command | time | `python -c pass` | difference | CPU | `python -c pass` CPU | target |",
+              "|---|---|---|---|---|---|---|"]
+    for row in rows:
+        name = row["command"] + ("" if row.get("bytecode_cached", True) else ", no cached bytecode of rank1_lattice")
+        cpu = (_t(row["cpu"]), _t(row["python_c_pass_cpu"])) if "cpu" in row else ("—", "—")
+        target = "≤ 25 ms" if row.get("target", 0.025) else "—"
+        lines.append(f"| `{name}` | {_t(row['seconds'])} | {_t(row['python_c_pass'])} | "
+                     f"{_t(row['over_pass'])} | {cpu[0]} | {cpu[1]} | {target} |")
+    return lines
+
+
 def markdown(result):
     meta = result["meta"]
     lines = ["# Speed: start-up, batch calls, the exact search at the top, fpylll", "",
              f"{meta['platform']}; Python {meta['python']}; {meta['cpus']} CPUs; load average at the start "
-             f"{meta['load']}. Wall times, each beside its baseline from the same run "
-             f"(a shared machine: compare the ratios).", "",
-             "## Start-up, process to process (median of 21 runs, beside `python -c pass` run in between)", "",
-             "| command | time | `python -c pass` | difference | target |", "|---|---|---|---|---|"]
-    for row in result["startup"]:
-        lines.append(f"| `{row['command']}` | {_t(row['seconds'])} | {_t(row['python_c_pass'])} | "
-                     f"{_t(row['over_pass'])} | ≤ 25 ms |")
+             f"{meta['load']} (of the last run, sections: {', '.join(meta.get('sections', SECTIONS))}). Wall times, "
+             f"each beside its baseline from the same run (a shared machine: compare the ratios).", ""]
+    lines += _startup_markdown(result.get("startup") or [])
     batch_load = result["batch"][0].get("load") if result["batch"] else None
     lines += ["", "## Batch calls against the per-call Python loop", ""]
     if batch_load is not None:
@@ -205,14 +265,30 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", default="bench/results")
     parser.add_argument("--budget", type=float, default=120.0, help="wall seconds before a search is cancelled")
+    parser.add_argument("--section", action="append", choices=SECTIONS,
+                        help="run only this section (repeatable); the others keep their rows from OUT/speed.json")
     args = parser.parse_args(argv)
+    sections = [name for name in SECTIONS if name in (args.section or SECTIONS)]
+    result = {}
+    if args.section:
+        previous = os.path.join(args.out, "speed.json")
+        if not os.path.exists(previous):
+            parser.error(f"--section keeps the other sections' rows from {previous}, which does not exist: "
+                         "run every section once first")
+        with open(previous, encoding="utf-8") as stream:
+            result = json.load(stream)
     started = time.perf_counter()
     load = " ".join(f"{v:.2f}" for v in os.getloadavg())
-    result = {"startup": startup(), "batch": batch(), "top": top_of_range(args.budget),
-              "fpylll": fpylll_side_by_side()}
-    result["meta"] = {"platform": platform.platform(), "python": platform.python_version(),
-                      "cpus": os.cpu_count(), "load": load, "budget": args.budget,
-                      "wall": time.perf_counter() - started}
+    runs = {"startup": startup, "batch": batch, "top": lambda: top_of_range(args.budget),
+            "fpylll": fpylll_side_by_side}
+    for name in sections:
+        result[name] = runs[name]()
+    meta = result.get("meta", {})
+    meta.update(platform=platform.platform(), python=platform.python_version(), cpus=os.cpu_count(), load=load,
+                sections=sections, wall=time.perf_counter() - started)
+    if "top" in sections:
+        meta["budget"] = args.budget
+    result["meta"] = meta
     os.makedirs(args.out, exist_ok=True)
     for name, text in (("speed.json", json.dumps(result, indent=1) + "\n"), ("speed.md", markdown(result))):
         with atomic_output(os.path.join(args.out, name), overwrite=True) as tmp:
