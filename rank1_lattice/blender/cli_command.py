@@ -5,8 +5,20 @@ _handle = None
 
 
 def execute(argv):
+    import signal
+
     from .. import cli
-    return cli.main(argv)
+    # Blender catches SIGINT itself (a first Ctrl-C only sets its break flag,
+    # a second kills it with status 2), so the command would never see it.
+    # Python's handler gives it KeyboardInterrupt, hence exit status 130, as
+    # under `python -m rank1_lattice`.  Blender's handler, not Python's, cannot
+    # be put back; it need not be: Blender exits when the command returns.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        return cli.main(argv)
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGINT, previous)
 
 
 def register():
