@@ -5,14 +5,14 @@ the functions that return arrays); the Blender layer (rank1_lattice.blender)
 is imported by register() alone.
 """
 from .control import Control
-from .core import (AnisotropicResult, Rank1Lattice, SearchResult, SequenceResult,
+from .core import (AnisotropicResult, Rank1Lattice, SearchColumns, SearchResult, SequenceResult,
                    anisotropic_search, hexagonal_bound_sq, min_dist, min_dist_many, points,
                    search, search_many, sequence_points, sequence_search)
 from .errors import BudgetError, Cancelled, ParameterError
 
 __all__ = [
     "AnisotropicResult", "BudgetError", "Cancelled", "Control", "ParameterError",
-    "Rank1Lattice", "SearchResult", "SequenceResult", "anisotropic_search",
+    "Rank1Lattice", "SearchColumns", "SearchResult", "SequenceResult", "anisotropic_search",
     "hexagonal_bound_sq", "min_dist", "min_dist_many", "points", "search", "search_many",
     "sequence_points",
     "sequence_search", "register", "unregister",

@@ -59,6 +59,30 @@ class SearchResult(Rank1Lattice):
     FIELDS = (("method", "exact"), ("k", None), ("seconds", 0.0))
 
 
+class SearchColumns:
+    """search_many(..., columns=True): row i of the arrays is search(n[i]).
+    n: int64 (count,); g: int64 (count, 2); min_dist_sq: int64, or an object
+    array of exact ints where some value exceeds 2^63 - 1; basis: int64
+    (count, 2, 2); seconds: float64, each item's own time in C.  Indexing
+    gives row i as the SearchResult that search_many returns."""
+    __slots__ = ("n", "g", "min_dist_sq", "basis", "aspect", "method", "k", "seconds")
+
+    def __init__(self, n, g, min_dist_sq, basis, aspect, method, k, seconds):
+        self.n, self.g, self.min_dist_sq, self.basis = n, g, min_dist_sq, basis
+        self.aspect, self.method, self.k, self.seconds = aspect, method, k, seconds
+
+    def __len__(self):
+        return len(self.n)
+
+    def __getitem__(self, i):
+        (p1, q1), (p2, q2) = self.basis[i].tolist()
+        return SearchResult(int(self.n[i]), tuple(self.g[i].tolist()), int(self.min_dist_sq[i]),
+                            ((p1, q1), (p2, q2)), self.aspect, self.method, self.k, float(self.seconds[i]))
+
+    def __repr__(self):
+        return f"SearchColumns({len(self)} results, aspect={self.aspect}, method={self.method!r})"
+
+
 class AnisotropicResult(Rank1Lattice):
     FIELDS = (
         ("w_L", 0.0),               # λ1 / sqrt(2nXY/√3), the spectrum width (Eq. 8)
@@ -200,10 +224,15 @@ def min_dist(n, g, aspect=(1, 1)):
     return Rank1Lattice(n, g, sq, _basis(basis), (x, y))
 
 
+_cpus = []   # os.cpu_count(), read once: it reads /sys and costs more than a small search
+
+
 def check_threads(threads):
     """None: every CPU (at most MAX_THREADS); results never depend on it."""
     if threads is None:
-        return max(1, min(os.cpu_count() or 1, MAX_THREADS))
+        if not _cpus:
+            _cpus.append(max(1, min(os.cpu_count() or 1, MAX_THREADS)))
+        return _cpus[0]
     return _integer(threads, "threads", 1, MAX_THREADS)
 
 
@@ -251,18 +280,30 @@ def _batch_ns(ns):
     return array.array("q", [check_n(n, f"ns[{i}]") for i, n in enumerate(values)])
 
 
-def search_many(ns, method="exact", k=6, aspect=(1, 1), threads=None, control=None):
+def search_many(ns, method="exact", k=6, aspect=(1, 1), threads=None, control=None, columns=False):
     """search(n) for every n in ns, in one C call (the GIL released once,
     items spread over threads).  A list of SearchResult equal to the
     per-call results (seconds: each item's own time in C; the exact
-    search's shared table is built before, docs/speed.md#the-batch-search)."""
+    search's shared table is built before, docs/speed.md#the-batch-search).
+    columns=True: the same results as one SearchColumns of numpy arrays,
+    without a Python object per item."""
     method = _method(method, METHODS)
     k = _integer(k, "k", 1, MAX_K) if method == "ring" else None
     x, y = check_aspect(aspect)
     threads = check_threads(threads)
     items = _batch_ns(ns)
-    return _call(_core.search_many, items, len(items), method, k or 0, x, y, threads, _control(control),
-                 SearchResult, _SEARCH_FIELDS, (x, y), method, k)
+    count = len(items)
+    if not columns:
+        return _call(_core.search_many, items, count, method, k or 0, x, y, threads, _control(control),
+                     (SearchResult, _SEARCH_FIELDS, (x, y), method, k))
+    import numpy as np
+    check_allocation(80 * count, f"search_many of {count} n")
+    out = np.zeros(9 * count, dtype=np.int64)
+    _call(_core.search_many, items, count, method, k or 0, x, y, threads, _control(control), out)
+    return SearchColumns(np.frombuffer(items, dtype=np.int64).copy(), out[:2 * count].reshape(count, 2),
+                         _squares_array(out[2 * count:3 * count], out[3 * count:4 * count].view(np.uint64)),
+                         out[4 * count:8 * count].reshape(count, 2, 2), (x, y), method, k,
+                         out[8 * count:].view(np.float64))
 
 
 def _int64_array(value, name):
@@ -307,11 +348,18 @@ def min_dist_many(n, g, aspect=(1, 1), threads=None, control=None):
             _call(_core.min_dist_many, ns, ns.size, g, count, x, y, threads, hi, lo, basis, _control(control))
         except ValueError as error:     # the core names the failing item
             raise ParameterError(str(error)) from None
+    return _squares_array(hi, lo), basis
+
+
+def _squares_array(hi, lo):
+    """λ1² from its int64 high and uint64 low halves: int64, or an object
+    array of exact Python ints where some value exceeds 2^63 - 1."""
+    import numpy as np
     if not hi.any() and not (lo >> np.uint64(63)).any():
-        return lo.astype(np.int64), basis
-    squares = np.empty(count, dtype=object)
+        return lo.astype(np.int64)
+    squares = np.empty(hi.size, dtype=object)
     squares[:] = _squares(hi.tolist(), lo.tolist())
-    return squares, basis
+    return squares
 
 
 def direction_from_angle(angle_degrees):

@@ -177,3 +177,46 @@ def test_numpy_integers_and_generators_are_taken():
     ns = np.arange(10, 40)
     assert [_fields(r) for r in r1.search_many(ns)] == [_fields(r1.search(int(n))) for n in ns]
     assert [r.n for r in r1.search_many(n for n in range(5, 9))] == [5, 6, 7, 8]
+
+
+# ----------------------------------------------------------------- columns
+@pytest.mark.parametrize("aspect, threads", [((1, 1), 1), ((1, 1), 2), ((3, 2), 2)])
+def test_columns_hold_the_same_results(aspect, threads):
+    np = pytest.importorskip("numpy")
+    ns = list(range(1, 1200)) + [2**33 + 1]
+    columns = r1.search_many(ns, aspect=aspect, threads=threads, columns=True)
+    results = r1.search_many(ns, aspect=aspect, threads=1)
+    assert len(columns) == len(ns) and columns.n.tolist() == ns
+    assert columns.g.dtype == np.int64 and columns.g.shape == (len(ns), 2)
+    assert columns.basis.shape == (len(ns), 2, 2) and columns.min_dist_sq.dtype == np.int64
+    assert columns.seconds.dtype == np.float64 and (columns.seconds >= 0).all()
+    for i, want in enumerate(results):
+        assert _fields(columns[i]) == _fields(want), ns[i]
+    assert columns.min_dist_sq.tolist() == [r.min_dist_sq for r in results]
+
+
+def test_columns_go_to_python_ints_beyond_int64():
+    ns = [2**44, 2**44 + 1]
+    columns = r1.search_many(ns, "ring", aspect=(4096, 4096), columns=True)
+    assert columns.min_dist_sq.dtype == object
+    assert list(columns.min_dist_sq) == [r1.search(n, "ring", aspect=(4096, 4096)).min_dist_sq for n in ns]
+    assert min(columns.min_dist_sq) > 2**63
+
+
+def test_columns_of_an_empty_batch_and_other_methods():
+    columns = r1.search_many([], columns=True)
+    assert len(columns) == 0 and columns.g.shape == (0, 2)
+    columns = r1.search_many(range(5, 60), "korobov", columns=True)
+    assert [_fields(columns[i]) for i in range(len(columns))] == \
+           [_fields(r1.search(n, "korobov")) for n in range(5, 60)]
+
+
+def test_the_cpu_count_is_read_once():
+    """os.cpu_count() reads /sys: search(n) with threads=None must not pay it per call."""
+    import os
+    from unittest import mock
+    threads = r1.core.check_threads(None)
+    with mock.patch.object(os, "cpu_count", side_effect=AssertionError("read again")):
+        assert r1.core.check_threads(None) == threads
+        r1.search(56)
+    assert 1 <= threads <= r1.core.MAX_THREADS

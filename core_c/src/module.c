@@ -516,11 +516,14 @@ static PyObject *search_records(PyObject *cls, PyObject *names, PyObject *const 
     return list;
 }
 
-/* search_many(n, count, method, k, x, y, threads, control, cls, names, aspect, method, k):
- * the list of results, one cls instance per n (see search_record). */
+/* search_many(n, count, method, k, x, y, threads, control, out).  out is
+ * either (cls, names, aspect, method, k): the list of results, one cls
+ * instance per n (see search_record); or a writable int64 buffer of
+ * 9·count items, filled column by column (g: 2·count, sq_hi, sq_lo,
+ * basis: 4·count, seconds as doubles), and None is returned. */
 static PyObject *py_search_many(PyObject *self, PyObject *args)
 {
-    PyObject *n_obj, *control_obj, *cls, *names, *shared[3];
+    PyObject *n_obj, *control_obj, *out_obj, *cls = NULL, *names = NULL, *shared[3];
     Py_ssize_t count;
     long long k, x, y, threads;
     const char *method_name;
@@ -528,27 +531,34 @@ static PyObject *py_search_many(PyObject *self, PyObject *args)
     r1_norm w;
     control_hold hold;
     r1_control control;
-    Py_buffer nv;
+    Py_buffer nv, ov;
     (void)self;
-    if (!PyArg_ParseTuple(args, "OnsLLLLOOOOOO", &n_obj, &count, &method_name, &k, &x, &y, &threads,
-                          &control_obj, &cls, &names, &shared[0], &shared[1], &shared[2]) ||
+    if (!PyArg_ParseTuple(args, "OnsLLLLOO", &n_obj, &count, &method_name, &k, &x, &y, &threads,
+                          &control_obj, &out_obj) ||
         !parse_method(method_name, search_names, 4, &method, "method") ||
         (method == R1_RING && !check_range(k, 1, R1_MAX_K, "k")) || !make_norm(&w, x, y) ||
         !check_range(threads, 1, R1_MAX_THREADS, "threads"))
         return NULL;
-    if (!PyType_Check(cls) || !PyTuple_Check(names) || PyTuple_Size(names) != 8)
-        return PyErr_Format(PyExc_TypeError, "search_many: cls must be a class and names 8 field names");
+    bool records = PyTuple_Check(out_obj);
+    if (records && (!PyArg_ParseTuple(out_obj, "OOOOO", &cls, &names, &shared[0], &shared[1], &shared[2]) ||
+                    !PyType_Check(cls) || !PyTuple_Check(names) || PyTuple_Size(names) != 8))
+        return PyErr_Format(PyExc_TypeError, "search_many: out must be (cls, 8 field names, aspect, method, k)"
+                                             " or an int64 buffer");
     if (count < 0)
         return PyErr_Format(PyExc_ValueError, "count must be >= 0");
     if ((size_t)count > PY_SSIZE_T_MAX / (9 * sizeof(r1_i64)))
         return PyErr_NoMemory();
     if (!get_items(n_obj, &nv, count, false, "ql", "n"))
         return NULL;
+    if (!records && !get_items(out_obj, &ov, 9 * count, true, "ql", "out")) {
+        PyBuffer_Release(&nv);
+        return NULL;
+    }
     PyObject *result = NULL;
     const r1_i64 *ns = nv.buf;
     /* the outputs: g (2), sq_hi, sq_lo, basis (4), seconds per item */
-    r1_i64 *out = count ? PyMem_Malloc((size_t)count * 9 * sizeof *out) : NULL;
-    if (count && !out)
+    r1_i64 *out = !records ? ov.buf : count ? PyMem_Malloc((size_t)count * 9 * sizeof *out) : NULL;
+    if (records && count && !out)
         PyErr_NoMemory();
     else if (check_ns(ns, count) && get_control(control_obj, &hold, &control)) {
         r1_i64 *g = out, *hi = out + 2 * count, *basis = out + 4 * count;
@@ -561,12 +571,17 @@ static PyObject *py_search_many(PyObject *self, PyObject *args)
                            basis, seconds, &failed);
         Py_END_ALLOW_THREADS
         release_control(&hold);
-        if (s == R1_OK)
+        if (s != R1_OK)
+            batch_error(s, failed, "search_many");
+        else if (records)
             result = search_records(cls, names, shared, ns, count, g, hi, lo, basis, seconds);
         else
-            batch_error(s, failed, "search_many");
+            result = Py_NewRef(Py_None);
     }
-    PyMem_Free(out);
+    if (records)
+        PyMem_Free(out);
+    else
+        PyBuffer_Release(&ov);
     PyBuffer_Release(&nv);
     return result;
 }
@@ -683,7 +698,8 @@ static PyMethodDef methods[] = {
     {"_exact_table_check", py_exact_table_check, METH_VARARGS,
      "_exact_table_check(n, count, checks, depth, x, y) -> (entries, answered, checked, accepted, wrong): tests only"},
     {"search_many", py_search_many, METH_VARARGS,
-     "search_many(n, count, method, k, x, y, threads, control, cls, names, aspect, method, k) -> [cls, ...]"},
+     "search_many(n, count, method, k, x, y, threads, control, out) -> [cls, ...] for out = (cls, names, aspect, "
+     "method, k); None for an int64 buffer out of 9*count items, filled by columns"},
     {"anisotropic_search", py_anisotropic_search, METH_VARARGS,
      "anisotropic_search(n, dx, dy, width, x, y, method, control) -> (g1, g2, lambda1_sq, basis, omega, w_L, similarity)"},
     {"sequence_search", py_sequence_search, METH_VARARGS,
