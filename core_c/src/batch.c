@@ -60,7 +60,6 @@ static r1_status one(batch_job *job, size_t i)
         return s;
     }
     r1_result result;
-    double start = now();
     /* one thread per search (the batch's threads share the items); the
      * search polls the batch's Control, so a cancel stops a long item too */
     bool answered = false;
@@ -70,7 +69,6 @@ static r1_status one(batch_job *job, size_t i)
         if (job->control)
             job->control[2] = (r1_i64)job->count;   /* the batch's total again */
     }
-    job->seconds[i] = now() - start;
     if (s == R1_OK) {
         job->g_out[2 * i] = result.g.p;
         job->g_out[2 * i + 1] = result.g.q;
@@ -98,11 +96,17 @@ static void *work(void *arg)
         if (first >= job->count)
             break;
         size_t last = first + CHUNK > job->count ? job->count : first + CHUNK;
+        double start = job->search ? now() : 0.0;
         for (size_t i = first; i < last; i++) {
             r1_status s = one(job, i);
             if (s != R1_OK) {
                 fail(job, i, s);
                 return NULL;
+            }
+            if (job->search) {   /* one clock reading per item: its end is the next one's start */
+                double end = now();
+                job->seconds[i] = end - start;
+                start = end;
             }
         }
         r1_i64 done = __atomic_add_fetch(&job->done, (r1_i64)(last - first), __ATOMIC_RELAXED);
