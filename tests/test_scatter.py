@@ -108,6 +108,16 @@ def test_uv_lookup_with_overlapping_islands_matches_brute_force():
     assert 0 < points.count < n
 
 
+def test_cell_order_is_a_stable_sort():
+    # The packed-key sort, and the argsort it falls back to when a key would overflow.
+    from rank1_lattice.scatter.uv_grid import _cell_order
+    cells = np.random.default_rng(5).integers(0, 300, 4000)
+    expected = np.argsort(cells, kind="stable")
+    for values in (cells, cells + (1 << 56)):
+        order, sorted_cells = _cell_order(values)
+        assert np.array_equal(order, expected) and np.array_equal(sorted_cells, values[expected])
+
+
 def test_points_lie_on_their_triangle_with_unit_face_normals():
     surface = plane_surface(7, warp=0.8)
     for points in (scatter.scatter_uv(surface, core.points(2000, (1, 1364))),

@@ -128,9 +128,8 @@ def scatter_uv(surface, unit_points, domain="UNIT", repeat=1, normals="FACE"):
         shift = np.stack(np.meshgrid(np.arange(repeat), np.arange(repeat)), -1).reshape(-1, 2)
         unit = ((points[:, None, :] + shift[None, :, :]) / repeat).reshape(-1, 2)
     queries = unit if domain == "UNIT" else lo + unit * (hi - lo)
-    triangle, bary = UVGrid(surface.uv, usable, lo, hi).locate(queries)
-    kept = np.flatnonzero(triangle >= 0)
-    return _finish(surface, triangle[kept], bary[kept], kept, total, queries[kept], "UV", normals,
+    kept, triangle, bary = UVGrid(surface.uv, usable, lo, hi).locate(queries)
+    return _finish(surface, triangle, bary, kept, total, queries.take(kept, axis=0), "UV", normals,
                    int((~usable).sum()))
 
 

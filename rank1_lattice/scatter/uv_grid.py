@@ -24,11 +24,13 @@ CELLS_PER_EXTENT = 2.0         # cells across the median triangle extent, per ax
 
 
 def _cell_order(cells):
-    """(items sorted by cell, stable; their cells) for int64 `cells` in [0, MAX_CELLS_PER_SIDE²).
-
-    The key cell << bits | item fits in 63 bits: cells need 24, items fewer than 39
-    (the memory budget allows far fewer)."""
+    """(items sorted by cell, stable; their cells) for non-negative int64 `cells` (grid
+    cells, or query indices).  Sorting the packed key cell << bits | item is several
+    times faster than an argsort; a key that would not fit in 63 bits takes the argsort."""
     bits = max(int(len(cells)).bit_length(), 1)
+    if len(cells) and int(cells.max()).bit_length() + bits > 62:
+        order = np.argsort(cells, kind="stable")
+        return order, cells.take(order)
     key = (cells << bits) | np.arange(len(cells), dtype=np.int64)
     key.sort()
     return key & ((1 << bits) - 1), key >> bits
@@ -96,11 +98,9 @@ class UVGrid:
         return b1, b2
 
     def locate(self, queries):
-        """(triangle (N,) int64 with -1 for none, barycentrics (N, 3)) of UV points (N, 2)."""
+        """(query indices, increasing; their triangles; barycentrics (M, 3)) of the UV points
+        (N, 2) that fall in a triangle; the others are left out."""
         queries = np.asarray(queries, dtype=np.float64)
-        count = len(queries)
-        triangle = np.full(count, -1, dtype=np.int64)
-        bary = np.zeros((count, 3))
         qu, qv = np.ascontiguousarray(queries[:, 0]), np.ascontiguousarray(queries[:, 1])
         cu = np.floor((qu - self.lo[0]) * self.scale[0]).astype(np.int64)
         cv = np.floor((qv - self.lo[1]) * self.scale[1]).astype(np.int64)
@@ -112,7 +112,7 @@ class UVGrid:
         first, tests = self.cell_start.take(cell), self.cell_count.take(cell)
         keep = np.flatnonzero(tests > 0)
         point, first, tests = point.take(keep), first.take(keep), tests.take(keep)
-        # Work in cell order (slot s holds query point[s]) and scatter back once at the end.
+        # Work in cell order (slot s holds query point[s]).
         u, v = qu.take(point), qv.take(point)
         found = np.full(len(point), -1, dtype=np.int64)
         slot = np.arange(len(point))
@@ -122,25 +122,24 @@ class UVGrid:
         # the hit is kept: the barycentrics are recomputed once, the same way, at the end.
         while len(slot):
             candidate = self.cell_triangles.take(entry)
-            p = self.params.take(candidate, axis=0)
-            b1, b2 = self._barycentric(p, u, v)
-            hit = b1 >= -EDGE_TOLERANCE
-            hit &= b2 >= -EDGE_TOLERANCE
+            b1, b2 = self._barycentric(self.params.take(candidate, axis=0), u, v)
+            hit = np.minimum(b1, b2) >= -EDGE_TOLERANCE
             b1 += b2
             hit &= b1 <= 1.0 + EDGE_TOLERANCE
             found[slot[hit]] = candidate[hit]
             entry += 1
-            more = entry < end
-            more &= ~hit
-            rest = np.flatnonzero(more)
+            rest = np.flatnonzero((entry < end) > hit)          # more triangles, and no hit yet
             slot, entry, end, u, v = (a.take(rest) for a in (slot, entry, end, u, v))
         kept = np.flatnonzero(found >= 0)
-        point, found = point.take(kept), found.take(kept)
+        by_index, point = _cell_order(point.take(kept))       # back to query order
+        found = found.take(kept).take(by_index)
         b1, b2 = self._barycentric(self.params.take(found, axis=0), qu.take(point), qv.take(point))
         np.maximum(b1, 0.0, out=b1)
         np.maximum(b2, 0.0, out=b2)
         b0 = np.maximum(1.0 - b1 - b2, 0.0)
         total = b0 + b1 + b2                           # 1 unless an edge tolerance was clipped
-        triangle[point] = self.triangle_ids.take(found)
-        bary[point, 0], bary[point, 1], bary[point, 2] = b0 / total, b1 / total, b2 / total
-        return triangle, bary
+        bary = np.empty((len(point), 3))
+        np.divide(b0, total, out=bary[:, 0])
+        np.divide(b1, total, out=bary[:, 1])
+        np.divide(b2, total, out=bary[:, 2])
+        return point, self.triangle_ids.take(found), bary
