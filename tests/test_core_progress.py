@@ -1,17 +1,18 @@
 """The command line's start-up imports, progress line and Ctrl-C (docs/speed.md).
 
-Progress is drawn only on a terminal (a pseudo-terminal here); Ctrl-C is
-SIGINT sent to a command in the middle of its work: exit status 130, one
-line on stderr, no traceback, no output file."""
+Progress is drawn only on a terminal (a pseudo-terminal here): every long
+command shows what it does, the fraction done, the rate and the time left.
+Ctrl-C is SIGINT sent to a command in the middle of its work: exit status
+130, one line on stderr, no traceback, no output file."""
 import os
-import pty
-import select
 import signal
 import subprocess
 import sys
 import time
 
 import pytest
+
+from terminal import ctrl_c, read_until, spawn_on_pty
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 N61 = str(2**61)
@@ -37,67 +38,108 @@ def test_lattice_commands_do_not_import_numpy(name):
     assert "IMPORTED []" in done.stderr
 
 
-def _spawn_on_pty(args):
-    """The command with stderr on a pseudo-terminal (stdout a pipe)."""
-    master, slave = pty.openpty()
-    process = subprocess.Popen([sys.executable, "-m", "rank1_lattice", *args], cwd=ROOT,
-                               stdout=subprocess.PIPE, stderr=slave, stdin=subprocess.DEVNULL)
-    os.close(slave)
-    return process, master
+def _command(args):
+    return [sys.executable, "-m", "rank1_lattice", *args]
 
 
-def _read_until(master, needle, timeout):
-    seen, deadline = b"", time.monotonic() + timeout
-    while needle not in seen and time.monotonic() < deadline:
-        ready, _, _ = select.select([master], [], [], 0.2)
-        if ready:
-            try:
-                seen += os.read(master, 4096)
-            except OSError:
-                break
-    return seen.decode(errors="replace")
+@pytest.fixture
+def folders(tmp_path):
+    """{in}: the inputs a command reads; {out}: where it may write (checked empty after Ctrl-C)."""
+    made = {"{in}": tmp_path / "in", "{out}": tmp_path / "out"}
+    for folder in made.values():
+        folder.mkdir()
+    return made
 
 
-@pytest.mark.parametrize("args, expect", [
-    (["search", "--n", N61, "--method", "exhaustive"], "ETA"),
-    (["search", "--n", N61, "--threads", "1"], "ETA"),
-    # the anisotropic scan reports no total: the line shows the time spent
-    (["anisotropic", "--n", str(10**12), "--angle", "30", "--width", "0.5", "--method", "exhaustive"], "elapsed"),
-])
-def test_progress_line_on_a_terminal_then_ctrl_c(args, expect):
-    process, master = _spawn_on_pty(args)
+def _args(template, folders):
+    args = []
+    for arg in template:
+        for key, folder in folders.items():
+            arg = arg.replace(key, str(folder))
+        args.append(arg)
+    return args
+
+
+def _written(folders):
+    return [os.path.join(folder, f) for folder, _, files in os.walk(folders["{out}"]) for f in files]
+
+
+def _checkerboard_scene(folders):
+    from checkerboard_helpers import ground_scene
+    (folders["{in}"] / "scene.json").write_text(ground_scene((256, 128)).to_json())
+
+
+SPHERE = """import bpy, sys
+bpy.ops.wm.read_factory_settings(use_empty=True)
+bpy.ops.mesh.primitive_uv_sphere_add(); bpy.context.active_object.name = "Sphere"
+bpy.ops.wm.save_as_mainfile(filepath=sys.argv[-1])
+"""
+
+
+def _sphere_scene(folders):
+    pytest.importorskip("bpy")      # scatter's child is Blender: here the bpy module
+    path = folders["{in}"] / "sphere.blend"
+    done = subprocess.run([sys.executable, "-c", SPHERE, str(path)], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0 and path.is_file(), done.stderr
+
+
+INPUTS = {"checkerboard": _checkerboard_scene, "scatter": _sphere_scene}
+CHECKERBOARD = ["checkerboard", "{in}/scene.json", "--out", "{out}/comparison", "--reference-spp", "100000",
+                "--cache", "{out}/cache"]
+
+# Each long command, and the start of what its progress line says.
+ON_A_TERMINAL = {
+    "search": (["search", "--n", N61, "--method", "exhaustive"], "exhaustive search n="),
+    "search exact": (["search", "--n", N61, "--threads", "1"], "exact search n="),
+    "search --json": (["search", "--n", N61, "--method", "exhaustive", "--json"], "exhaustive search n="),
+    "sequence": (["sequence", "--base", "2", "--m-max", "60", "--method", "exhaustive"],
+                 "exhaustive sequence search, base 2"),
+    "anisotropic": (["anisotropic", "--n", str(2**61 - 1), "--angle", "30", "--width", "0.5"],
+                    "fast anisotropic search n="),
+    "anisotropic exhaustive": (["anisotropic", "--n", str(10**12), "--angle", "30", "--width", "0.5",
+                                "--method", "exhaustive"], "exhaustive anisotropic search n="),
+    "bake": (["bake", "sample_scenes/wood/wood.png", "--n", "262144", "--out", "{out}/wood.exr"], "bake: "),
+    "checkerboard": (CHECKERBOARD, "checkerboard: reference, 100000 spp"),
+    "reproduce": (["reproduce", "--out", "{out}/paper", "--n-max", "1000000"], "reproduce: Section 2.1"),
+}
+
+
+@pytest.mark.parametrize("name", ON_A_TERMINAL)
+def test_progress_line_on_a_terminal_then_ctrl_c(name, folders):
+    template, what = ON_A_TERMINAL[name]
+    if template[0] in INPUTS:
+        INPUTS[template[0]](folders)
+    process, master = spawn_on_pty(_command(_args(template, folders)), cwd=ROOT)
     try:
-        seen = _read_until(master, expect.encode(), 60)
-        assert "rank1: " in seen and expect in seen, seen[-300:]
-        if expect == "ETA":
-            assert "%" in seen and "/s" in seen, seen[-300:]
-        process.send_signal(signal.SIGINT)
-        out, _ = process.communicate(timeout=30)
-        rest = _read_until(master, b"interrupted", 5)
+        seen = read_until(master, [b"ETA"], 90)
+        assert f"rank1: {what}" in seen and "ETA" in seen, seen[-300:]
+        assert "%" in seen and "/s" in seen and "elapsed" in seen, seen[-300:]
+        out, rest = ctrl_c(process, master)
     finally:
         process.kill()
         os.close(master)
-    assert process.returncode == 130
-    assert "rank1: interrupted" in rest and "Traceback" not in seen + rest
-    assert out == b""
+    assert process.returncode == 130, rest
+    assert "rank1: interrupted" in rest and "Traceback" not in seen + rest, rest
+    # the line is erased before the message, and stdout never sees it
+    assert rest.rstrip().split("\r")[-1] == "rank1: interrupted", repr(rest[-200:])
+    assert out == (b'{"error": "interrupted"}\n' if "--json" in template else b""), out
+    assert _written(folders) == [], _written(folders)
 
 
 def test_quiet_draws_nothing_on_a_terminal():
-    process, master = _spawn_on_pty(["search", "--n", N61, "--method", "exhaustive", "--quiet"])
+    process, master = spawn_on_pty(_command(["search", "--n", N61, "--method", "exhaustive", "--quiet"]), cwd=ROOT)
     try:
         time.sleep(START_UP)
-        seen = _read_until(master, b"%", 1.5)
-        process.send_signal(signal.SIGINT)
-        process.communicate(timeout=30)
-        seen += _read_until(master, b"interrupted", 5)
+        seen = read_until(master, [b"%"], 1.5)
+        _, rest = ctrl_c(process, master)
     finally:
         process.kill()
         os.close(master)
-    assert "%" not in seen and "rank1: interrupted" in seen and process.returncode == 130
+    assert "%" not in seen + rest and "rank1: interrupted" in rest and process.returncode == 130
 
 
 def test_no_progress_when_stderr_is_not_a_terminal():
-    done = subprocess.run([sys.executable, "-m", "rank1_lattice", "search", "--n", "4-3000", "--json"], cwd=ROOT,
+    done = subprocess.run(_command(["search", "--n", "4-3000", "--json"]), cwd=ROOT,
                           capture_output=True, text=True, timeout=120)
     assert done.returncode == 0 and done.stderr == ""
     assert len(done.stdout.splitlines()) == 2997 and all(line.startswith("{") for line in done.stdout.splitlines())
@@ -109,19 +151,26 @@ LONG_COMMANDS = {
     "search range": ["search", "--n", f"{2**40}-{2**40 + 100000}", "--json"],
     "sequence": ["sequence", "--base", "2", "--m-max", "60", "--method", "exhaustive"],
     "anisotropic": ["anisotropic", "--n", str(10**12), "--angle", "30", "--width", "0.5", "--method", "exhaustive"],
-    "reproduce": ["reproduce", "--out", "{tmp}/paper", "--n-max", "1000000"],
-    "bake": ["bake", "sample_scenes/wood/wood.png", "--n", "262144", "--out", "{tmp}/wood.exr"],
+    "points": ["points", "--base", "2", "--count", "100000000", "--g", "1,3", "--out", "{out}/points.npy"],
+    "reproduce": ["reproduce", "--out", "{out}/paper", "--n-max", "1000000"],
+    "bake": ["bake", "sample_scenes/wood/wood.png", "--n", "262144", "--out", "{out}/wood.exr"],
+    "checkerboard": CHECKERBOARD,
+    "scatter": ["scatter", "{in}/sphere.blend", "--object", "Sphere", "--count", "6000000",
+                "--out", "{out}/scatter.blend"],
 }
 
 
 @pytest.mark.parametrize("name", LONG_COMMANDS)
-def test_ctrl_c_exits_130_with_one_line_and_no_file(name, tmp_path):
-    args = [a.replace("{tmp}", str(tmp_path)) for a in LONG_COMMANDS[name]]
-    process = subprocess.Popen([sys.executable, "-m", "rank1_lattice", *args], cwd=ROOT,
-                               stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+def test_ctrl_c_exits_130_with_one_line_and_no_file(name, folders):
+    template = LONG_COMMANDS[name]
+    if template[0] in INPUTS:
+        INPUTS[template[0]](folders)
+    args = _args(template, folders)
+    process = subprocess.Popen(_command(args), cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                               start_new_session=True)
     time.sleep(START_UP)
     assert process.poll() is None, process.communicate()
-    process.send_signal(signal.SIGINT)
+    os.killpg(process.pid, signal.SIGINT)     # as a terminal's Ctrl-C: the command and any child
     out, err = process.communicate(timeout=60)
     err = err.decode()
     assert process.returncode == 130, err
@@ -129,5 +178,45 @@ def test_ctrl_c_exits_130_with_one_line_and_no_file(name, tmp_path):
     if "--json" in args:
         lines = out.decode().splitlines()
         assert lines[-1] == '{"error": "interrupted"}' and all(line.startswith("{") for line in lines)
-    written = [os.path.join(folder, f) for folder, _, files in os.walk(tmp_path) for f in files]
-    assert written == [], written
+    assert _written(folders) == [], _written(folders)
+
+
+def _divisor_sum(n):
+    total, d = 0, 1
+    while d * d <= n:
+        if n % d == 0:
+            total += d if d * d == n else d + n // d
+        d += 1
+    return total
+
+
+@pytest.mark.parametrize("n, method", [(10**12, "exhaustive"), (2**61 - 1, "fast")])
+def test_anisotropic_search_reports_a_total(n, method):
+    """The exhaustive scan visits every b of every divisor pair: σ(n) steps in all.
+    The fast search reports the rows of the shell it scans: done never passes them."""
+    import threading
+
+    from rank1_lattice import core
+    from rank1_lattice.control import Control
+    from rank1_lattice.errors import Cancelled
+    control, seen, ended = Control(), [], []
+
+    def search():
+        try:
+            core.anisotropic_search(n, 0.5, angle=30, method=method, control=control)
+        except Cancelled:
+            ended.append("cancelled")
+
+    worker = threading.Thread(target=search)
+    worker.start()
+    deadline = time.monotonic() + 60
+    while len(seen) < 5 and time.monotonic() < deadline and worker.is_alive():
+        time.sleep(0.05)
+        if control.done > 0:
+            seen.append((control.done, control.total))
+    control.cancel()
+    worker.join()
+    assert ended == ["cancelled"] and len(seen) == 5, seen
+    assert all(0 < done <= total for done, total in seen), seen
+    if method == "exhaustive":
+        assert {total for _, total in seen} == {_divisor_sum(n)}
