@@ -1,0 +1,73 @@
+"""`blender -b --command rank1 ...` in a real Blender with the zip installed:
+the progress line on a terminal (a pseudo-terminal here) and Ctrl-C, as
+under `python -m rank1_lattice` (tests/test_core_progress.py).  Blender
+catches SIGINT itself, so only a real Blender shows that Ctrl-C reaches the
+command (exit status 130, one line, no file)."""
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+from conftest import BLENDER, REPO, needs_real_blender
+
+sys.path.insert(0, os.path.join(REPO, "tests"))
+from terminal import ctrl_c, read_until, spawn_on_pty  # noqa: E402
+
+pytestmark = needs_real_blender
+N61 = str(2**61)
+WOOD = os.path.join(REPO, "sample_scenes", "wood", "wood.png")
+
+
+def _rank1(*args):
+    return [BLENDER, "-b", "--command", "rank1", *args]
+
+
+@pytest.mark.parametrize("args, what", [
+    (["search", "--n", N61, "--method", "exhaustive"], "exhaustive search n="),
+    (["bake", WOOD, "--n", "262144", "--out", "{out}/wood.exr"], "bake: "),   # numpy, the zip's OpenImageIO
+])
+def test_progress_line_on_a_terminal_then_ctrl_c(user_blender, tmp_path, args, what):
+    args = [arg.replace("{out}", str(tmp_path)) for arg in args]
+    process, master = spawn_on_pty(_rank1(*args), env=user_blender.env, cwd=str(tmp_path))
+    try:
+        seen = read_until(master, [b"ETA"], 120)
+        assert f"rank1: {what}" in seen and "%" in seen and "/s" in seen and "ETA" in seen, seen[-500:]
+        out, rest = ctrl_c(process, master)
+    finally:
+        process.kill()
+        os.close(master)
+    assert process.returncode == 130, rest
+    assert rest.rstrip().split("\r")[-1] == "rank1: interrupted", repr(rest[-300:])
+    assert "Traceback" not in seen + rest and b"rank1" not in out, out
+    assert os.listdir(tmp_path) == []
+
+
+def test_quiet_draws_nothing_on_a_terminal(user_blender, tmp_path):
+    process, master = spawn_on_pty(_rank1("search", "--n", N61, "--method", "exhaustive", "--quiet"),
+                                   env=user_blender.env, cwd=str(tmp_path))
+    try:
+        time.sleep(8)      # Blender started and the search under way
+        seen = read_until(master, [b"%"], 2)
+        _, rest = ctrl_c(process, master)
+    finally:
+        process.kill()
+        os.close(master)
+    assert "%" not in seen + rest and "rank1: interrupted" in rest and process.returncode == 130
+
+
+def test_off_a_terminal_no_line_and_json_stays_clean(user_blender, tmp_path):
+    process = subprocess.Popen(_rank1("search", "--n", N61, "--method", "exhaustive", "--json"),
+                               env=user_blender.env, cwd=str(tmp_path), stdout=subprocess.PIPE,
+                               stderr=subprocess.PIPE, start_new_session=True)
+    time.sleep(8)
+    assert process.poll() is None, process.communicate()
+    os.killpg(process.pid, signal.SIGINT)
+    out, err = process.communicate(timeout=60)
+    assert process.returncode == 130, err
+    assert err.decode().strip().splitlines() == ["rank1: interrupted"], err
+    # Blender's banner is its own; everything rank1 printed is JSON
+    assert [line for line in out.decode().splitlines() if "rank1" in line or line.startswith("{")] == \
+        ['{"error": "interrupted"}'], out
