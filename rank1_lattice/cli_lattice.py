@@ -114,22 +114,48 @@ def run_anisotropic(args):
     yield record
 
 
+SAVE_ROWS = 1 << 20      # the .npy is written this many points at a time, between progress reports
+
+
+def _save_npy(path, array, control):
+    """np.save's bytes (format 1.0, C order), written in blocks that report to
+    `control` and stop on its cancel."""
+    import numpy as np
+
+    from .errors import Cancelled
+    control.report(0, len(array))
+    with open(path, "wb") as stream:
+        np.lib.format.write_array_header_1_0(stream, np.lib.format.header_data_from_array_1_0(array))
+        for start in range(0, len(array), SAVE_ROWS):
+            if control.cancelled:
+                raise Cancelled("points cancelled")
+            stream.write(memoryview(array[start:start + SAVE_ROWS]).cast("B"))
+            control.report(min(len(array), start + SAVE_ROWS))
+
+
+def _points_file(args, control):
+    from .fileio import atomic_output
+    # one C fill, without a Control: the line shows its time only
+    if args.base is not None:
+        control.what = f"points: {args.count} points of the base-{args.base} sequence"
+        array = core.sequence_points(args.count, args.base, args.g, args.dtype)
+    else:
+        control.what = f"points: the {args.n} points of the lattice"
+        array = core.points(args.n, args.g, args.dtype)
+    control.what = f"points: writing {args.out}"
+    with atomic_output(args.out, args.overwrite, "--out", suffix=".npy") as tmp:
+        _save_npy(tmp, array, control)
+    return array
+
+
 def run_points(args):
     if (args.n is None) == (args.base is None):
         raise ParameterError("points needs either --n N (a lattice) or --base B --count N (a sequence)")
-    import numpy as np
-
-    from .fileio import atomic_output, check_output_path
+    from .fileio import check_output_path
     check_output_path(args.out, args.overwrite, "--out")   # refuse before the work
-    if args.base is not None:
-        if args.count is None:
-            raise ParameterError("--count is required with --base (how many sequence points)")
-        array = core.sequence_points(args.count, args.base, args.g, args.dtype)
-    else:
-        array = core.points(args.n, args.g, args.dtype)
-    with atomic_output(args.out, args.overwrite, "--out", suffix=".npy") as tmp:
-        with open(tmp, "wb") as stream:
-            np.save(stream, array)
+    if args.base is not None and args.count is None:
+        raise ParameterError("--count is required with --base (how many sequence points)")
+    array = run_interruptible(_points_file, args)
     yield {"out": args.out, "count": len(array), "dtype": str(array.dtype), "g": list(args.g)}
 
 

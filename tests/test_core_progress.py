@@ -101,6 +101,8 @@ ON_A_TERMINAL = {
     "bake": (["bake", "sample_scenes/wood/wood.png", "--n", "262144", "--out", "{out}/wood.exr"], "bake: "),
     "checkerboard": (CHECKERBOARD, "checkerboard: reference, 100000 spp"),
     "reproduce": (["reproduce", "--out", "{out}/paper", "--n-max", "1000000"], "reproduce: Section 2.1"),
+    # the fill is one C call (its time only); the .npy is written in blocks
+    "points": (["points", "--n", "100000000", "--g", "1,7", "--out", "{out}/points.npy"], "points: writing "),
 }
 
 
@@ -220,3 +222,25 @@ def test_anisotropic_search_reports_a_total(n, method):
     assert all(0 < done <= total for done, total in seen), seen
     if method == "exhaustive":
         assert {total for _, total in seen} == {_divisor_sum(n)}
+
+
+@pytest.mark.parametrize("args", [["--n", "1009", "--g", "1,7"],
+                                  ["--base", "3", "--count", "1000", "--g", "1,5", "--dtype", "float32"],
+                                  ["--base", "2", "--count", "0", "--g", "1,3"]])
+def test_points_written_in_blocks_are_np_save_bytes(args, tmp_path, monkeypatch):
+    import io
+
+    import numpy as np
+
+    from rank1_lattice import cli, cli_lattice, core
+    monkeypatch.setattr(cli_lattice, "SAVE_ROWS", 7)      # many blocks, the last one short
+    out = tmp_path / "points.npy"
+    assert cli.main(["points", *args, "--out", str(out), "--quiet"]) == 0
+    named = dict(zip(args[::2], args[1::2]))
+    g = tuple(int(x) for x in named["--g"].split(","))
+    dtype = named.get("--dtype", "float64")
+    expected = (core.points(int(named["--n"]), g, dtype) if "--n" in named
+                else core.sequence_points(int(named["--count"]), int(named["--base"]), g, dtype))
+    saved = io.BytesIO()
+    np.save(saved, expected)
+    assert out.read_bytes() == saved.getvalue()
