@@ -269,20 +269,20 @@ def main(argv=None):
                         help="run only this section (repeatable); the others keep their rows from OUT/speed.json")
     args = parser.parse_args(argv)
     sections = [name for name in SECTIONS if name in (args.section or SECTIONS)]
-    result = {}
-    if args.section:
-        previous = os.path.join(args.out, "speed.json")
-        if not os.path.exists(previous):
-            parser.error(f"--section keeps the other sections' rows from {previous}, which does not exist: "
-                         "run every section once first")
-        with open(previous, encoding="utf-8") as stream:
-            result = json.load(stream)
+    previous = os.path.join(args.out, "speed.json")
+    if args.section and not os.path.exists(previous):
+        parser.error(f"--section keeps the other sections' rows from {previous}, which does not exist: "
+                     "run every section once first")
     started = time.perf_counter()
     load = " ".join(f"{v:.2f}" for v in os.getloadavg())
     runs = {"startup": startup, "batch": batch, "top": lambda: top_of_range(args.budget),
             "fpylll": fpylll_side_by_side}
-    for name in sections:
-        result[name] = runs[name]()
+    fresh = {name: runs[name]() for name in sections}
+    result = {}
+    if args.section:    # read only now: another section may have been written meanwhile
+        with open(previous, encoding="utf-8") as stream:
+            result = json.load(stream)
+    result.update(fresh)
     meta = result.get("meta", {})
     meta.update(platform=platform.platform(), python=platform.python_version(), cpus=os.cpu_count(), load=load,
                 sections=sections, wall=time.perf_counter() - started)
