@@ -220,3 +220,15 @@ def test_the_cpu_count_is_read_once():
         assert r1.core.check_threads(None) == threads
         r1.search(56)
     assert 1 <= threads <= r1.core.MAX_THREADS
+
+
+def test_the_progress_count_ends_at_the_total_on_two_threads():
+    """The threads report done items under one lock: the last report is the total."""
+    np = pytest.importorskip("numpy")
+    for _ in range(150):
+        control = Control()
+        r1.search_many(range(4, 3000), control=control, threads=2)
+        assert (control.total, control.done) == (2996, 2996)
+        control = Control()
+        r1.min_dist_many(56, np.ones((3000, 2), dtype=np.int64), control=control, threads=2)
+        assert (control.total, control.done) == (3000, 3000)

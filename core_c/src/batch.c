@@ -4,13 +4,14 @@
  * Items are independent and each result goes to its own slot, so the
  * output does not depend on the number of threads. */
 #include <pthread.h>
+#include <stdlib.h>
 #include <time.h>
 
 #include "r1.h"
 
 #define CHUNK 64    /* items per work unit: progress and cancel between units */
 
-typedef struct {
+struct batch_job {
     bool search;            /* else min_dist */
     r1_method method;
     r1_i64 k;
@@ -24,12 +25,20 @@ typedef struct {
     uint64_t *sq_lo;
     double *seconds;
     size_t next;            /* atomic: the next chunk's first item */
-    r1_i64 done;            /* atomic */
+    r1_i64 done;            /* under lock */
     int stop;               /* atomic */
     pthread_mutex_t lock;
     size_t failed;          /* under lock: the smallest failing index */
     r1_status status;
-} batch_job;
+    /* a search batch started in the background (r1_search_many_start) */
+    r1_exact_table *own_table;
+    pthread_cond_t changed; /* with lock: a chunk finished, or a thread stopped */
+    bool *chunk_done;       /* under lock */
+    size_t chunks, prefix;  /* prefix: chunks done in order (the waiter's) */
+    int threads, running;   /* running: under lock */
+    pthread_t ids[R1_MAX_THREADS];
+};
+typedef struct batch_job batch_job;
 
 static double now(void)
 {
@@ -109,12 +118,31 @@ static void *work(void *arg)
                 start = end;
             }
         }
-        r1_i64 done = __atomic_add_fetch(&job->done, (r1_i64)(last - first), __ATOMIC_RELAXED);
-        if (r1_poll(job->control, done)) {
+        /* under the lock, so the Control's count of done items only grows */
+        pthread_mutex_lock(&job->lock);
+        job->done += (r1_i64)(last - first);
+        if (job->chunk_done) {   /* a waiter takes the results chunk by chunk */
+            job->chunk_done[first / CHUNK] = true;
+            pthread_cond_broadcast(&job->changed);
+        }
+        bool cancelled = r1_poll(job->control, job->done);
+        pthread_mutex_unlock(&job->lock);
+        if (cancelled) {
             fail(job, job->count, R1_ECANCELLED);   /* index count: after any real failure */
             return NULL;
         }
     }
+    return NULL;
+}
+
+static void *background(void *arg)
+{
+    batch_job *job = arg;
+    work(job);
+    pthread_mutex_lock(&job->lock);
+    job->running--;
+    pthread_cond_broadcast(&job->changed);
+    pthread_mutex_unlock(&job->lock);
     return NULL;
 }
 
@@ -154,24 +182,100 @@ r1_status r1_min_dist_many(const r1_norm *w, const r1_i64 *n, size_t n_count, co
     return run(&job, threads, failed);
 }
 
+/* A search batch runs on background threads while the caller takes the
+ * results in order as they come (module.c makes the Python records of one
+ * chunk while the threads search the next ones). */
+r1_status r1_search_many_start(r1_method method, const r1_i64 *n, size_t count, r1_i64 k, const r1_norm *w,
+                               int threads, r1_control c, r1_i64 *g, r1_i64 *sq_hi, uint64_t *sq_lo,
+                               r1_i64 *basis, double *seconds, r1_batch **out)
+{
+    *out = NULL;
+    if (c)
+        c[2] = (r1_i64)count;   /* the total already while the table is made */
+    r1_exact_table *table = NULL;
+    if (method == R1_EXACT) {
+        r1_status s = r1_exact_table_make(w, n, count, c, &table);
+        if (s != R1_OK)
+            return s;
+    }
+    batch_job *job = calloc(1, sizeof *job);
+    size_t chunks = (count + CHUNK - 1) / CHUNK;
+    bool *chunk_done = calloc(chunks + 1, sizeof *chunk_done);
+    if (!job || !chunk_done) {
+        free(job);
+        free(chunk_done);
+        r1_exact_table_free(table);
+        return R1_ENOMEM;
+    }
+    *job = (batch_job){.search = true, .method = method, .k = k, .w = w, .table = table, .n = n,
+                       .n_count = count, .count = count, .control = c, .g_out = g, .sq_hi = sq_hi,
+                       .sq_lo = sq_lo, .basis = basis, .seconds = seconds, .own_table = table,
+                       .chunk_done = chunk_done, .chunks = chunks};
+    pthread_mutex_init(&job->lock, NULL);
+    pthread_cond_init(&job->changed, NULL);
+    if (threads < 1)
+        threads = 1;
+    if (threads > R1_MAX_THREADS)
+        threads = R1_MAX_THREADS;
+    if ((size_t)threads > chunks)
+        threads = chunks > 0 ? (int)chunks : 0;
+    job->running = threads;   /* before any thread runs: each counts itself out */
+    for (int i = 0; i < threads; i++) {
+        if (pthread_create(&job->ids[job->threads], NULL, background, job) == 0) {
+            job->threads++;
+        } else {
+            pthread_mutex_lock(&job->lock);
+            job->running--;
+            pthread_mutex_unlock(&job->lock);
+        }
+    }
+    if (job->threads == 0)
+        work(job);   /* no thread could start (or nothing to do): all of it here */
+    *out = job;
+    return R1_OK;
+}
+
+size_t r1_batch_wait(r1_batch *job, size_t upto)
+{
+    if (upto > job->count)
+        upto = job->count;
+    pthread_mutex_lock(&job->lock);
+    for (;;) {
+        while (job->prefix < job->chunks && job->chunk_done[job->prefix])
+            job->prefix++;
+        size_t ready = job->prefix * CHUNK < job->count ? job->prefix * CHUNK : job->count;
+        if (ready >= upto || job->running == 0 || __atomic_load_n(&job->stop, __ATOMIC_RELAXED)) {
+            pthread_mutex_unlock(&job->lock);
+            return ready;
+        }
+        pthread_cond_wait(&job->changed, &job->lock);
+    }
+}
+
+r1_status r1_batch_finish(r1_batch *job, size_t *failed)
+{
+    for (int i = 0; i < job->threads; i++)
+        pthread_join(job->ids[i], NULL);
+    pthread_cond_destroy(&job->changed);
+    pthread_mutex_destroy(&job->lock);
+    r1_status s = job->status;
+    *failed = job->failed;
+    r1_exact_table_free(job->own_table);
+    free(job->chunk_done);
+    free(job);
+    return s;
+}
+
 r1_status r1_search_many(r1_method method, const r1_i64 *n, size_t count, r1_i64 k, const r1_norm *w,
                          int threads, r1_control c, r1_i64 *g, r1_i64 *sq_hi, uint64_t *sq_lo,
                          r1_i64 *basis, double *seconds, size_t *failed)
 {
-    r1_exact_table *table = NULL;
-    if (c)
-        c[2] = (r1_i64)count;   /* the total already while the table is made */
-    if (method == R1_EXACT) {
-        r1_status s = r1_exact_table_make(w, n, count, c, &table);
-        if (s != R1_OK) {
-            *failed = 0;
-            return s;
-        }
-    }
-    batch_job job = {.search = true, .method = method, .k = k, .w = w, .table = table, .n = n,
-                     .n_count = count, .count = count, .control = c, .g_out = g, .sq_hi = sq_hi,
-                     .sq_lo = sq_lo, .basis = basis, .seconds = seconds};
-    r1_status s = run(&job, threads, failed);
-    r1_exact_table_free(table);
-    return s;
+    r1_batch *job;
+    *failed = 0;
+    r1_status s = r1_search_many_start(method, n, count, k, w, threads, c, g, sq_hi, sq_lo, basis, seconds,
+                                       &job);
+    if (s != R1_OK)
+        return s;
+    r1_batch_wait(job, count);
+    return r1_batch_finish(job, failed);
 }

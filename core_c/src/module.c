@@ -494,26 +494,26 @@ static PyObject *search_record(PyObject *cls, allocfunc alloc, PyObject *names, 
     return record;
 }
 
-static PyObject *search_records(PyObject *cls, PyObject *names, PyObject *const shared[3], const r1_i64 *ns,
-                                Py_ssize_t count, const r1_i64 *g, const r1_i64 *hi, const uint64_t *lo,
-                                const r1_i64 *basis, const double *seconds)
+/* Records [first, last) of a batch into list (cls instances, see search_record). */
+static bool search_records(PyObject *list, PyObject *cls, allocfunc alloc, PyObject *names,
+                           PyObject *const shared[3], const r1_i64 *ns, Py_ssize_t count, Py_ssize_t first,
+                           Py_ssize_t last, const r1_i64 *out)
 {
-    allocfunc alloc = (allocfunc)PyType_GetSlot((PyTypeObject *)cls, Py_tp_alloc);
-    if (!alloc)
-        return PyErr_Format(PyExc_TypeError, "search_many: cls has no tp_alloc");
-    PyObject *list = PyList_New(count);
+    const r1_i64 *g = out, *hi = out + 2 * count, *basis = out + 4 * count;
+    const uint64_t *lo = (const uint64_t *)(out + 3 * count);
+    const double *seconds = (const double *)(out + 8 * count);
     /* the records hold no reference cycles: collections while they are made
      * would only traverse them (a tenth of the time) */
     int collecting = PyGC_Disable();
-    for (Py_ssize_t i = 0; list && i < count; i++) {
+    bool ok = true;
+    for (Py_ssize_t i = first; ok && i < last; i++) {
         PyObject *record = search_record(cls, alloc, names, shared, ns[i], g + 2 * i, hi[i], lo[i],
                                          basis + 4 * i, seconds[i]);
-        if (!record || PyList_SetItem(list, i, record) < 0)
-            Py_CLEAR(list);
+        ok = record && PyList_SetItem(list, i, record) == 0;
     }
     if (collecting)
         PyGC_Enable();
-    return list;
+    return ok;
 }
 
 /* search_many(n, count, method, k, x, y, threads, control, out).  out is
@@ -554,30 +554,51 @@ static PyObject *py_search_many(PyObject *self, PyObject *args)
         PyBuffer_Release(&nv);
         return NULL;
     }
-    PyObject *result = NULL;
+    PyObject *result = NULL, *list = NULL;
+    allocfunc alloc = records ? (allocfunc)PyType_GetSlot((PyTypeObject *)cls, Py_tp_alloc) : NULL;
     const r1_i64 *ns = nv.buf;
     /* the outputs: g (2), sq_hi, sq_lo, basis (4), seconds per item */
     r1_i64 *out = !records ? ov.buf : count ? PyMem_Malloc((size_t)count * 9 * sizeof *out) : NULL;
-    if (records && count && !out)
-        PyErr_NoMemory();
-    else if (check_ns(ns, count) && get_control(control_obj, &hold, &control)) {
+    if (records && ((count && !out) || !alloc || !(list = PyList_New(count)))) {
+        if (!PyErr_Occurred())
+            PyErr_NoMemory();
+    } else if (check_ns(ns, count) && get_control(control_obj, &hold, &control)) {
         r1_i64 *g = out, *hi = out + 2 * count, *basis = out + 4 * count;
         uint64_t *lo = (uint64_t *)(out + 3 * count);
         double *seconds = (double *)(out + 8 * count);
         size_t failed = 0;
+        r1_batch *batch;
         r1_status s;
         Py_BEGIN_ALLOW_THREADS
-        s = r1_search_many((r1_method)method, ns, (size_t)count, k, &w, (int)threads, control, g, hi, lo,
-                           basis, seconds, &failed);
+        s = r1_search_many_start((r1_method)method, ns, (size_t)count, k, &w, (int)threads, control, g, hi, lo,
+                                 basis, seconds, &batch);
         Py_END_ALLOW_THREADS
+        bool ok = true;
+        if (s == R1_OK) {
+            /* the records of each chunk while the threads search the next ones */
+            Py_ssize_t built = 0;
+            while (ok && built < count) {
+                size_t ready;
+                Py_BEGIN_ALLOW_THREADS
+                ready = r1_batch_wait(batch, records ? (size_t)built + 1 : (size_t)count);
+                Py_END_ALLOW_THREADS
+                if ((Py_ssize_t)ready <= built)
+                    break;   /* stopped: finish says why */
+                ok = !records || search_records(list, cls, alloc, names, shared, ns, count, built,
+                                                (Py_ssize_t)ready, out);
+                built = (Py_ssize_t)ready;
+            }
+            Py_BEGIN_ALLOW_THREADS
+            s = r1_batch_finish(batch, &failed);
+            Py_END_ALLOW_THREADS
+        }
         release_control(&hold);
         if (s != R1_OK)
             batch_error(s, failed, "search_many");
-        else if (records)
-            result = search_records(cls, names, shared, ns, count, g, hi, lo, basis, seconds);
-        else
-            result = Py_NewRef(Py_None);
+        else if (ok)
+            result = records ? Py_NewRef(list) : Py_NewRef(Py_None);
     }
+    Py_XDECREF(list);
     if (records)
         PyMem_Free(out);
     else

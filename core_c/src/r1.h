@@ -149,6 +149,16 @@ r1_status r1_min_dist_many(const r1_norm *w, const r1_i64 *n, size_t n_count, co
 r1_status r1_search_many(r1_method method, const r1_i64 *n, size_t count, r1_i64 k, const r1_norm *w,
                          int threads, r1_control c, r1_i64 *g, r1_i64 *sq_hi, uint64_t *sq_lo,
                          r1_i64 *basis, double *seconds, size_t *failed);
+/* The same, taken as it comes: start runs the items on background threads,
+ * wait blocks until the first `upto` items are done (or the batch stopped)
+ * and returns how many leading items are done, finish joins, frees and
+ * gives the batch's status. */
+typedef struct batch_job r1_batch;
+r1_status r1_search_many_start(r1_method method, const r1_i64 *n, size_t count, r1_i64 k, const r1_norm *w,
+                               int threads, r1_control c, r1_i64 *g, r1_i64 *sq_hi, uint64_t *sq_lo,
+                               r1_i64 *basis, double *seconds, r1_batch **out);
+size_t r1_batch_wait(r1_batch *b, size_t upto);
+r1_status r1_batch_finish(r1_batch *b, size_t *failed);
 
 /* ---- batch_exact.c: the exact search for a batch of n from one shared table ---- */
 typedef struct r1_exact_table r1_exact_table;
