@@ -121,10 +121,10 @@ def main(argv=None):
         progress.configure(quiet="--quiet" in argv)
         args = parse(argv)
         if args.json:
-            import json
+            from .json_line import dumps
         for record in args.handler(args):
             if args.json:
-                print(json.dumps(record), flush=True)
+                print(dumps(record), flush=True)
             else:
                 _print_human(record, sys.stdout)
         return 0
@@ -136,8 +136,8 @@ def main(argv=None):
         return exit_.code or 0
     print(message if message.startswith(PROGRAM) else f"{PROGRAM}: {message}", file=sys.stderr)
     if want_json:
-        import json
-        print(json.dumps({"error": message}), flush=True)
+        from .json_line import dumps
+        print(dumps({"error": message}), flush=True)
     return status
 
 

@@ -14,7 +14,7 @@ import sys
 
 import pytest
 
-from rank1_lattice import cli, cli_fast, cli_lattice
+from rank1_lattice import cli, cli_fast, cli_lattice, json_line
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -147,8 +147,9 @@ SMALL = {
 
 
 @pytest.mark.parametrize("name", SMALL)
-def test_a_small_command_imports_only_what_it_needs(name):
-    done = subprocess.run([sys.executable, "-c", PROBE, *SMALL[name]], cwd=ROOT, capture_output=True,
+@pytest.mark.parametrize("json_flag", [[], ["--json"]])
+def test_a_small_command_imports_only_what_it_needs(name, json_flag):
+    done = subprocess.run([sys.executable, "-c", PROBE, *SMALL[name], *json_flag], cwd=ROOT, capture_output=True,
                           text=True, timeout=60)
     assert done.returncode == 0, done.stderr
     assert done.stderr.splitlines()[-1] == "IMPORTED []", done.stderr
@@ -161,3 +162,14 @@ def test_points_imports_numpy_and_no_argparse(tmp_path):
     assert done.returncode == 0, done.stderr
     assert "'numpy'" in done.stderr and "'argparse'" not in done.stderr, done.stderr
     assert json.loads(done.stdout)["count"] == 56
+
+
+@pytest.mark.parametrize("value", [
+    {"n": 101, "g": [10, 3], "basis": [[-10, -3], [-7, 8]], "min_dist": 0.10336937137535199, "aspect": "1:1",
+     "k": None, "ok": True, "no": False, "tuple": (1, 2), "empty": [], "nested": {}, "big": 2**70},
+    {"error": "rank1 search: --n must be an integer in 1..9223372036854775807, got '٥'"},  # to json.dumps
+    {"x": float("nan")}, {"x": float("inf")}, {"x": -0.0}, {"x": 1e-300}, {"x": 1e22},
+    {"s": 'a"b'}, {"s": "a\\b"}, {"s": "tab\t"}, {"s": "\x7f"}, {1: "int key"}, [1, [None, "x"]], "text", 7,
+])
+def test_json_line_writes_what_json_dumps_writes(value):
+    assert json_line.dumps(value) == json.dumps(value)
