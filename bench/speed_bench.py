@@ -35,7 +35,7 @@ STARTUP = {
     "mindist": (["mindist", "--n", "56", "--g", "4,7"], 0.025),
     "sequence": (["sequence", "--base", "3", "--m-max", "7"], 0.025),
     "anisotropic": (["anisotropic", "--n", "56", "--angle", "303", "--width", "0.3"], 0.025),
-    "search --json": (["search", "--n", "56", "--json"], None),            # json imports re
+    "search --json": (["search", "--n", "56", "--json"], 0.025),
     "points": (["points", "--n", "56", "--g", "1,17", "--out", "{tmp}/p.npy", "--overwrite"], None),  # numpy
 }
 PYCACHE = os.path.join(ROOT, "build", "bench-pycache")
@@ -127,11 +127,14 @@ def batch():
         return [(r.n, r.g, r.min_dist_sq, r.basis) for r in results]
     for ns, name in ((range(4, 20004), "range(4, 20004)"), (range(10**6, 10**6 + 2000), "range(10^6, 10^6 + 2000)")):
         loop_wall, _, loop = timed(lambda: [r1.search(n) for n in ns], repeats=2)
-        for threads in (1, 2):
-            wall, _, many = timed(lambda: r1.search_many(ns, threads=threads), repeats=3)
-            rows.append({"call": f"search_many({name}), exact, {threads} thread(s)", "seconds": wall,
-                         "baseline": "search in a Python loop", "baseline_seconds": loop_wall,
-                         "speedup": loop_wall / wall, "equal": fields(many) == fields(loop), "target": 10.0})
+        for columns in (False, True):
+            for threads in (1, 2):
+                wall, _, many = timed(lambda: r1.search_many(ns, threads=threads, columns=columns), repeats=3)
+                got = [many[i] for i in range(len(many))] if columns else many
+                rows.append({"call": f"search_many({name}{', columns=True' if columns else ''}), exact, "
+                                     f"{threads} thread(s)", "seconds": wall,
+                             "baseline": "search in a Python loop", "baseline_seconds": loop_wall,
+                             "speedup": loop_wall / wall, "equal": fields(got) == fields(loop), "target": 10.0})
     for row in rows:
         row["load"] = load   # other work on the machine slows the loop and the batch alike
     return rows
