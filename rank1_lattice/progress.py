@@ -102,3 +102,34 @@ class Line:
 
 def line_for(control):
     return Line(control)
+
+
+def drawn(control):
+    """`with drawn(control):` draws the Control from a second thread while
+    the body works on this one, where Ctrl-C raises at once: for work that
+    has no cancel check for a worker to reach (run_interruptible's way)."""
+    return _Drawn(control)
+
+
+class _Drawn:
+    def __init__(self, control):
+        self.line = line_for(control)
+
+    def __enter__(self):
+        if self.line.active:
+            import threading    # here only: the lattice commands start without it
+            self.stop = threading.Event()
+            self.drawer = threading.Thread(target=self._draw, daemon=True)
+            self.drawer.start()
+        return self.line.control
+
+    def _draw(self):
+        while not self.stop.wait(MIN_INTERVAL / 2):
+            self.line.update()
+
+    def __exit__(self, *exc):
+        if self.line.active:
+            self.stop.set()
+            self.drawer.join()
+            self.line.close()
+        return False

@@ -19,13 +19,11 @@ the command line's progress line (docs/speed.md#progress-and-ctrl-c).  The
 work stays on the main thread, where Ctrl-C raises at once, and a second
 thread draws the line; the records are printed after the line is gone.
 """
-import contextlib
 import math
 import os
 import random
-import threading
 
-from . import core
+from . import core, progress
 from .cli import integer, positive_int
 from .control import Control
 from .fileio import atomic_output, check_output_path, make_output_folder
@@ -75,34 +73,9 @@ def reproduce_command(args):
         if os.path.exists(path):
             check_output_path(path, args.overwrite, "--out")
     control = Control("reproduce")
-    with _drawn(control):
+    with progress.drawn(control):
         records = list(reproduce(folder, args.n_max, args.figure4_samples, args.overwrite, control))
     yield from records
-
-
-@contextlib.contextmanager
-def _drawn(control):
-    """Draw `control` as the progress line from a second thread while the
-    body works (nothing where the line is off: not a terminal, or --quiet)."""
-    from . import progress
-    line = progress.line_for(control)
-    if not line.active:
-        yield
-        return
-    stop = threading.Event()
-
-    def draw():
-        while not stop.wait(progress.MIN_INTERVAL / 2):
-            line.update()
-
-    drawer = threading.Thread(target=draw, daemon=True)
-    drawer.start()
-    try:
-        yield
-    finally:
-        stop.set()
-        drawer.join()
-        line.close()
 
 
 def _stage(control, what, total=0):
