@@ -128,6 +128,23 @@ def test_progress_line_on_a_terminal_then_ctrl_c(name, folders):
     assert _written(folders) == [], _written(folders)
 
 
+def test_scatter_line_says_what_and_for_how_long(folders):
+    """scatter's work runs in a child Blender that reports nothing back: no fraction, the time only."""
+    _sphere_scene(folders)
+    args = _args(["scatter", "{in}/sphere.blend", "--object", "Sphere", "--count", "6000000",
+                  "--out", "{out}/scatter.blend"], folders)
+    process, master = spawn_on_pty(_command(args), cwd=ROOT)
+    try:
+        seen = read_until(master, [b"elapsed"], 90)
+        assert "rank1: scatter: 6000000 points on Sphere" in seen and "elapsed" in seen, seen[-300:]
+        out, rest = ctrl_c(process, master)
+    finally:
+        process.kill()
+        os.close(master)
+    assert process.returncode == 130 and rest.rstrip().split("\r")[-1] == "rank1: interrupted", repr(rest[-200:])
+    assert "Traceback" not in seen + rest and out == b"" and _written(folders) == [], _written(folders)
+
+
 def test_quiet_draws_nothing_on_a_terminal():
     process, master = spawn_on_pty(_command(["search", "--n", N61, "--method", "exhaustive", "--quiet"]), cwd=ROOT)
     try:

@@ -13,9 +13,10 @@ import subprocess
 import sys
 import tempfile
 
-from .. import fileio
+from .. import fileio, progress
 from ..blender.bpy_process import blender_command
 from ..cli import int_pair, positive_int
+from ..control import Control
 from ..errors import ParameterError
 from .placement import DOMAINS, MAX_REPEAT, NORMALS
 
@@ -76,7 +77,10 @@ def run(args):
             "placement": "AREA" if args.area else "UV", "kind": "SEQUENCE" if args.sequence else "LATTICE",
             "g": list(args.g) if args.g else None, "base": args.base, "uv_map": args.uv_map,
             "domain": args.domain, "repeat": args.repeat, "normals": args.normals, "instances": args.instances}
-    with fileio.atomic_output(args.out, args.overwrite, "--out", suffix=".blend") as temporary:
+    # the child reports nothing back while it works: the line says what and for how long
+    control = Control(f"scatter: {args.count} points on {args.object} in a child Blender")
+    with fileio.atomic_output(args.out, args.overwrite, "--out", suffix=".blend") as temporary, \
+            progress.drawn(control):
         spec["out"] = temporary
         answer = run_job(spec)
     answer["out"] = os.path.abspath(args.out)
