@@ -34,7 +34,8 @@ struct batch_job {
     r1_exact_table *own_table;
     pthread_cond_t changed; /* with lock: a chunk finished, or a thread stopped */
     bool *chunk_done;       /* under lock */
-    size_t chunks, prefix;  /* prefix: chunks done in order (the waiter's) */
+    size_t chunks, prefix;  /* under lock; prefix: the leading chunks done */
+    size_t want;            /* under lock: the prefix a waiter waits for (0: none waits) */
     int threads, running;   /* running: under lock */
     pthread_t ids[R1_MAX_THREADS];
 };
@@ -123,7 +124,10 @@ static void *work(void *arg)
         job->done += (r1_i64)(last - first);
         if (job->chunk_done) {   /* a waiter takes the results chunk by chunk */
             job->chunk_done[first / CHUNK] = true;
-            pthread_cond_broadcast(&job->changed);
+            while (job->prefix < job->chunks && job->chunk_done[job->prefix])
+                job->prefix++;
+            if (job->want && job->prefix >= job->want)
+                pthread_cond_broadcast(&job->changed);   /* only once the waiter has its chunks */
         }
         bool cancelled = r1_poll(job->control, job->done);
         pthread_mutex_unlock(&job->lock);
@@ -241,13 +245,13 @@ size_t r1_batch_wait(r1_batch *job, size_t upto)
         upto = job->count;
     pthread_mutex_lock(&job->lock);
     for (;;) {
-        while (job->prefix < job->chunks && job->chunk_done[job->prefix])
-            job->prefix++;
         size_t ready = job->prefix * CHUNK < job->count ? job->prefix * CHUNK : job->count;
         if (ready >= upto || job->running == 0 || __atomic_load_n(&job->stop, __ATOMIC_RELAXED)) {
+            job->want = 0;
             pthread_mutex_unlock(&job->lock);
             return ready;
         }
+        job->want = (upto + CHUNK - 1) / CHUNK;
         pthread_cond_wait(&job->changed, &job->lock);
     }
 }
