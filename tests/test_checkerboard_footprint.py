@@ -207,9 +207,43 @@ def test_projection_discrepancy_against_a_dense_scan():
         assert value == pytest.approx(np.abs(empirical - area_below(unit, c)).max(), abs=3e-3)
 
 
+def test_projection_l2_against_a_dense_scan():
+    rng = np.random.default_rng(6)
+    points = rng.random((20, 2))
+    normals = np.concatenate([rng.normal(size=(4, 2)), [[1.0, 0.0], [0.0, -1.0]]])
+    got = edges.projection_l2(points, normals)
+    for normal, value in zip(normals, got):
+        unit = normal / np.linalg.norm(normal)
+        span = abs(unit[0]) + abs(unit[1])
+        shift = -min(unit[0], 0.0) - min(unit[1], 0.0)
+        c = (np.arange(20000) + 0.5) / 20000 * span           # a midpoint scan (the trapezoid is tested above)
+        empirical = (points @ unit + shift <= c[:, None]).mean(axis=1)
+        area = edges.trapezoid_cdf(c, abs(unit[0]), abs(unit[1]))
+        assert value == pytest.approx(((empirical - area) ** 2).mean() * span, rel=1e-3)
+
+
+def test_one_edge_at_a_random_offset_has_the_l2_score_as_its_expected_squared_error():
+    """The single-edge score is what it claims: a straight edge of normal a (|a_x| + |a_y| <= 1, so at
+    most one crosses) at a uniformly random phase of the square wave gives a squared error of the
+    points' mean whose expectation is 4·|a|·L."""
+    points = samplers.lattice_points(16, rl.search(16).g)
+    a = np.array([0.3, -0.5])
+    norm, low = np.linalg.norm(a), min(a[0], 0.0) + min(a[1], 0.0)          # a·u over the pixel: [low, low + 0.8]
+    phases = (np.arange(20000) + 0.5) / 20000 * 2.0                      # the square wave's period is 2
+    wave = lambda value: 1.0 - 2.0 * (np.floor(value) % 2)
+    start = wave(phases + low)                                            # the wave where a·u is lowest
+    edge = (np.floor(phases + low) + 1 - phases - low) / norm              # the next edge, along a/|a| from there
+    exact = start * (2.0 * edges.trapezoid_cdf(edge, abs(a[0]) / norm, abs(a[1]) / norm) - 1.0)   # the box filter's
+    errors = wave(points @ a + phases[:, None]).mean(axis=1) - exact
+    expected = 4.0 * norm * edges.projection_l2(points, a[None])[0]
+    assert (errors ** 2).mean() == pytest.approx(expected, rel=0.05)
+
+
 def edge_score(points, jacobian):
-    """Σ_i |a_i|·D_i² of one point set for one Jacobian (3, 2), from the definition, with each
-    normal a_i turned to the centre of its direction bin (as the sampler quantises it)."""
+    """The score of one point set for one Jacobian (3, 2), from the definition: Σ_i |a_i|·L_i where at
+    most one edge of each family crosses the pixel, else Σ_i |a_i|·D_i², with each normal a_i turned
+    to the centre of its direction bin (as the sampler quantises it)."""
+    single = all(abs(x) + abs(y) <= 1.0 for x, y in jacobian)
     total = 0.0
     for x, y in jacobian:
         weight = math.hypot(x, y)
@@ -220,7 +254,8 @@ def edge_score(points, jacobian):
             centre = (math.floor(diamond * edges.EDGE_ANGLE_BINS / 2 + 0.5) % edges.EDGE_ANGLE_BINS) * 2 / \
                 edges.EDGE_ANGLE_BINS
             normal = np.array([[1 - centre, centre if centre <= 1 else 2 - centre]])
-            total += weight * edges.projection_discrepancy(points, normal)[0] ** 2
+            total += weight * (edges.projection_l2(points, normal)[0] if single
+                               else edges.projection_discrepancy(points, normal)[0] ** 2)
     return total
 
 
@@ -245,9 +280,10 @@ def test_a_line_of_points_measures_edges_across_it_and_not_along_it():
     jacobian = np.array([[[0.0, 3.0], [0.0, 0.0], [0.0, 0.0]]])   # edges of one family, normal along y
     profiles = edges.DiscrepancyProfiles()
     for scale in (1.0, 2.0):
-        weights, bins = edges.edge_rows(np.moveaxis(scale * jacobian, 0, -1))     # planes (3, 2, P)
+        weights, bins, single = edges.edge_rows(np.moveaxis(scale * jacobian, 0, -1))     # planes (3, 2, P)
         assert weights.shape == (1, 1)                            # the zero rows are no edges
-        score = profiles.scores([("line", line)], np.zeros((1, 1), dtype=np.int64), weights, bins)[0, 0]
+        assert not single[0]                                      # 3 or 6 edges cross the pixel: the bound
+        score = profiles.scores([("line", line)], np.zeros((1, 1), dtype=np.int64), weights, bins, single)[0, 0]
         assert score == pytest.approx(scale * 3.0 / 32 ** 2)
 
 
@@ -277,7 +313,7 @@ def test_the_footprint_sampler_picks_the_lowest_scoring_candidate():
     directions = direction_bin(np.nan_to_num(footprints.angle)).ravel()
     jacobians = footprints.jacobian.reshape(-1, 3, 2)
     offsets = pattern.offsets(0, keys.size)
-    checked = 0
+    checked, single = 0, 0
     for pixel in np.flatnonzero(keys >= 0)[::5]:
         candidates = [rl.search(n).g, projected_lattice(n, *divmod(int(keys[pixel]), MAX_RATIO_BIN + 1)).g,
                       rl.anisotropic_search(n, 0.0, angle=directions[pixel] * 2.0).g]
@@ -285,7 +321,8 @@ def test_the_footprint_sampler_picks_the_lowest_scoring_candidate():
         chosen_score = edge_score(offsets[:, pixel].T.astype(np.float64), jacobians[pixel])
         assert chosen_score == pytest.approx(min(scores), rel=1e-5)
         checked += 1
-    assert checked > 10
+        single += all(abs(x) + abs(y) <= 1.0 for x, y in jacobians[pixel])
+    assert checked > 10 and 0 < single < checked              # both scores were checked
     again = samplers.make("footprint", n, 0, prepared.centre)
     np.testing.assert_array_equal(again.offsets(0, keys.size), offsets)
     assert again.generators == pattern.generators

@@ -4,22 +4,28 @@ The checker is a product of square waves in the texture's x, y and z: its
 edges are the lines where a texture coordinate (times the scale) crosses an
 integer.  Inside one pixel they are, to first order, straight lines whose
 normal on the image is the gradient a_i = ∇tex_i, row i of the footprint's
-Jacobian J (footprint.py); about |a_i| of them cross the pixel.  A point
-set measures the area on either side of such an edge exactly when its
-projections onto a_i are spread as the pixel's area is: the projection of
-the unit square onto a unit direction (p, q) is the sum of two uniform
-variables on [0, |p|] and [0, |q|], a trapezoid.  The error of one edge is
-at most the star discrepancy D_i of the projections against that trapezoid,
-so the score of a point set is
+Jacobian J (footprint.py); about |a_i| of them cross the pixel per unit of
+its width along a_i.  A point set measures the area on either side of such
+an edge exactly when its projections onto a_i are spread as the pixel's
+area is: the projection of the unit square onto a unit direction (p, q) is
+the sum of two uniform variables on [0, |p|] and [0, |q|], a trapezoid with
+CDF F.  With F_N the projections' empirical CDF, an edge at offset c makes
+the error F_N(c) - F(c).  Two scores follow, by how many edges can cross:
 
-    Σ_i |a_i| · D_i²,
+- at most one edge of each family (tex_i changes by |a_ix| + |a_iy| <= 1
+  across the pixel): the edge's offset is uniform over the projected span,
+  and it is there with probability |a_i| per unit of offset, so the
+  expected squared error is 4·|a_i|·∫(F_N - F)² exactly, to first order.
+  The score is Σ_i |a_i|·L_i, L_i = ∫(F_N - F)² (the 4 is common to every
+  candidate);
+- more edges: their errors add up with alternating signs and the checker's
+  families multiply into corners, which the one-edge average no longer
+  describes; the score is the bound Σ_i |a_i|·D_i², D_i the star
+  discrepancy sup |F_N - F| (each edge's error is at most D_i).
 
-the expected number of edges of each family times the square of its worst
-error.  Scaling J scales every score alike: only J's shape decides which
-point set scores lower.
-
-D_i depends on the direction of a_i alone, so each point set has one
-discrepancy profile over EDGE_ANGLE_BINS directions (DiscrepancyProfiles),
+Scaling J keeps which point set scores lower among pixels of one kind.
+L_i and D_i depend on the direction of a_i alone, so each point set has one
+profile of each over EDGE_ANGLE_BINS directions (DiscrepancyProfiles),
 filled where first needed and kept; a pixel's score is then two or three
 table look-ups per candidate instead of sorting its projections.
 """
@@ -42,27 +48,63 @@ def trapezoid_cdf(c, p, q):
     return np.where(flat, c / high, trapezoid)
 
 
-def projection_discrepancy(points, normals):
-    """Star discrepancy of points (n, 2) in [0, 1)² projected onto each of normals (K, 2) (nonzero),
-    against the projected area of the unit square: (K,)."""
+def _projections(points, normals):
+    """Sorted projections (n, K) of points onto the unit normals, reflected into [0, |p| + |q|],
+    and the unit normals (K, 2)."""
     unit = normals / np.linalg.norm(normals, axis=-1, keepdims=True)
     # reflect the axes with negative components, so every projection lies in [0, |p| + |q|]
     projections = points @ unit.T - np.minimum(unit[:, 0], 0.0) - np.minimum(unit[:, 1], 0.0)
     projections.sort(axis=0)
+    return projections, unit
+
+
+def projection_discrepancy(points, normals):
+    """Star discrepancy of points (n, 2) in [0, 1)² projected onto each of normals (K, 2) (nonzero),
+    against the projected area of the unit square: (K,)."""
+    projections, unit = _projections(points, normals)
     cdf = trapezoid_cdf(projections, np.abs(unit[:, 0]), np.abs(unit[:, 1]))
     n = len(points)
     rank = np.arange(1, n + 1, dtype=np.float64)[:, None]
     return np.maximum(rank / n - cdf, cdf - (rank - 1) / n).max(axis=0)
 
 
+# 3-point Gauss-Legendre on [-1, 1]: exact for the degree-4 pieces of (F_N - F)².
+_GAUSS_NODES = np.array([-np.sqrt(0.6), 0.0, np.sqrt(0.6)])
+_GAUSS_WEIGHTS = np.array([5.0, 8.0, 5.0]) / 9.0
+
+
+def projection_l2(points, normals):
+    """∫ (F_N - F)² dc over the projected span [0, |p| + |q|] of points (n, 2) projected onto each of
+    normals (K, 2) (nonzero), F the projected area of the unit square: (K,).  Exact up to rounding:
+    between the projections and the trapezoid's corners F_N is constant and F a polynomial of degree
+    at most 2, so each piece is integrated exactly by three Gauss-Legendre nodes."""
+    projections, unit = _projections(points, normals)
+    p, q = np.abs(unit[:, 0]), np.abs(unit[:, 1])
+    n, k = projections.shape
+    corners = np.stack([np.zeros(k), np.minimum(p, q), np.maximum(p, q), p + q])
+    knots = np.concatenate([projections, corners])                                 # (n + 4, K)
+    order = np.argsort(knots, axis=0, kind="stable")
+    knots = np.take_along_axis(knots, order, axis=0)
+    below = np.cumsum(order < n, axis=0)[:-1] / n          # F_N on each piece: projections at or left of it
+    half = 0.5 * (knots[1:] - knots[:-1])
+    middle = 0.5 * (knots[1:] + knots[:-1])
+    total = np.zeros(k)
+    for node, weight in zip(_GAUSS_NODES, _GAUSS_WEIGHTS):
+        error = below - trapezoid_cdf(middle + node * half, p, q)
+        total += weight * (half * error * error).sum(axis=0)
+    return total
+
+
 def edge_rows(gradients, bins=EDGE_ANGLE_BINS):
     """The edge families that cross some pixel (a ground plane has no z edges), from gradients
     (3, 2, P) (rows a_i of J as planes): weights |a_i| (F, P) and the direction bin of each
-    normal a_i over 180 degrees (F, P), see direction_bins."""
+    normal a_i over 180 degrees (F, P), see direction_bins; and whether at most one edge of each
+    family crosses the pixel (P,): tex_i changes by |a_ix| + |a_iy| across it."""
     x, y = gradients[:, 0], gradients[:, 1]
     weights = np.sqrt(x * x + y * y)
     families = np.flatnonzero((weights > 0).any(axis=1))
-    return weights[families], direction_bins(x[families], y[families], bins)
+    x, y = x[families], y[families]
+    return weights[families], direction_bins(x, y, bins), (np.abs(x) + np.abs(y) <= 1.0).all(axis=0)
 
 
 def direction_bins(x, y, bins=EDGE_ANGLE_BINS):
@@ -85,36 +127,48 @@ def bin_normals(direction_bins, bins=EDGE_ANGLE_BINS):
 
 
 class DiscrepancyProfiles:
-    """D(θ) of point sets at every angle bin, computed where first asked and kept.
+    """D(θ) and L(θ) of point sets at every angle bin, computed where first asked and kept.
 
-    A point set's discrepancy against an edge depends on the edge's normal
-    direction only, and is the same for θ and θ + 180 degrees (the
-    trapezoid is symmetric), so one profile per point set serves every
-    pixel and every image: it is a property of the lattice, cached like its
-    search.  Keys name the point set (the caller's (n, g, centred)).
+    A point set's discrepancy and L2 error against an edge depend on the
+    edge's normal direction only, and are the same for θ and θ + 180
+    degrees (the trapezoid is symmetric), so one profile of each per point
+    set serves every pixel and every image: it is a property of the
+    lattice, cached like its search.  Keys name the point set (the caller's
+    (n, g, centred)).
     """
+    MEASURES = {"star": projection_discrepancy, "l2": projection_l2}
+
     def __init__(self, bins=EDGE_ANGLE_BINS):
         self.bins = bins
         self._profiles = {}
 
-    def table(self, point_sets, needed):
-        """(E, bins) profiles of point_sets [(key, points or a callable giving them)], with at
-        least the bins marked in needed (E, bins) computed (others may be nan)."""
+    def table(self, point_sets, needed, measure="star"):
+        """(E, bins) profiles ("star": D, "l2": L) of point_sets [(key, points or a callable giving
+        them)], with at least the bins marked in needed (E, bins) computed (others may be nan)."""
+        function = self.MEASURES[measure]
         out = np.empty((len(point_sets), self.bins))
         for row, (key, points) in enumerate(point_sets):
-            profile = self._profiles.setdefault(key, np.full(self.bins, np.nan))
+            profile = self._profiles.setdefault((measure, key), np.full(self.bins, np.nan))
             missing = np.flatnonzero(needed[row] & np.isnan(profile))
             if len(missing):
                 points = points() if callable(points) else points
-                profile[missing] = projection_discrepancy(points, bin_normals(missing, self.bins))
+                profile[missing] = function(points, bin_normals(missing, self.bins))
             out[row] = profile
         return out
 
-    def scores(self, point_sets, candidates, weights, angle_bins):
-        """Σ_i |a_i|·D_i² of each pixel's candidates: candidates (C, P) rows of point_sets,
-        weights and angle_bins (F, P) from edge_rows; (C, P)."""
-        flat = candidates[None] * self.bins + angle_bins[:, None]              # (F, C, P)
+    def _sums(self, point_sets, flat, weights, measure, square):
+        """Σ_f weights·profile (squared if square) over the families, for flat (F, C, P) table indices."""
         needed = np.bincount(flat.ravel(), minlength=len(point_sets) * self.bins) > 0
-        table = self.table(point_sets, needed.reshape(len(point_sets), self.bins))
-        discrepancy = np.take(table, flat)
-        return np.einsum("fcp,fp->cp", discrepancy * discrepancy, weights)
+        values = np.take(self.table(point_sets, needed.reshape(len(point_sets), self.bins), measure), flat)
+        return np.einsum("fcp,fp->cp", values * values if square else values, weights)
+
+    def scores(self, point_sets, candidates, weights, angle_bins, single_edge):
+        """Each pixel's candidates' scores (C, P): Σ_i |a_i|·L_i where single_edge (P,), else
+        Σ_i |a_i|·D_i²; candidates (C, P) rows of point_sets, weights, angle_bins (F, P) and
+        single_edge from edge_rows."""
+        flat = candidates[None] * self.bins + angle_bins[:, None]              # (F, C, P)
+        out = np.empty(candidates.shape)
+        for kind, square, pixels in (("l2", False, single_edge), ("star", True, ~single_edge)):
+            if pixels.any():
+                out[:, pixels] = self._sums(point_sets, flat[:, :, pixels], weights[:, pixels], kind, square)
+        return out

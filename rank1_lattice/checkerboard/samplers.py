@@ -16,8 +16,10 @@ contiguous).  The box filter is the plain mean over them.
 - footprint: per pixel, of three candidates (the MMD lattice, the
   footprint-isotropic lattice and the paper's w = 0 lattice along the
   footprint's major axis) the one that integrates the pixel's checker
-  edges best (edges.py: the discrepancy of its projections onto the
-  edges' normals).  Pixels whose axis ratio is below `ratio_bound` get MMD.
+  edges best (edges.py: how its projections onto the edges' normals
+  follow the pixel's area; the expected error of one edge at a random
+  offset where at most one edge of each family crosses, the discrepancy
+  bound elsewhere).  Pixels whose axis ratio is below `ratio_bound` get MMD.
 - anisotropic: the paper's rule (Section 5.1): per pixel, the anisotropic
   lattice of width `width` (the paper fixes 0) for the direction of the
   surface normal projected onto the image plane, where the centre ray's hit
@@ -274,9 +276,9 @@ def _footprint_pattern(n, centres, ratio_bound, bins, centre):
         candidates = np.stack([np.zeros(np.count_nonzero(usable), dtype=np.int64), iso_row[usable],
                                line_row[usable]])                          # (3, P) entry rows
         gradients = footprints.gradients.reshape(3, 2, -1)[:, :, usable]
-        weights, angle_bins = edge_rows(gradients)
+        weights, angle_bins, single_edge = edge_rows(gradients)
         point_sets = [((n, tuple(g), centre), functools.partial(lattice_points, n, g, centre)) for g, _ in entries]
-        scores = EDGE_PROFILES.scores(point_sets, candidates, weights, angle_bins)
+        scores = EDGE_PROFILES.scores(point_sets, candidates, weights, angle_bins, single_edge)
         best = np.argmin(scores, axis=0)                      # ties: MMD, then isotropic, then the paper's
         rows[usable] = np.take_along_axis(candidates, best[None], axis=0)[0]
     return _lattice_table(n, entries, rows, centre)
