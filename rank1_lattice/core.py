@@ -281,8 +281,8 @@ def _batch_ns(ns):
 
 
 def search_many(ns, method="exact", k=6, aspect=(1, 1), threads=None, control=None, columns=False):
-    """search(n) for every n in ns, in one C call (the GIL released once,
-    items spread over threads).  A list of SearchResult equal to the
+    """search(n) for every n in ns, in one C call (the GIL released while
+    the items are searched, spread over threads).  A list of SearchResult equal to the
     per-call results (seconds: each item's own time in C; the exact
     search's shared table is built before, docs/speed.md#the-batch-search).
     columns=True: the same results as one SearchColumns of numpy arrays,

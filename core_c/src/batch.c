@@ -1,5 +1,6 @@
-/* Many min_dist or search calls in one: the caller (module.c) releases the
- * GIL once for the whole batch, and the items are spread over threads.
+/* Many min_dist or search calls in one: the items are spread over threads
+ * that run without the GIL (a search batch in the background, see
+ * r1_search_many_start).
  * Exact searches first share one table of candidate vectors (batch_exact.c).
  * Items are independent and each result goes to its own slot, so the
  * output does not depend on the number of threads. */
