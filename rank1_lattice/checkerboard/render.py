@@ -152,19 +152,30 @@ def render(prepared, pattern, control=None, threads=None, block_samples=BLOCK_SA
     threads = threads or os.cpu_count() or 1
     if control is not None:
         control.report(0, len(starts))
+    # A bounded window of queued blocks: Ctrl-C or a cancel then waits for a
+    # few blocks, not for the cancellation of every queued one (tens of
+    # thousands at a reference's spp).
+    window = 2 * threads
     with concurrent.futures.ThreadPoolExecutor(threads) as pool:
         pending = {}
-        for start in starts:
-            pending[start] = pool.submit(_shade_block, prepared, pattern, start, min(total, start + step))
+
+        def submit(index):
+            if index < len(starts):
+                start = starts[index]
+                pending[index] = pool.submit(_shade_block, prepared, pattern, start, min(total, start + step))
+
+        for index in range(window):
+            submit(index)
         try:
-            for done, start in enumerate(starts, 1):
+            for index, start in enumerate(starts):
                 if control is not None and control.cancelled:
                     raise Cancelled("render cancelled")
-                out[start:start + step] = pending.pop(start).result()
+                out[start:start + step] = pending.pop(index).result()
+                submit(index + window)
                 if control is not None:
-                    control.report(done)
+                    control.report(index + 1)
                 if on_progress is not None:
-                    on_progress(done / len(starts))
+                    on_progress((index + 1) / len(starts))
         except BaseException:
             for future in pending.values():
                 future.cancel()
