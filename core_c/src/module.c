@@ -450,6 +450,10 @@ static PyObject *from_halves(r1_i64 hi, uint64_t lo)
     return hi == 0 ? PyLong_FromUnsignedLongLong(lo) : from_i128((r1_i128)(((r1_u128)hi << 64) | lo));
 }
 
+/* search_many makes the records of at least this many finished items at a
+ * time: fewer wake-ups of the waiting caller (each a context switch) */
+#define WAIT_ITEMS 1024
+
 /* (a, b), taking both references (NULL if either is) */
 static PyObject *pair_of(PyObject *a, PyObject *b)
 {
@@ -580,7 +584,7 @@ static PyObject *py_search_many(PyObject *self, PyObject *args)
             while (ok && built < count) {
                 size_t ready;
                 Py_BEGIN_ALLOW_THREADS
-                ready = r1_batch_wait(batch, records ? (size_t)built + 1 : (size_t)count);
+                ready = r1_batch_wait(batch, records ? (size_t)built + WAIT_ITEMS : (size_t)count);
                 Py_END_ALLOW_THREADS
                 if ((Py_ssize_t)ready <= built)
                     break;   /* stopped: finish says why */
