@@ -94,6 +94,8 @@ def startup():
         base_wall, base_cpu = (statistics.median(t[k] for t in base) for k in (0, 1))
         rows.append({"command": name, "argv": args, "bytecode_cached": bytecode, "seconds": wall, "cpu": cpu,
                      "python_c_pass": base_wall, "python_c_pass_cpu": base_cpu, "over_pass": wall - base_wall,
+                     # the fastest runs: what the machine gives when the other load leaves it alone
+                     "fastest": min(t[0] for t in command), "python_c_pass_fastest": min(t[0] for t in base),
                      "target": target, "runs": STARTUP_RUNS, "load": load})
     return rows
 
@@ -216,15 +218,16 @@ def _startup_markdown(rows):
     if "load" in first:
         lines += [f"Load average (1 min) when this section started: {first['load']}. Bytecode cached "
                   "(PYTHONPYCACHEPREFIX under build/, as an installed package has it) unless the row says "
-                  "otherwise; CPU: user + system time of the child.", ""]
-    lines += ["| command | time | `python -c pass` | difference | CPU | `python -c pass` CPU | target |",
-              "|---|---|---|---|---|---|---|"]
+                  "otherwise; CPU: the child's user + system time (medians).", ""]
+    lines += ["| command | time | `python -c pass` | difference | fastest run, command / pass | "
+              "CPU, command / pass | target |", "|---|---|---|---|---|---|---|"]
     for row in rows:
         name = row["command"] + ("" if row.get("bytecode_cached", True) else ", no cached bytecode of rank1_lattice")
-        cpu = (_t(row["cpu"]), _t(row["python_c_pass_cpu"])) if "cpu" in row else ("—", "—")
+        pairs = [f"{_t(row[a])} / {_t(row[b])}" if a in row else "—"
+                 for a, b in (("fastest", "python_c_pass_fastest"), ("cpu", "python_c_pass_cpu"))]
         target = "≤ 25 ms" if row.get("target", 0.025) else "—"
         lines.append(f"| `{name}` | {_t(row['seconds'])} | {_t(row['python_c_pass'])} | "
-                     f"{_t(row['over_pass'])} | {cpu[0]} | {cpu[1]} | {target} |")
+                     f"{_t(row['over_pass'])} | {pairs[0]} | {pairs[1]} | {target} |")
     return lines
 
 
