@@ -175,7 +175,7 @@ def test_json_line_writes_what_json_dumps_writes(value):
     assert json_line.dumps(value) == json.dumps(value)
 
 
-@pytest.mark.parametrize("base, m_max, m_min", [(3, 7, 1), (2, 12, 0), (5, 6, 3), (7, 1, 1)])
+@pytest.mark.parametrize("base, m_max, m_min", [(3, 7, 1), (2, 12, 0), (5, 6, 3), (7, 3, 1)])
 def test_sequence_objective_printed_as_the_fraction_was(base, m_max, m_min):
     """The CLI prints the objective from exact integers, not through fractions."""
     import rank1_lattice as r1
