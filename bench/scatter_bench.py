@@ -243,7 +243,8 @@ def time_big(big_count, repeats):
     obj = bpy.context.active_object
     faces = len(obj.data.polygons)
     area = float(triangles(obj).face_normals()[1].sum())
-    result = {"faces": faces, "count": big_count, "blender": bpy.app.version_string, "cpu_count": os.cpu_count()}
+    result = {"faces": faces, "count": big_count, "blender": bpy.app.version_string, "cpu_count": os.cpu_count(),
+              "load_average_start": os.getloadavg()[0]}
     for placement in ("UV", "AREA"):
         times, cpu = [], []
         for _ in range(repeats):
@@ -259,30 +260,31 @@ def time_big(big_count, repeats):
         result[f"{placement}_cpu_seconds"] = sorted(cpu)[len(cpu) // 2]
         result[f"{placement}_cpu_seconds_min"] = min(cpu)
     result["load_average"] = os.getloadavg()[0]
-    # Where the time goes (UV), each part on its own.
-    start = time.perf_counter()
-    surface, _ = scatter_io.read_surface(obj, bpy.context.evaluated_depsgraph_get())
-    parts = {"read mesh": time.perf_counter() - start}
-    lo, hi = scatter.uv_domain(surface, "UNIT")
-    start = time.perf_counter()
-    lattice = scatter.choose_lattice("LATTICE", big_count, aspect=scatter.uv_aspect(surface, lo, hi))
-    parts["exact MMD search + aspect"] = time.perf_counter() - start
-    start = time.perf_counter()
-    unit = lattice.points()
-    parts["lattice points"] = time.perf_counter() - start
-    start = time.perf_counter()
-    placed = scatter.scatter_uv(surface, unit)
-    parts["UV placement"] = time.perf_counter() - start
-    start = time.perf_counter()
-    data = scatter_io.new_points_data("timing", placed, 0.001)
-    parts["write object"] = time.perf_counter() - start
+    # Where the time goes (UV), each part on its own: the median of `repeats` runs (CPU seconds).
+    runs = []
+    for _ in range(repeats):
+        clock = [time.process_time()]
+        surface, _ = scatter_io.read_surface(obj, bpy.context.evaluated_depsgraph_get())
+        clock.append(time.process_time())
+        lo, hi = scatter.uv_domain(surface, "UNIT")
+        lattice = scatter.choose_lattice("LATTICE", big_count, aspect=scatter.uv_aspect(surface, lo, hi))
+        clock.append(time.process_time())
+        unit = lattice.points()
+        clock.append(time.process_time())
+        placed = scatter.scatter_uv(surface, unit)
+        clock.append(time.process_time())
+        data = scatter_io.new_points_data("timing", placed, 0.001)
+        clock.append(time.process_time())
+        (bpy.data.pointclouds if isinstance(data, bpy.types.PointCloud) else bpy.data.meshes).remove(data)
+        runs.append(np.diff(clock))
+    names = ("read mesh", "exact MMD search + aspect", "lattice points", "UV placement", "write object")
+    parts = dict(zip(names, (float(v) for v in np.median(runs, axis=0))))
     result["UV_parts"] = parts
     random_times = [blender_points(obj, 'RANDOM', big_count / area)[1] for _ in range(repeats)]
     start_cpu = time.process_time()
     blender_points(obj, 'RANDOM', big_count / area)
     result["blender_random_cpu_seconds"] = time.process_time() - start_cpu   # includes the tree set-up, all threads
     result["blender_random_seconds"] = sorted(random_times)[len(random_times) // 2]
-    del data
     return result
 
 
@@ -395,7 +397,8 @@ def markdown(rows, timing, count, picture):
               "(read the evaluated mesh, exact MMD search for the count and aspect, place, write the object "
               "with its five attributes). Baseline measured in the same run: Blender's Random at the same "
               "count on the same mesh (evaluation only).", "",
-              f"Load average during the run: {t['load_average']:.1f} on {t['cpu_count']} CPUs (a shared machine: "
+              f"Load average (1 minute) at the start and after the runs: {t['load_average_start']:.1f} and "
+              f"{t['load_average']:.1f} on {t['cpu_count']} CPUs (a shared machine: "
               "wall times include waiting; CPU seconds are this process's own, all threads).", "",
               "| what | wall seconds (median) | CPU seconds (median, min) | wall vs Blender Random |", "|---|---|---|---|",
               f"| Rank-1 Scatter, UV ({t['UV_points']} points kept) | {t['UV_seconds']:.3f} | "
@@ -404,7 +407,8 @@ def markdown(rows, timing, count, picture):
               f"{t['AREA_cpu_seconds']:.3f}, {t['AREA_cpu_seconds_min']:.3f} | {t['AREA_seconds'] / t['blender_random_seconds']:.2f}× |",
               f"| Blender Random ({t['count']} expected) | {t['blender_random_seconds']:.3f} | "
               f"{t['blender_random_cpu_seconds']:.3f} | 1.00× |", "",
-              "UV run by part: " + ", ".join(f"{k} {v:.3f} s" for k, v in t["UV_parts"].items()) + ".", ""]
+              "UV run by part (CPU seconds, median of the runs): "
+              + ", ".join(f"{k} {v:.3f} s" for k, v in t["UV_parts"].items()) + ".", ""]
     if picture:
         lines += ["## Picture", "", f"![rank-1, Random, Poisson Disk]({os.path.basename(picture)})", "",
                   "Left to right: rank-1 lattice (UV placement, exact MMD lattice), Blender Random, Blender "
