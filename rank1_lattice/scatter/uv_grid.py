@@ -4,14 +4,14 @@ Each grid cell lists the triangles whose UV bounding box touches it, in
 triangle order.  A point is tested against the triangles of its cell and
 takes the first that contains it, so where UV islands overlap the triangle
 of the lowest face index wins (the same answer every time); a point in no
-triangle is reported as -1.  Points on a shared edge belong to the lower
-face too (barycentrics down to -EDGE_TOLERANCE count as inside).
+triangle is left out.  Points on a shared edge belong to the lower face too
+(barycentrics down to -EDGE_TOLERANCE count as inside).
 
-Speed (a million points in well under a second): the grid's entries and the
-queries are each put in cell order by sorting one packed integer key
-(cell << bits | item) with np.sort, which is several times faster than an
-argsort and keeps the triangle order inside a cell for free; the tests then
-run in rounds over all unresolved points at once.
+Speed: the grid's entries and the queries are each put in cell order by
+sorting one packed integer key (cell << bits | item) with np.sort, several
+times faster than an argsort, and the item in the key keeps the triangle
+order inside a cell; the tests then run in rounds over all unresolved points
+at once.
 """
 import numpy as np
 
