@@ -57,7 +57,7 @@ class UVGrid:
         nx = cmax[:, 0] - cmin[:, 0] + 1
         per = nx * (cmax[:, 1] - cmin[:, 1] + 1)
         total = int(per.sum())
-        check_allocation(total * 40 + len(ids) * 120, f"a UV lookup grid of {total} cell entries")
+        check_allocation(total * 88 + len(ids) * 200, f"a UV lookup grid of {total} cell entries")  # peak bytes
         first = np.repeat(np.cumsum(per) - per, per)
         local = np.arange(total, dtype=np.int64) - first
         nx_rep = np.repeat(nx, per)
