@@ -156,19 +156,14 @@ class DiscrepancyProfiles:
             out[row] = profile
         return out
 
-    def _sums(self, point_sets, flat, weights, measure, square):
-        """Σ_f weights·profile (squared if square) over the families, for flat (F, C, P) table indices."""
-        needed = np.bincount(flat.ravel(), minlength=len(point_sets) * self.bins) > 0
-        values = np.take(self.table(point_sets, needed.reshape(len(point_sets), self.bins), measure), flat)
-        return np.einsum("fcp,fp->cp", values * values if square else values, weights)
-
     def scores(self, point_sets, candidates, weights, angle_bins, single_edge):
         """Each pixel's candidates' scores (C, P): Σ_i |a_i|·L_i where single_edge (P,), else
         Σ_i |a_i|·D_i²; candidates (C, P) rows of point_sets, weights, angle_bins (F, P) and
         single_edge from edge_rows."""
-        flat = candidates[None] * self.bins + angle_bins[:, None]              # (F, C, P)
-        out = np.empty(candidates.shape)
-        for kind, square, pixels in (("l2", False, single_edge), ("star", True, ~single_edge)):
-            if pixels.any():
-                out[:, pixels] = self._sums(point_sets, flat[:, :, pixels], weights[:, pixels], kind, square)
-        return out
+        sets = len(point_sets)
+        # one look-up table: the D² profiles, then the L profiles; a pixel reads the half its kind needs
+        flat = candidates[None] * self.bins + (angle_bins + np.where(single_edge, sets * self.bins, 0))[:, None]
+        needed = (np.bincount(flat.ravel(), minlength=2 * sets * self.bins) > 0).reshape(2, sets, self.bins)
+        star = self.table(point_sets, needed[0], "star")
+        table = np.concatenate([star * star, self.table(point_sets, needed[1], "l2")])
+        return np.einsum("fcp,fp->cp", np.take(table, flat), weights)
