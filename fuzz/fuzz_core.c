@@ -836,12 +836,12 @@ static void fuzz_points(input *in)
     if (n > (1 << 14))
         n = 1 + n % (1 << 14);
     if (n < 1) {
-        CHECK(r1_fill_points_f64(n, g, NULL) == R1_EINVAL);
+        CHECK(r1_fill_points_f64(n, g, 0, n, NULL) == R1_EINVAL);
         return;
     }
     /* exactly n rows, so ASan sees any write past the end */
     void *buf = malloc((size_t)n * 2 * (f32 ? sizeof(float) : sizeof(double)));
-    r1_status s = f32 ? r1_fill_points_f32(n, g, buf) : r1_fill_points_f64(n, g, buf);
+    r1_status s = f32 ? r1_fill_points_f32(n, g, 0, n, buf) : r1_fill_points_f64(n, g, 0, n, buf);
     r1_vec gm = {mod64(g.p, n), mod64(g.q, n)};
     if (!generates(n, gm)) {
         CHECK(s == R1_EGCD);
@@ -875,7 +875,7 @@ static void fuzz_sequence_points(input *in)
     if (count > (1 << 13))
         count = count % (1 << 13);
     if (base < 2 || count < 0) {
-        CHECK(r1_fill_sequence_points(base, g, count, NULL, NULL) == R1_EINVAL);
+        CHECK(r1_fill_sequence_points(base, g, 0, count, NULL, NULL) == R1_EINVAL);
         return;
     }
     TRACE("sequence_points base=%lld count=%lld g=(%lld,%lld) f32=%d", (long long)base, (long long)count,
@@ -883,7 +883,7 @@ static void fuzz_sequence_points(input *in)
     size_t items = (size_t)(count ? count : 1) * 2;
     double *b64 = f32 ? NULL : malloc(items * sizeof(double));
     float *b32 = f32 ? malloc(items * sizeof(float)) : NULL;
-    r1_status s = r1_fill_sequence_points(base, g, count, b64, b32);
+    r1_status s = r1_fill_sequence_points(base, g, 0, count, b64, b32);
     /* M digits: the smallest M >= 1 with b^M >= count */
     r1_i128 scale = base;
     int digits = 1;

@@ -135,13 +135,12 @@ def _save_npy(path, array, control):
 
 def _points_file(args, control):
     from .fileio import atomic_output
-    # one C fill, without a Control: the line shows its time only
     if args.base is not None:
         control.what = f"points: {args.count} points of the base-{args.base} sequence"
-        array = core.sequence_points(args.count, args.base, args.g, args.dtype)
+        array = core.sequence_points(args.count, args.base, args.g, args.dtype, control=control)
     else:
         control.what = f"points: the {args.n} points of the lattice"
-        array = core.points(args.n, args.g, args.dtype)
+        array = core.points(args.n, args.g, args.dtype, control=control)
     control.what = f"points: writing {args.out}"
     with atomic_output(args.out, args.overwrite, "--out", suffix=".npy") as tmp:
         _save_npy(tmp, array, control)

@@ -430,7 +430,24 @@ def _dtype(dtype, count, name="count"):
     return dtype
 
 
-def points(n, g, dtype="float64"):
+POINT_BLOCK = 1 << 20    # rows per C fill: progress and cancel between blocks
+
+
+def _fill_blocks(fill, out, control):
+    """fill(block, first) over out in blocks of POINT_BLOCK rows, reporting to
+    `control` and stopping on its cancel (Ctrl-C, too, lands between blocks)."""
+    if control is not None:
+        control.report(0, len(out))
+    for first in range(0, len(out), POINT_BLOCK):
+        if control is not None and control.cancelled:
+            raise Cancelled("points cancelled")
+        fill(out[first:first + POINT_BLOCK], first)
+        if control is not None:
+            control.report(min(len(out), first + POINT_BLOCK))
+    return out
+
+
+def points(n, g, dtype="float64", control=None):
     """The n points x_i = ((i·g1 mod n)/n, (i·g2 mod n)/n) as an (n, 2) array."""
     import numpy as np
     n = check_n(n)
@@ -438,11 +455,10 @@ def points(n, g, dtype="float64"):
     dtype = _dtype(dtype, n, "n")
     check_allocation(2 * n * dtype.itemsize, f"{n} points")
     out = np.empty((n, 2), dtype=dtype)
-    _core.fill_points(n, g[0], g[1], out)
-    return out
+    return _fill_blocks(lambda block, first: _core.fill_points(n, g[0], g[1], block, first), out, control)
 
 
-def sequence_points(count, base, g, dtype="float64"):
+def sequence_points(count, base, g, dtype="float64", control=None):
     """The first `count` points x_i = Φ_b(i)·g mod 1 of a rank-1 lattice sequence."""
     import numpy as np
     count = _integer(count, "count", 0, INT64_MAX)
@@ -456,8 +472,8 @@ def sequence_points(count, base, g, dtype="float64"):
     dtype = _dtype(dtype, scale, "base^M")
     check_allocation(2 * count * dtype.itemsize, f"{count} sequence points")
     out = np.empty((count, 2), dtype=dtype)
-    _core.fill_sequence_points(base, g[0], g[1], out)
-    return out
+    return _fill_blocks(lambda block, first: _core.fill_sequence_points(base, g[0], g[1], block, first),
+                        out, control)
 
 
 def _control(control):

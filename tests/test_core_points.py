@@ -100,3 +100,74 @@ def test_sequence_points_beyond_2_53_are_correctly_rounded(base, g):
             rev, k = rev * base + k % base, k // base
         want = [float(Fraction(rev * gj % scale, scale)) for gj in g]
         assert list(got[i]) == want, i
+
+
+# Blocks: the C fills take a first row, so long fills report progress and stop
+# between blocks; a block must equal the same rows of one whole fill.
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+def test_lattice_blocks_equal_the_whole_fill(dtype):
+    import rank1_lattice_core as c
+    n, g = 10007, (1, 3001)
+    whole = np.empty((n, 2), dtype)
+    c.fill_points(n, g[0], g[1], whole)
+    for first, rows in [(0, 1), (1, 10), (4999, 3000), (n - 1, 1), (n, 0), (123, n - 123)]:
+        block = np.empty((rows, 2), dtype)
+        c.fill_points(n, g[0], g[1], block, first)
+        assert np.array_equal(block, whole[first:first + rows]), (first, rows)
+
+
+@pytest.mark.parametrize("base, g, dtype", [(2, (1, 3), np.float64), (3, (1, 7), np.float32), (10, (3, 7), np.float64),
+                                            (2 ** 40 + 15, (1, 2 ** 39), np.float64)])
+def test_sequence_blocks_equal_the_whole_fill(base, g, dtype):
+    import rank1_lattice_core as c
+    count = 3000
+    whole = np.empty((count, 2), dtype)
+    c.fill_sequence_points(base, g[0], g[1], whole)
+    # a block's own M is smaller than the whole fill's where first + rows is small
+    for first, rows in [(0, 5), (1, 1), (7, 20), (base - 1 if base < count else 2, 40), (2187, 813)]:
+        block = np.empty((rows, 2), dtype)
+        c.fill_sequence_points(base, g[0], g[1], block, first)
+        assert np.array_equal(block, whole[first:first + rows]), (first, rows)
+
+
+def test_sequence_block_far_out_is_the_radical_inverse_point():
+    import rank1_lattice_core as c
+    base, g, first = 3, (1, 7), 3 ** 30 + 12345
+    block = np.empty((3, 2))
+    c.fill_sequence_points(base, g[0], g[1], block, first)
+    for row, i in enumerate(range(first, first + 3)):
+        digits, k, rev = 0, i, 0
+        while base ** digits <= i:
+            digits += 1
+        for _ in range(digits):
+            rev, k = rev * base + k % base, k // base
+        scale = base ** digits
+        assert tuple(block[row]) == (float(Fraction(rev * g[0] % scale, scale)), float(Fraction(rev * g[1] % scale, scale)))
+
+
+@pytest.mark.parametrize("call", [
+    lambda c: c.fill_points(10, 1, 3, np.empty((5, 2)), 6),       # first + rows > n
+    lambda c: c.fill_points(10, 1, 3, np.empty((1, 2)), -1 - 1),  # first < 0
+    lambda c: c.fill_points(10, 1, 3, np.empty((1, 2)), 11),      # first > n
+    lambda c: c.fill_sequence_points(3, 1, 1, np.empty((1, 2)), -5),
+    lambda c: c.fill_sequence_points(3, 1, 1, np.empty((2, 2)), 2 ** 63 - 1),
+], ids=["past-n", "negative", "beyond-n", "sequence-negative", "sequence-overflow"])
+def test_bad_blocks_are_refused(call):
+    import rank1_lattice_core as c
+    with pytest.raises(ValueError, match="first"):
+        call(c)
+
+
+def test_point_fills_report_progress_and_stop_on_cancel(monkeypatch):
+    import rank1_lattice.core as core
+    monkeypatch.setattr(core, "POINT_BLOCK", 1000)
+    control = r1.Control()
+    got = r1.points(10007, (1, 3001), control=control)
+    assert (control.done, control.total) == (10007, 10007) and np.array_equal(got, r1.points(10007, (1, 3001)))
+    got = r1.sequence_points(2500, 3, (1, 7), control=control)
+    assert (control.done, control.total) == (2500, 2500)
+    assert np.array_equal(got, r1.sequence_points(2500, 3, (1, 7)))
+    control = r1.Control()
+    control.cancel()
+    with pytest.raises(r1.Cancelled):
+        r1.points(10007, (1, 3001), control=control)

@@ -101,8 +101,11 @@ ON_A_TERMINAL = {
     "bake": (["bake", "sample_scenes/wood/wood.png", "--n", "262144", "--out", "{out}/wood.exr"], "bake: "),
     "checkerboard": (CHECKERBOARD, "checkerboard: reference, 100000 spp"),
     "reproduce": (["reproduce", "--out", "{out}/paper", "--n-max", "1000000"], "reproduce: Section 2.1"),
-    # the fill is one C call (its time only); the .npy is written in blocks
-    "points": (["points", "--n", "100000000", "--g", "1,7", "--out", "{out}/points.npy"], "points: writing "),
+    # the fill and the .npy both go in blocks: Ctrl-C lands in the fill here
+    "points": (["points", "--n", "100000000", "--g", "1,7", "--out", "{out}/points.npy"],
+               "points: the 100000000 points of the lattice"),
+    "points sequence": (["points", "--base", "2", "--count", "100000000", "--g", "1,3", "--out", "{out}/points.npy"],
+                        "points: 100000000 points of the base-2 sequence"),
 }
 
 

@@ -303,28 +303,34 @@ static bool get_points_buffer(PyObject *obj, Py_buffer *view, long long *rows, b
     return true;
 }
 
+/* fill_points(n, g1, g2, out[, first]): without first, out holds all n
+ * points; with it, the rows first .. first + len(out) - 1 (a block). */
 static PyObject *py_fill_points(PyObject *self, PyObject *args)
 {
-    long long n, g1, g2, rows;
+    long long n, g1, g2, rows, first = -1;
     PyObject *out;
     Py_buffer view;
     bool is_double;
     (void)self;
-    if (!PyArg_ParseTuple(args, "LLLO", &n, &g1, &g2, &out) || !check_range(n, 1, INT64_MAX, "n") ||
-        !get_points_buffer(out, &view, &rows, &is_double))
+    if (!PyArg_ParseTuple(args, "LLLO|L", &n, &g1, &g2, &out, &first) || !check_range(n, 1, INT64_MAX, "n") ||
+        (first != -1 && !check_range(first, 0, n, "first")) || !get_points_buffer(out, &view, &rows, &is_double))
         return NULL;
-    if (rows != n) {
+    if (first == -1 ? rows != n : rows > n - first) {
         PyBuffer_Release(&view);
-        return PyErr_Format(PyExc_ValueError, "out must have n = %lld rows, got %lld", n, rows);
+        return first == -1 ? PyErr_Format(PyExc_ValueError, "out must have n = %lld rows, got %lld", n, rows)
+                           : PyErr_Format(PyExc_ValueError, "out must have at most n - first = %lld rows, got %lld",
+                                          n - first, rows);
     }
     if (!is_double && n > R1_FLOAT32_MAX_POINTS) {
         PyBuffer_Release(&view);
         return PyErr_Format(PyExc_ValueError, "float32 cannot keep n = %lld coordinates distinct (n > 2^24)", n);
     }
+    if (first == -1)
+        first = 0;
     r1_status s;
     Py_BEGIN_ALLOW_THREADS
-    s = is_double ? r1_fill_points_f64(n, (r1_vec){g1, g2}, view.buf)
-                  : r1_fill_points_f32(n, (r1_vec){g1, g2}, view.buf);
+    s = is_double ? r1_fill_points_f64(n, (r1_vec){g1, g2}, first, rows, view.buf)
+                  : r1_fill_points_f32(n, (r1_vec){g1, g2}, first, rows, view.buf);
     Py_END_ALLOW_THREADS
     PyBuffer_Release(&view);
     if (s != R1_OK)
@@ -332,19 +338,25 @@ static PyObject *py_fill_points(PyObject *self, PyObject *args)
     Py_RETURN_NONE;
 }
 
+/* fill_sequence_points(base, g1, g2, out[, first]): the points first ..
+ * first + len(out) - 1 of the sequence (first defaults to 0). */
 static PyObject *py_fill_sequence_points(PyObject *self, PyObject *args)
 {
-    long long base, g1, g2, rows;
+    long long base, g1, g2, rows, first = 0;
     PyObject *out;
     Py_buffer view;
     bool is_double;
     (void)self;
-    if (!PyArg_ParseTuple(args, "LLLO", &base, &g1, &g2, &out) || !check_range(base, 2, INT64_MAX, "base") ||
-        !get_points_buffer(out, &view, &rows, &is_double))
+    if (!PyArg_ParseTuple(args, "LLLO|L", &base, &g1, &g2, &out, &first) || !check_range(base, 2, INT64_MAX, "base") ||
+        !check_range(first, 0, INT64_MAX, "first") || !get_points_buffer(out, &view, &rows, &is_double))
         return NULL;
+    if (rows > INT64_MAX - first) {
+        PyBuffer_Release(&view);
+        return PyErr_Format(PyExc_ValueError, "first + len(out) must be at most 2^63 - 1, got first = %lld", first);
+    }
     r1_status s;
     Py_BEGIN_ALLOW_THREADS
-    s = r1_fill_sequence_points(base, (r1_vec){g1, g2}, rows, is_double ? view.buf : NULL,
+    s = r1_fill_sequence_points(base, (r1_vec){g1, g2}, first, rows, is_double ? view.buf : NULL,
                                 is_double ? NULL : view.buf);
     Py_END_ALLOW_THREADS
     PyBuffer_Release(&view);
@@ -729,9 +741,9 @@ static PyMethodDef methods[] = {
      "anisotropic_search(n, dx, dy, width, x, y, method, control) -> (g1, g2, lambda1_sq, basis, omega, w_L, similarity)"},
     {"sequence_search", py_sequence_search, METH_VARARGS,
      "sequence_search(base, m_min, m_max, method, k, has_initial, g1, g2, control) -> (g1, g2, d)"},
-    {"fill_points", py_fill_points, METH_VARARGS, "fill_points(n, g1, g2, out): the n lattice points"},
+    {"fill_points", py_fill_points, METH_VARARGS, "fill_points(n, g1, g2, out[, first]): the n lattice points, or len(out) of them from first"},
     {"fill_sequence_points", py_fill_sequence_points, METH_VARARGS,
-     "fill_sequence_points(base, g1, g2, out): the first len(out) points of the lattice sequence"},
+     "fill_sequence_points(base, g1, g2, out[, first]): len(out) points of the lattice sequence from first"},
     {NULL, NULL, 0, NULL},
 };
 

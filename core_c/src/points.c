@@ -51,14 +51,28 @@ static r1_status prepare(r1_i64 n, r1_vec *g)
     return r1_gcd(r1_gcd(g->p, g->q), n) == 1 ? R1_OK : R1_EGCD;
 }
 
-r1_status r1_fill_points_f64(r1_i64 n, r1_vec g, double *out)
+/* Points first .. first + count - 1 of L(n, g): a block, so that callers can
+ * report progress and stop between blocks. */
+static r1_i64 start(r1_i64 first, r1_i64 g, r1_i64 n)   /* first·g mod n, with 0 <= g < n */
+{
+    return (r1_i64)(((r1_i128)first * g) % n);
+}
+
+static bool block_in_range(r1_i64 n, r1_i64 first, r1_i64 count)
+{
+    return first >= 0 && count >= 0 && first <= n && count <= n - first;
+}
+
+r1_status r1_fill_points_f64(r1_i64 n, r1_vec g, r1_i64 first, r1_i64 count, double *out)
 {
     r1_status s = prepare(n, &g);
     if (s != R1_OK)
         return s;
-    r1_i64 x = 0, y = 0;
+    if (!block_in_range(n, first, count))
+        return R1_EINVAL;
+    r1_i64 x = start(first, g.p, n), y = start(first, g.q, n);
     const double dn = (double)n;
-    for (r1_i64 i = 0; i < n; i++) {
+    for (r1_i64 i = 0; i < count; i++) {
         out[2 * i] = (double)x / dn;
         out[2 * i + 1] = (double)y / dn;
         x += g.p - n;   /* x + g - n stays within int64 for any x, g < n */
@@ -71,16 +85,18 @@ r1_status r1_fill_points_f64(r1_i64 n, r1_vec g, double *out)
     return R1_OK;
 }
 
-r1_status r1_fill_points_f32(r1_i64 n, r1_vec g, float *out)
+r1_status r1_fill_points_f32(r1_i64 n, r1_vec g, r1_i64 first, r1_i64 count, float *out)
 {
     if (n > (1 << 24))
         return R1_EINVAL;   /* float32 would merge distinct coordinates */
     r1_status s = prepare(n, &g);
     if (s != R1_OK)
         return s;
-    r1_i64 x = 0, y = 0;
+    if (!block_in_range(n, first, count))
+        return R1_EINVAL;
+    r1_i64 x = start(first, g.p, n), y = start(first, g.q, n);
     const float fn = (float)n;   /* exact for n <= 2^24: one correctly rounded division */
-    for (r1_i64 i = 0; i < n; i++) {
+    for (r1_i64 i = 0; i < count; i++) {
         out[2 * i] = (float)x / fn;
         out[2 * i + 1] = (float)y / fn;
         x += g.p;
@@ -93,14 +109,18 @@ r1_status r1_fill_points_f32(r1_i64 n, r1_vec g, float *out)
     return R1_OK;
 }
 
-r1_status r1_fill_sequence_points(r1_i64 base, r1_vec g, r1_i64 count, double *out64, float *out32)
+/* Points first .. first + count - 1 of the sequence.  M is the smallest with
+ * b^M >= first + count; a larger M gives the same values (rev and b^M scale
+ * together), so a block equals the same rows of one long fill. */
+r1_status r1_fill_sequence_points(r1_i64 base, r1_vec g, r1_i64 first, r1_i64 count, double *out64, float *out32)
 {
-    if (base < 2 || count < 0)
+    if (base < 2 || count < 0 || first < 0 || count > INT64_MAX - first)
         return R1_EINVAL;
+    const r1_i64 end = first + count;
     int digits = 0;
     r1_i64 scale = 1;
     r1_i64 place[64];   /* place[j] = b^(M-1-j): the weight of digit j in rev(i) */
-    while (scale < count || digits == 0) {
+    while (scale < end || digits == 0) {
         if (scale > INT64_MAX / base)
             return R1_EOVERFLOW;
         scale *= base;
@@ -117,8 +137,12 @@ r1_status r1_fill_sequence_points(r1_i64 base, r1_vec g, r1_i64 count, double *o
         return R1_EGCD;
     g.p = r1_mod(g.p, scale);
     g.q = r1_mod(g.q, scale);
-    int digit[64] = {0};
+    r1_i64 digit[64] = {0};
     r1_i64 rev = 0;
+    for (r1_i64 k = first, j = 0; k > 0; k /= base, j++) {   /* the digits of first, mirrored */
+        digit[j] = k % base;
+        rev += digit[j] * place[j];
+    }
     for (r1_i64 i = 0; i < count; i++) {
         r1_i64 x = (r1_i64)(((r1_i128)rev * g.p) % scale);
         r1_i64 y = (r1_i64)(((r1_i128)rev * g.q) % scale);

@@ -193,8 +193,10 @@ r1_status r1_anisotropic_search(bool exhaustive, r1_i64 n, double dx, double dy,
                                 const r1_norm *w, r1_control c, r1_aniso_result *out);
 
 /* ---- points.c ---- */
-r1_status r1_fill_points_f64(r1_i64 n, r1_vec g, double *out);
-r1_status r1_fill_points_f32(r1_i64 n, r1_vec g, float *out);
-r1_status r1_fill_sequence_points(r1_i64 base, r1_vec g, r1_i64 count, double *out64, float *out32);
+/* Rows first .. first + count - 1 (a block of the whole set: progress and
+ * cancel between blocks are the caller's). */
+r1_status r1_fill_points_f64(r1_i64 n, r1_vec g, r1_i64 first, r1_i64 count, double *out);
+r1_status r1_fill_points_f32(r1_i64 n, r1_vec g, r1_i64 first, r1_i64 count, float *out);
+r1_status r1_fill_sequence_points(r1_i64 base, r1_vec g, r1_i64 first, r1_i64 count, double *out64, float *out32);
 
 #endif
