@@ -68,6 +68,8 @@ def test_headless_scatter_writes_the_scene(scene, tmp_path):
                      "--base", "3", "--out", str(tmp_path / "seq.blend"), "--json")
     assert sequence.returncode == 0, sequence.stderr
     assert json.loads(sequence.stdout.strip().splitlines()[-1])["points"] == 500
+    # the outputs and nothing else: no temporary file, no Blender backup (.blend1)
+    assert sorted(p for p in os.listdir(tmp_path) if ".blend" in p) == ["out.blend", "seq.blend"], os.listdir(tmp_path)
 
 
 @pytest.mark.parametrize("args, message", [

@@ -57,6 +57,10 @@ def main(spec, answer_path):
     except errors.USER_ERRORS as error:
         print(f"rank1: {_cli_words(str(error), isinstance(error, errors.BudgetError))}", file=sys.stderr)
         sys.exit(2)
+    # spec["out"] is the caller's empty placeholder: saving over an existing
+    # file makes Blender keep it as OUT.blend1, which would be left behind
+    if os.path.exists(spec["out"]) and os.path.getsize(spec["out"]) == 0:
+        os.remove(spec["out"])
     bpy.ops.wm.save_as_mainfile(filepath=spec["out"], copy=True)
     with open(answer_path, "w") as stream:
         json.dump({"object": obj.name, "data": type(obj.data).__name__, "points": points.count,
