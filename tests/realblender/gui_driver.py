@@ -177,10 +177,11 @@ def point_set_and_redo():
            f"{len(bpy.data.objects) - objects} objects, {len(mesh.vertices) if mesh else 0} points")
     last = bpy.context.window_manager.operators[-1]
     result("point_set_is_the_last_operator", last.bl_idname == "RANK1_OT_add_point_set", last.bl_idname)
-    # What the Adjust Last Operation panel does: change a property, then undo and redo.
+    # What the Adjust Last Operation panel does: change a property, then undo and redo
+    # (undo=True, as the panel calls it: the repeated operator pushes its undo step).
     last.properties.kind = 'SEQUENCE'
     with override('VIEW_3D'):
-        bpy.ops.ed.undo_redo('EXEC_DEFAULT', False)
+        bpy.ops.ed.undo_redo('EXEC_DEFAULT', True)
     yield 0.5
     redone = bpy.context.window_manager.operators[-1].properties
     g = tuple(redone.g)
