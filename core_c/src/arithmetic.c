@@ -8,22 +8,12 @@ r1_i64 r1_gcd(r1_i64 a, r1_i64 b)
 {
     uint64_t x = a < 0 ? -(uint64_t)a : (uint64_t)a;
     uint64_t y = b < 0 ? -(uint64_t)b : (uint64_t)b;
-    /* binary gcd (Stein): shifts and subtractions, no 64-bit division, which
-     * dominated the batch search's per-answer work */
-    if (x == 0 || y == 0)
-        return (r1_i64)(x | y);
-    int shift = __builtin_ctzll(x | y);
-    x >>= __builtin_ctzll(x);
-    do {
-        y >>= __builtin_ctzll(y);
-        if (x > y) {
-            uint64_t t = x;
-            x = y;
-            y = t;
-        }
-        y -= x;
-    } while (y);
-    return (r1_i64)(x << shift);
+    while (y) {
+        uint64_t t = x % y;
+        x = y;
+        y = t;
+    }
+    return (r1_i64)x;
 }
 
 r1_i64 r1_bezout(r1_i64 a, r1_i64 b, r1_i64 *u, r1_i64 *v)
