@@ -828,6 +828,20 @@ static double exact_ratio(r1_i64 x, r1_i64 s)
     return best;
 }
 
+/* A block of rows first .. first + rows - 1 equals the same rows of the
+ * whole fill; a block past n is refused. */
+static void check_point_block(r1_i64 n, r1_vec g, bool f32, const void *whole, r1_i64 first, input *in)
+{
+    r1_i64 rows = take_range(in, 0, n - first);
+    size_t size = f32 ? sizeof(float) : sizeof(double);
+    void *block = malloc((size_t)(rows ? rows : 1) * 2 * size);   /* exactly rows: ASan sees overruns */
+    r1_status s = f32 ? r1_fill_points_f32(n, g, first, rows, block) : r1_fill_points_f64(n, g, first, rows, block);
+    CHECK(s == R1_OK && memcmp(block, (const char *)whole + (size_t)first * 2 * size, (size_t)rows * 2 * size) == 0);
+    CHECK((f32 ? r1_fill_points_f32(n, g, first, n - first + 1, block)
+               : r1_fill_points_f64(n, g, first, n - first + 1, block)) == R1_EINVAL);
+    free(block);
+}
+
 static void fuzz_points(input *in)
 {
     r1_i64 n = take_i64(in);
@@ -857,6 +871,7 @@ static void fuzz_points(input *in)
                 CHECK(f[2 * i] == exact_ratio(xi, n) && f[2 * i + 1] == exact_ratio(yi, n));
             }
         }
+        check_point_block(n, g, f32, buf, take_range(in, 0, n), in);
     }
     free(buf);
 }
@@ -912,6 +927,14 @@ static void fuzz_sequence_points(input *in)
             else
                 CHECK(close_ratio(b64[2 * i], x, scale) && close_ratio(b64[2 * i + 1], y, scale));
         }
+        /* a block, with its own (smaller) M where first + rows < count: the same rows */
+        r1_i64 first = take_range(in, 0, count), rows = take_range(in, 0, count - first);
+        size_t size = f32 ? sizeof(float) : sizeof(double);
+        void *block = malloc((size_t)(rows ? rows : 1) * 2 * size);
+        s = r1_fill_sequence_points(base, g, first, rows, f32 ? NULL : block, f32 ? block : NULL);
+        const void *whole = f32 ? (const void *)b32 : (const void *)b64;
+        CHECK(s == R1_OK && memcmp(block, (const char *)whole + (size_t)first * 2 * size, (size_t)rows * 2 * size) == 0);
+        free(block);
     }
     free(b64);
     free(b32);
