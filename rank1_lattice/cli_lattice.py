@@ -8,7 +8,7 @@ progress line on a terminal, and Ctrl-C cancels the core through the Control.
 """
 from . import core
 from .cli import bad_value, int_pair, integer, positive_int, real
-from .control import run_interruptible
+from .control import blocks, run_interruptible
 from .errors import ParameterError
 from .limits import INT64_MAX, MAX_ASPECT, MAX_BASE, MAX_K, MAX_M, MAX_N, MAX_THREADS
 
@@ -122,15 +122,10 @@ def _save_npy(path, array, control):
     `control` and stop on its cancel."""
     import numpy as np
 
-    from .errors import Cancelled
-    control.report(0, len(array))
     with open(path, "wb") as stream:
         np.lib.format.write_array_header_1_0(stream, np.lib.format.header_data_from_array_1_0(array))
-        for start in range(0, len(array), SAVE_ROWS):
-            if control.cancelled:
-                raise Cancelled("points cancelled")
+        for start in blocks(len(array), SAVE_ROWS, control, "points cancelled"):
             stream.write(memoryview(array[start:start + SAVE_ROWS]).cast("B"))
-            control.report(min(len(array), start + SAVE_ROWS))
 
 
 def _points_file(args, control):

@@ -43,6 +43,21 @@ class Control:
         return min(1.0, done / total) if total > 0 else 0.0
 
 
+def blocks(total, size, control=None, what="cancelled"):
+    """The starts of the blocks of `size` items that cover range(total), for work
+    done a block at a time: before each block the Control's cancel is checked
+    (Cancelled(what)), after each its done count is set."""
+    from .errors import Cancelled
+    if control is not None:
+        control.report(0, total)
+    for start in range(0, total, size):
+        if control is not None and control.cancelled:
+            raise Cancelled(what)
+        yield start
+        if control is not None:
+            control.report(min(total, start + size))
+
+
 def run_interruptible(function, *args, control=None, what=None, **kwargs):
     """Run function(*args, control=..., **kwargs) in a worker thread.
 

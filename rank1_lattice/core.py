@@ -22,6 +22,7 @@ import time
 
 import rank1_lattice_core as _core
 
+from .control import blocks
 from .errors import Cancelled, ParameterError
 from .limits import (FLOAT32_MAX_POINTS, INT64_MAX, MAX_ASPECT, MAX_BASE, MAX_K, MAX_M,
                      MAX_N, MAX_THREADS, check_allocation)
@@ -436,14 +437,8 @@ POINT_BLOCK = 1 << 20    # rows per C fill: progress and cancel between blocks
 def _fill_blocks(fill, out, control):
     """fill(block, first) over out in blocks of POINT_BLOCK rows, reporting to
     `control` and stopping on its cancel (Ctrl-C, too, lands between blocks)."""
-    if control is not None:
-        control.report(0, len(out))
-    for first in range(0, len(out), POINT_BLOCK):
-        if control is not None and control.cancelled:
-            raise Cancelled("points cancelled")
+    for first in blocks(len(out), POINT_BLOCK, control, "points cancelled"):
         fill(out[first:first + POINT_BLOCK], first)
-        if control is not None:
-            control.report(min(len(out), first + POINT_BLOCK))
     return out
 
 
