@@ -42,3 +42,18 @@ def ctrl_c(process, master, timeout=60):
     out, _ = process.communicate(timeout=timeout)
     return out, read_until(master, [b"interrupted\r\n"], 5)
 
+
+
+def drawn_then_ctrl_c(argv, wait, look, **popen):
+    """Run argv on a terminal, let it work `wait` seconds, read for `look` more
+    seconds what it draws (up to a "%"), then press Ctrl-C: (what it drew before
+    the Ctrl-C, what it showed afterwards, its exit status)."""
+    process, master = spawn_on_pty(argv, **popen)
+    try:
+        time.sleep(wait)
+        seen = read_until(master, [b"%"], look)
+        _, rest = ctrl_c(process, master)
+    finally:
+        process.kill()
+        os.close(master)
+    return seen, rest, process.returncode

@@ -12,7 +12,7 @@ import time
 
 import pytest
 
-from terminal import ctrl_c, read_until, spawn_on_pty
+from terminal import ctrl_c, drawn_then_ctrl_c, read_until, spawn_on_pty
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 N61 = str(2**61)
@@ -149,15 +149,9 @@ def test_scatter_line_says_what_and_for_how_long(folders):
 
 
 def test_quiet_draws_nothing_on_a_terminal():
-    process, master = spawn_on_pty(_command(["search", "--n", N61, "--method", "exhaustive", "--quiet"]), cwd=ROOT)
-    try:
-        time.sleep(START_UP)
-        seen = read_until(master, [b"%"], 1.5)
-        _, rest = ctrl_c(process, master)
-    finally:
-        process.kill()
-        os.close(master)
-    assert "%" not in seen + rest and "rank1: interrupted" in rest and process.returncode == 130
+    seen, rest, status = drawn_then_ctrl_c(_command(["search", "--n", N61, "--method", "exhaustive", "--quiet"]),
+                                           START_UP, 1.5, cwd=ROOT)
+    assert "%" not in seen + rest and "rank1: interrupted" in rest and status == 130
 
 
 def test_no_progress_when_stderr_is_not_a_terminal():

@@ -14,7 +14,7 @@ import pytest
 from conftest import BLENDER, REPO, needs_real_blender
 
 sys.path.insert(0, os.path.join(REPO, "tests"))
-from terminal import ctrl_c, read_until, spawn_on_pty  # noqa: E402
+from terminal import ctrl_c, drawn_then_ctrl_c, read_until, spawn_on_pty  # noqa: E402
 
 pytestmark = needs_real_blender
 N61 = str(2**61)
@@ -46,16 +46,10 @@ def test_progress_line_on_a_terminal_then_ctrl_c(user_blender, tmp_path, args, w
 
 
 def test_quiet_draws_nothing_on_a_terminal(user_blender, tmp_path):
-    process, master = spawn_on_pty(_rank1("search", "--n", N61, "--method", "exhaustive", "--quiet"),
-                                   env=user_blender.env, cwd=str(tmp_path))
-    try:
-        time.sleep(8)      # Blender started and the search under way
-        seen = read_until(master, [b"%"], 2)
-        _, rest = ctrl_c(process, master)
-    finally:
-        process.kill()
-        os.close(master)
-    assert "%" not in seen + rest and "rank1: interrupted" in rest and process.returncode == 130
+    # 8 s: Blender started and the search under way
+    seen, rest, status = drawn_then_ctrl_c(_rank1("search", "--n", N61, "--method", "exhaustive", "--quiet"),
+                                           8, 2, env=user_blender.env, cwd=str(tmp_path))
+    assert "%" not in seen + rest and "rank1: interrupted" in rest and status == 130
 
 
 def test_off_a_terminal_no_line_and_json_stays_clean(user_blender, tmp_path):
