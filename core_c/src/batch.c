@@ -270,17 +270,3 @@ r1_status r1_batch_finish(r1_batch *job, size_t *failed)
     free(job);
     return s;
 }
-
-r1_status r1_search_many(r1_method method, const r1_i64 *n, size_t count, r1_i64 k, const r1_norm *w,
-                         int threads, r1_control c, r1_i64 *g, r1_i64 *sq_hi, uint64_t *sq_lo,
-                         r1_i64 *basis, double *seconds, size_t *failed)
-{
-    r1_batch *job;
-    *failed = 0;
-    r1_status s = r1_search_many_start(method, n, count, k, w, threads, c, g, sq_hi, sq_lo, basis, seconds,
-                                       &job);
-    if (s != R1_OK)
-        return s;
-    r1_batch_wait(job, count);
-    return r1_batch_finish(job, failed);
-}

@@ -146,10 +146,7 @@ r1_status r1_exact_shell(const r1_norm *w, r1_i64 n, r1_i128 lo, r1_i128 hi, int
 r1_status r1_min_dist_many(const r1_norm *w, const r1_i64 *n, size_t n_count, const r1_i64 *g,
                            size_t count, int threads, r1_control c, r1_i64 *sq_hi, uint64_t *sq_lo,
                            r1_i64 *basis, size_t *failed);
-r1_status r1_search_many(r1_method method, const r1_i64 *n, size_t count, r1_i64 k, const r1_norm *w,
-                         int threads, r1_control c, r1_i64 *g, r1_i64 *sq_hi, uint64_t *sq_lo,
-                         r1_i64 *basis, double *seconds, size_t *failed);
-/* The same, taken as it comes: start runs the items on background threads,
+/* Many searches, taken as they come: start runs the items on background threads,
  * wait blocks until the first `upto` items are done (or the batch stopped)
  * and returns how many leading items are done, finish joins, frees and
  * gives the batch's status. */
