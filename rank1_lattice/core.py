@@ -16,7 +16,6 @@ Conventions (see docs/exact-search.md#tie-breaking):
 - korobov reports g = (1, a) with the smallest a.
 """
 import math
-import operator
 import os
 import time
 
@@ -130,12 +129,15 @@ class SequenceResult(Record):
 
 # ----------------------------------------------------------------- checks
 def _integer(value, name, low, high):
-    # operator.index takes int and numpy integers, and refuses floats
+    # __index__ (what operator.index calls, without importing operator) takes
+    # int and numpy integers, and refuses floats
     try:
         if isinstance(value, bool):
             raise TypeError
-        value = operator.index(value)
-    except TypeError:
+        value = type(value).__index__(value)
+        if not isinstance(value, int):
+            raise TypeError
+    except (TypeError, AttributeError):
         raise ParameterError(f"{name} must be an integer in {low}..{high}, got {value!r}") from None
     if not low <= value <= high:
         raise ParameterError(f"{name} must be an integer in {low}..{high}, got {value}")
