@@ -104,6 +104,7 @@ def timed(function, repeats=3):
     best_wall = best_cpu = float("inf")
     value = None
     for _ in range(repeats):
+        value = None    # the previous answer is freed before the clock starts, not inside
         wall, cpu = time.perf_counter(), time.process_time()
         value = function()
         best_wall = min(best_wall, time.perf_counter() - wall)
@@ -127,16 +128,24 @@ def batch():
     # the exact batch: one shared table for the small range; a thin one high up
     def fields(results):
         return [(r.n, r.g, r.min_dist_sq, r.basis) for r in results]
+    forms = [(columns, threads) for columns in (False, True) for threads in (1, 2)]
     for ns, name in ((range(4, 20004), "range(4, 20004)"), (range(10**6, 10**6 + 2000), "range(10^6, 10^6 + 2000)")):
-        loop_wall, _, loop = timed(lambda: [r1.search(n) for n in ns], repeats=2)
-        for columns in (False, True):
-            for threads in (1, 2):
-                wall, _, many = timed(lambda: r1.search_many(ns, threads=threads, columns=columns), repeats=3)
-                got = [many[i] for i in range(len(many))] if columns else many
-                rows.append({"call": f"search_many({name}{', columns=True' if columns else ''}), exact, "
-                                     f"{threads} thread(s)", "seconds": wall,
-                             "baseline": "search in a Python loop", "baseline_seconds": loop_wall,
-                             "speedup": loop_wall / wall, "equal": fields(got) == fields(loop), "target": 10.0})
+        # the loop and each batch form in turn, three rounds: a change in the
+        # machine's speed during the section reaches the baseline and the batch alike
+        loop_wall, walls, loop, got = float("inf"), {form: float("inf") for form in forms}, None, {}
+        for _ in range(3):
+            wall, _, loop = timed(lambda: [r1.search(n) for n in ns], repeats=1)
+            loop_wall = min(loop_wall, wall)
+            for columns, threads in forms:
+                wall, _, many = timed(lambda: r1.search_many(ns, threads=threads, columns=columns), repeats=1)
+                walls[columns, threads] = min(walls[columns, threads], wall)
+                got[columns, threads] = [many[i] for i in range(len(many))] if columns else many
+        for columns, threads in forms:
+            rows.append({"call": f"search_many({name}{', columns=True' if columns else ''}), exact, "
+                                 f"{threads} thread(s)", "seconds": walls[columns, threads],
+                         "baseline": "search in a Python loop", "baseline_seconds": loop_wall,
+                         "speedup": loop_wall / walls[columns, threads],
+                         "equal": fields(got[columns, threads]) == fields(loop), "target": 10.0})
     for row in rows:
         row["load"] = load   # other work on the machine slows the loop and the batch alike
     return rows

@@ -272,6 +272,13 @@ assert sorted(_SEARCH_FIELDS) == sorted(name for name, _ in SearchResult._fields
 def _batch_ns(ns):
     """The n of a batch as int64, each one checked (a bad one is named by its index)."""
     import array    # only here: it imports collections, a tenth of a small command's start-up
+    if isinstance(ns, range):   # ints only: no check per item (a tenth of a batch's time)
+        try:
+            items = array.array("q", ns)
+        except OverflowError:
+            items = None
+        if items is not None and (not items or min(items[0], items[-1]) >= 1):
+            return items
     values = ns if isinstance(ns, (list, tuple, range)) else list(ns)
     if set(map(type, values)) <= {int}:   # the fast path; bools and others are checked one by one
         try:

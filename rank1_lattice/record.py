@@ -4,12 +4,21 @@ about 10 ms, most of what a command-line search may spend starting up.
 A subclass lists FIELDS as (name, default) pairs (REQUIRED: no default);
 a subclass of a record extends its base's fields.  Records compare equal
 when their class and values are equal, hash by value, refuse assignment,
-and print like a dataclass.
+and print like a dataclass.  The fields are slots (RecordType adds them
+from FIELDS): a record is smaller and quicker to make than one with a
+__dict__, which counts where the C core makes a record per item of a batch.
 """
 REQUIRED = object()
 
 
-class Record:
+class RecordType(type):
+    """Gives each record class the slots of the fields it adds."""
+    def __new__(mcs, name, bases, namespace, **kwargs):
+        namespace["__slots__"] = tuple(field for field, _ in namespace.get("FIELDS", ()))
+        return super().__new__(mcs, name, bases, namespace, **kwargs)
+
+
+class Record(metaclass=RecordType):
     FIELDS = ()
     _fields = ()
 
@@ -38,6 +47,11 @@ class Record:
 
     def __delattr__(self, name):
         raise AttributeError(f"{type(self).__name__} is frozen: cannot delete {name!r}")
+
+    def __reduce__(self):
+        # copy and pickle rebuild through __init__: restoring slots would
+        # go through the refused __setattr__
+        return type(self), self._values()
 
     def _values(self):
         return tuple(getattr(self, name) for name, _ in self._fields)

@@ -4,6 +4,8 @@ docs/speed.md#the-batch-search): search_many equals search item by item
 decision vector by vector, the table answers the batches it is built for,
 and the per-n search takes over above it."""
 import array
+import copy
+import pickle
 import random
 
 import pytest
@@ -137,6 +139,21 @@ def test_results_are_frozen_records():
         got.n = 57
     want = r1.search(56)
     assert got.min_dist == want.min_dist and got.bound_ratio == want.bound_ratio
+
+
+def test_batch_records_copy_pickle_and_hash_like_the_per_call_ones():
+    """The records are slotted (no __dict__); the C core sets the slots
+    through their descriptors, copy and pickle rebuild through __init__."""
+    got, want = r1.search_many([56, 101]), [r1.search(56), r1.search(101)]
+    for record, plain in zip(got, want):
+        assert not hasattr(record, "__dict__")
+        for name in ("n", "g", "min_dist_sq", "basis", "aspect", "method", "k"):
+            assert getattr(record, name) == getattr(plain, name)
+        assert copy.copy(record) == record and copy.deepcopy(record) == record
+        assert pickle.loads(pickle.dumps(record)) == record
+        assert hash(copy.copy(record)) == hash(record)
+        with pytest.raises(AttributeError):
+            record.extra = 1
 
 
 def test_cancel_stops_the_batch_and_progress_counts_items():

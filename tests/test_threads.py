@@ -35,8 +35,7 @@ def _comparable(value):
     if isinstance(value, np.ndarray):
         return (value.dtype.str, value.shape, value.tobytes())
     if hasattr(value, "seconds"):
-        fields = dict(vars(value))
-        fields.pop("seconds")
+        fields = {name: getattr(value, name) for name, _ in value._fields if name != "seconds"}
         return (type(value).__name__, tuple(sorted(fields.items())))
     return value
 

@@ -485,35 +485,67 @@ static PyObject *int_pair(r1_i64 a, r1_i64 b)
     return pair_of(PyLong_FromLongLong(a), PyLong_FromLongLong(b));
 }
 
-/* Item i of a batch search as an instance of cls (SearchResult), made
+/* How the records of a batch are made: cls (SearchResult) instances made
  * without its __init__: tp_alloc is what object.__new__(cls) calls, and each
  * field is set as object.__setattr__ sets it (the record refuses assignment
- * through its own __setattr__).  names: the fields n, g, min_dist_sq, basis,
- * aspect, method, k, seconds in that order; shared: aspect, method, k. */
-static PyObject *search_record(PyObject *cls, allocfunc alloc, PyObject *names, PyObject *const shared[3],
-                               r1_i64 n, const r1_i64 *g, r1_i64 sq_hi, uint64_t sq_lo, const r1_i64 *b,
-                               double seconds)
+ * through its own __setattr__).  A field that is a slot is set through its
+ * descriptor's setter, found once per batch rather than once per record.
+ * names: the fields n, g, min_dist_sq, basis, aspect, method, k, seconds in
+ * that order; shared: aspect, method, k. */
+typedef struct {
+    PyObject *cls, *names, *shared[3];
+    allocfunc alloc;
+    PyObject *descr[8];     /* owned; NULL: set by name */
+    descrsetfunc set[8];
+} record_maker;
+
+static bool record_maker_init(record_maker *m, PyObject *cls, PyObject *names, PyObject *const shared[3])
+{
+    *m = (record_maker){.cls = cls, .names = names, .shared = {shared[0], shared[1], shared[2]}};
+    m->alloc = (allocfunc)PyType_GetSlot((PyTypeObject *)cls, Py_tp_alloc);
+    for (int i = 0; i < 8; i++) {
+        PyObject *d = PyObject_GetAttr(cls, PyTuple_GetItem(names, i));
+        descrsetfunc set = d ? (descrsetfunc)PyType_GetSlot(Py_TYPE(d), Py_tp_descr_set) : NULL;
+        PyErr_Clear();      /* no such class attribute: the field is set by name */
+        if (set) {
+            m->descr[i] = d;
+            m->set[i] = set;
+        } else {
+            Py_XDECREF(d);
+        }
+    }
+    return m->alloc != NULL;
+}
+
+static void record_maker_clear(record_maker *m)
+{
+    for (int i = 0; i < 8; i++)
+        Py_CLEAR(m->descr[i]);
+}
+
+static PyObject *search_record(const record_maker *m, r1_i64 n, const r1_i64 *g, r1_i64 sq_hi, uint64_t sq_lo,
+                               const r1_i64 *b, double seconds)
 {
     PyObject *values[8] = {
         PyLong_FromLongLong(n), int_pair(g[0], g[1]), from_halves(sq_hi, sq_lo),
-        pair_of(int_pair(b[0], b[1]), int_pair(b[2], b[3])), shared[0], shared[1], shared[2],
+        pair_of(int_pair(b[0], b[1]), int_pair(b[2], b[3])), m->shared[0], m->shared[1], m->shared[2],
         PyFloat_FromDouble(seconds)};
     for (int i = 4; i < 7; i++)
         Py_INCREF(values[i]);
     PyObject *record = values[0] && values[1] && values[2] && values[3] && values[7]
-                           ? alloc((PyTypeObject *)cls, 0) : NULL;
+                           ? m->alloc((PyTypeObject *)m->cls, 0) : NULL;
     for (int i = 0; i < 8 && record; i++)
-        if (PyObject_GenericSetAttr(record, PyTuple_GetItem(names, i), values[i]) < 0)
+        if ((m->set[i] ? m->set[i](m->descr[i], record, values[i])
+                       : PyObject_GenericSetAttr(record, PyTuple_GetItem(m->names, i), values[i])) < 0)
             Py_CLEAR(record);
     for (int i = 0; i < 8; i++)
         Py_XDECREF(values[i]);
     return record;
 }
 
-/* Records [first, last) of a batch into list (cls instances, see search_record). */
-static bool search_records(PyObject *list, PyObject *cls, allocfunc alloc, PyObject *names,
-                           PyObject *const shared[3], const r1_i64 *ns, Py_ssize_t count, Py_ssize_t first,
-                           Py_ssize_t last, const r1_i64 *out)
+/* Records [first, last) of a batch into list (see record_maker). */
+static bool search_records(PyObject *list, const record_maker *m, const r1_i64 *ns, Py_ssize_t count,
+                           Py_ssize_t first, Py_ssize_t last, const r1_i64 *out)
 {
     const r1_i64 *g = out, *hi = out + 2 * count, *basis = out + 4 * count;
     const uint64_t *lo = (const uint64_t *)(out + 3 * count);
@@ -523,8 +555,7 @@ static bool search_records(PyObject *list, PyObject *cls, allocfunc alloc, PyObj
     int collecting = PyGC_Disable();
     bool ok = true;
     for (Py_ssize_t i = first; ok && i < last; i++) {
-        PyObject *record = search_record(cls, alloc, names, shared, ns[i], g + 2 * i, hi[i], lo[i],
-                                         basis + 4 * i, seconds[i]);
+        PyObject *record = search_record(m, ns[i], g + 2 * i, hi[i], lo[i], basis + 4 * i, seconds[i]);
         ok = record && PyList_SetItem(list, i, record) == 0;
     }
     if (collecting)
@@ -571,11 +602,12 @@ static PyObject *py_search_many(PyObject *self, PyObject *args)
         return NULL;
     }
     PyObject *result = NULL, *list = NULL;
-    allocfunc alloc = records ? (allocfunc)PyType_GetSlot((PyTypeObject *)cls, Py_tp_alloc) : NULL;
+    record_maker maker = {0};
+    bool maker_ok = records && record_maker_init(&maker, cls, names, shared);
     const r1_i64 *ns = nv.buf;
     /* the outputs: g (2), sq_hi, sq_lo, basis (4), seconds per item */
     r1_i64 *out = !records ? ov.buf : count ? PyMem_Malloc((size_t)count * 9 * sizeof *out) : NULL;
-    if (records && ((count && !out) || !alloc || !(list = PyList_New(count)))) {
+    if (records && ((count && !out) || !maker_ok || !(list = PyList_New(count)))) {
         if (!PyErr_Occurred())
             PyErr_NoMemory();
     } else if (check_ns(ns, count) && get_control(control_obj, &hold, &control)) {
@@ -600,8 +632,7 @@ static PyObject *py_search_many(PyObject *self, PyObject *args)
                 Py_END_ALLOW_THREADS
                 if ((Py_ssize_t)ready <= built)
                     break;   /* stopped: finish says why */
-                ok = !records || search_records(list, cls, alloc, names, shared, ns, count, built,
-                                                (Py_ssize_t)ready, out);
+                ok = !records || search_records(list, &maker, ns, count, built, (Py_ssize_t)ready, out);
                 built = (Py_ssize_t)ready;
             }
             Py_BEGIN_ALLOW_THREADS
@@ -615,6 +646,7 @@ static PyObject *py_search_many(PyObject *self, PyObject *args)
             result = records ? Py_NewRef(list) : Py_NewRef(Py_None);
     }
     Py_XDECREF(list);
+    record_maker_clear(&maker);
     if (records)
         PyMem_Free(out);
     else
