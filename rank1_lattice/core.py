@@ -270,15 +270,11 @@ assert sorted(_SEARCH_FIELDS) == sorted(name for name, _ in SearchResult._fields
 
 
 def _batch_ns(ns):
-    """The n of a batch as int64, each one checked (a bad one is named by its index)."""
+    """The n of a batch as int64 (a range as it is), each one checked (a bad one is named by its index)."""
+    if isinstance(ns, range):   # the C core writes its items (an array of it costs a twentieth of a batch)
+        if not ns or all(1 <= end <= INT64_MAX for end in (ns[0], ns[-1])):
+            return ns
     import array    # only here: it imports collections, a tenth of a small command's start-up
-    if isinstance(ns, range):   # ints only: no check per item (a tenth of a batch's time)
-        try:
-            items = array.array("q", ns)
-        except OverflowError:
-            items = None
-        if items is not None and (not items or min(items[0], items[-1]) >= 1):
-            return items
     values = ns if isinstance(ns, (list, tuple, range)) else list(ns)
     if set(map(type, values)) <= {int}:   # the fast path; bools and others are checked one by one
         try:
@@ -310,7 +306,9 @@ def search_many(ns, method="exact", k=6, aspect=(1, 1), threads=None, control=No
     check_allocation(80 * count, f"search_many of {count} n")
     out = np.zeros(9 * count, dtype=np.int64)
     _call(_core.search_many, items, count, method, k or 0, x, y, threads, _control(control), out)
-    return SearchColumns(np.frombuffer(items, dtype=np.int64).copy(), out[:2 * count].reshape(count, 2),
+    n_column = (np.arange(items.start, items.stop, items.step, dtype=np.int64) if isinstance(items, range)
+                else np.frombuffer(items, dtype=np.int64).copy())
+    return SearchColumns(n_column, out[:2 * count].reshape(count, 2),
                          _squares_array(out[2 * count:3 * count], out[3 * count:4 * count].view(np.uint64)),
                          out[4 * count:8 * count].reshape(count, 2, 2), (x, y), method, k,
                          out[8 * count:].view(np.float64))

@@ -173,6 +173,8 @@ def test_cancel_stops_the_batch_and_progress_counts_items():
     ([5, 7.0], r"ns\[1\] must be an integer"),
     ([True, 5], r"ns\[0\] must be an integer"),
     (["9"], r"ns\[0\] must be an integer"),
+    (range(3, -2, -1), r"ns\[3\] must be an integer in 1\.\."),
+    (range(2**63 - 2, 2**63 + 1), r"ns\[2\] must be an integer in 1\.\."),
 ])
 def test_bad_n_is_named_by_its_index(ns, message):
     with pytest.raises(r1.ParameterError, match=message):
@@ -187,6 +189,29 @@ def test_bad_n_is_named_by_its_index(ns, message):
 def test_bad_options_are_named(kwargs, message):
     with pytest.raises(r1.ParameterError, match=message):
         r1.search_many([5, 6], **kwargs)
+
+
+@pytest.mark.parametrize("ns", [range(4, 700), range(700, 4, -3), range(10**12, 10**12 + 40, 7),
+                                range(9, 10), range(5, 5)])
+def test_a_range_is_taken_as_its_items(ns):
+    """A range goes to the C core as it is (the core writes its items): the same
+    results as the list of its items, as records and as columns."""
+    want = [_fields(r) for r in r1.search_many(list(ns))]
+    assert [_fields(r) for r in r1.search_many(ns, threads=2)] == want
+    columns = r1.search_many(ns, columns=True)
+    assert columns.n.tolist() == list(ns)
+    assert [_fields(columns[i]) for i in range(len(columns))] == want
+
+
+def test_the_core_refuses_a_range_it_cannot_hold():
+    names = ("n", "g", "min_dist_sq", "basis", "aspect", "method", "k", "seconds")
+    out = (r1.SearchResult, names, (1, 1), "exact", None)
+    with pytest.raises(OverflowError, match=r"n\[1\] does not fit in 64 bits"):
+        core.search_many(range(2**62, 2**64, 2**62), 3, "exact", 0, 1, 1, 1, None, out)
+    with pytest.raises(TypeError, match="n must be a range of 4 items, got 5"):
+        core.search_many(range(5), 4, "exact", 0, 1, 1, 1, None, out)
+    with pytest.raises(ValueError, match=r"n\[0\] must be in 1\.\."):
+        core.search_many(range(-5, 0), 5, "exact", 0, 1, 1, 1, None, out)
 
 
 def test_numpy_integers_and_generators_are_taken():

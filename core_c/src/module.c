@@ -386,6 +386,60 @@ static bool get_items(PyObject *obj, Py_buffer *view, Py_ssize_t count, bool wri
     return true;
 }
 
+/* The n of a batch: an int64 buffer, or a range, whose items are written
+ * here (a range made into an array in Python costs a twentieth of a small
+ * batch: one argument parse per item). */
+typedef struct {
+    Py_buffer view;
+    r1_i64 *owned;          /* the range's items; NULL: view holds them */
+    const r1_i64 *items;
+} batch_ns;
+
+static bool get_batch_ns(PyObject *obj, Py_ssize_t count, batch_ns *out)
+{
+    out->owned = NULL;
+    if (!PyObject_TypeCheck(obj, &PyRange_Type)) {
+        if (!get_items(obj, &out->view, count, false, "ql", "n"))
+            return false;
+        out->items = out->view.buf;
+        return true;
+    }
+    PyObject *start = PyObject_GetAttrString(obj, "start"), *step = PyObject_GetAttrString(obj, "step");
+    long long first = start ? PyLong_AsLongLong(start) : -1, stride = step ? PyLong_AsLongLong(step) : -1;
+    Py_XDECREF(start);
+    Py_XDECREF(step);
+    Py_ssize_t length = PyErr_Occurred() ? -1 : PyObject_Length(obj);
+    if (length < 0)
+        return false;
+    if (length != count) {
+        PyErr_Format(PyExc_TypeError, "n must be a range of %zd items, got %zd", count, length);
+        return false;
+    }
+    r1_i64 *items = PyMem_Malloc(count ? (size_t)count * sizeof *items : 1);
+    if (!items) {
+        PyErr_NoMemory();
+        return false;
+    }
+    for (Py_ssize_t i = 0; i < count; i++)
+        if (__builtin_mul_overflow((r1_i64)i, stride, &items[i]) ||
+            __builtin_add_overflow(items[i], first, &items[i])) {
+            PyMem_Free(items);
+            PyErr_Format(PyExc_OverflowError, "n[%zd] does not fit in 64 bits", i);
+            return false;
+        }
+    out->owned = items;
+    out->items = items;
+    return true;
+}
+
+static void release_batch_ns(batch_ns *ns)
+{
+    if (ns->owned)
+        PyMem_Free(ns->owned);
+    else
+        PyBuffer_Release(&ns->view);
+}
+
 /* Every n of a batch is at least 1; otherwise ValueError naming the first bad item. */
 static bool check_ns(const r1_i64 *ns, Py_ssize_t count)
 {
@@ -563,7 +617,8 @@ static bool search_records(PyObject *list, const record_maker *m, const r1_i64 *
     return ok;
 }
 
-/* search_many(n, count, method, k, x, y, threads, control, out).  out is
+/* search_many(n, count, method, k, x, y, threads, control, out).  n: an
+ * int64 buffer or a range of count items.  out is
  * either (cls, names, aspect, method, k): the list of results, one cls
  * instance per n (see search_record); or a writable int64 buffer of
  * 9·count items, filled column by column (g: 2·count, sq_hi, sq_lo,
@@ -578,7 +633,8 @@ static PyObject *py_search_many(PyObject *self, PyObject *args)
     r1_norm w;
     control_hold hold;
     r1_control control;
-    Py_buffer nv, ov;
+    Py_buffer ov;
+    batch_ns nv;
     (void)self;
     if (!PyArg_ParseTuple(args, "OnsLLLLOO", &n_obj, &count, &method_name, &k, &x, &y, &threads,
                           &control_obj, &out_obj) ||
@@ -595,16 +651,16 @@ static PyObject *py_search_many(PyObject *self, PyObject *args)
         return PyErr_Format(PyExc_ValueError, "count must be >= 0");
     if ((size_t)count > PY_SSIZE_T_MAX / (9 * sizeof(r1_i64)))
         return PyErr_NoMemory();
-    if (!get_items(n_obj, &nv, count, false, "ql", "n"))
+    if (!get_batch_ns(n_obj, count, &nv))
         return NULL;
     if (!records && !get_items(out_obj, &ov, 9 * count, true, "ql", "out")) {
-        PyBuffer_Release(&nv);
+        release_batch_ns(&nv);
         return NULL;
     }
     PyObject *result = NULL, *list = NULL;
     record_maker maker = {0};
     bool maker_ok = records && record_maker_init(&maker, cls, names, shared);
-    const r1_i64 *ns = nv.buf;
+    const r1_i64 *ns = nv.items;
     /* the outputs: g (2), sq_hi, sq_lo, basis (4), seconds per item */
     r1_i64 *out = !records ? ov.buf : count ? PyMem_Malloc((size_t)count * 9 * sizeof *out) : NULL;
     if (records && ((count && !out) || !maker_ok || !(list = PyList_New(count)))) {
@@ -651,7 +707,7 @@ static PyObject *py_search_many(PyObject *self, PyObject *args)
         PyMem_Free(out);
     else
         PyBuffer_Release(&ov);
-    PyBuffer_Release(&nv);
+    release_batch_ns(&nv);
     return result;
 }
 
@@ -768,7 +824,7 @@ static PyMethodDef methods[] = {
      "_exact_table_check(n, count, checks, depth, x, y) -> (entries, answered, checked, accepted, wrong): tests only"},
     {"search_many", py_search_many, METH_VARARGS,
      "search_many(n, count, method, k, x, y, threads, control, out) -> [cls, ...] for out = (cls, names, aspect, "
-     "method, k); None for an int64 buffer out of 9*count items, filled by columns"},
+     "method, k); None for an int64 buffer out of 9*count items, filled by columns; n: int64 buffer or range"},
     {"anisotropic_search", py_anisotropic_search, METH_VARARGS,
      "anisotropic_search(n, dx, dy, width, x, y, method, control) -> (g1, g2, lambda1_sq, basis, omega, w_L, similarity)"},
     {"sequence_search", py_sequence_search, METH_VARARGS,
