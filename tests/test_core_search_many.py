@@ -214,6 +214,28 @@ def test_the_core_refuses_a_range_it_cannot_hold():
         core.search_many(range(-5, 0), 5, "exact", 0, 1, 1, 1, None, out)
 
 
+def test_a_record_that_cannot_be_made_stops_the_batch_threads():
+    """When the records cannot be made (a MemoryError, here a setter that
+    raises), the error comes back and the search threads stop after their
+    current chunks instead of searching every remaining n first."""
+    made = []
+
+    class Failing:
+        def _set_n(self, value):
+            made.append(value)
+            if len(made) > 1500:
+                raise MemoryError("no room for another record")
+        n = property(None, _set_n)
+
+    names = ("n", "g", "min_dist_sq", "basis", "aspect", "method", "k", "seconds")
+    control = Control()
+    ns = range(4, 400004)
+    with pytest.raises(MemoryError, match="no room"):
+        core.search_many(ns, len(ns), "exact", 0, 1, 1, 2, control.array, (Failing, names, (1, 1), "exact", None))
+    assert len(made) == 1501
+    assert control.done < len(ns) // 4     # searched: the chunks taken before the stop, not all 400000
+
+
 def test_numpy_integers_and_generators_are_taken():
     np = pytest.importorskip("numpy")
     ns = np.arange(10, 40)

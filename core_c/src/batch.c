@@ -257,6 +257,13 @@ size_t r1_batch_wait(r1_batch *job, size_t upto)
     }
 }
 
+/* The caller gives up on the results (it could not take them): the threads
+ * stop after their current chunk instead of searching the rest. */
+void r1_batch_stop(r1_batch *job)
+{
+    __atomic_store_n(&job->stop, 1, __ATOMIC_RELAXED);
+}
+
 r1_status r1_batch_finish(r1_batch *job, size_t *failed)
 {
     for (int i = 0; i < job->threads; i++)

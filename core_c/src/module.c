@@ -691,6 +691,8 @@ static PyObject *py_search_many(PyObject *self, PyObject *args)
                 ok = !records || search_records(list, &maker, ns, count, built, (Py_ssize_t)ready, out);
                 built = (Py_ssize_t)ready;
             }
+            if (!ok)
+                r1_batch_stop(batch);   /* a record failed (MemoryError...): the rest is not wanted */
             Py_BEGIN_ALLOW_THREADS
             s = r1_batch_finish(batch, &failed);
             Py_END_ALLOW_THREADS

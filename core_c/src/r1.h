@@ -155,6 +155,7 @@ r1_status r1_search_many_start(r1_method method, const r1_i64 *n, size_t count, 
                                int threads, r1_control c, r1_i64 *g, r1_i64 *sq_hi, uint64_t *sq_lo,
                                r1_i64 *basis, double *seconds, r1_batch **out);
 size_t r1_batch_wait(r1_batch *b, size_t upto);
+void r1_batch_stop(r1_batch *b);
 r1_status r1_batch_finish(r1_batch *b, size_t *failed);
 
 /* ---- batch_exact.c: the exact search for a batch of n from one shared table ---- */
