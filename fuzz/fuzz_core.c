@@ -1011,12 +1011,120 @@ static void fuzz_exact_fast(input *in)
     }
 }
 
+/* The batch entry points equal the single calls item by item:
+ * search_many taken as it comes (now and then given up part way, as
+ * module.c does when a record cannot be made), and min_dist_many with one
+ * n or one per item.  Bad n (<= 0) and bad generators come now and then. */
+enum { BATCH_ITEMS = 64 };
+
+static bool same_basis(const r1_basis *b, r1_i64 hi, uint64_t lo, const r1_i64 *row)
+{
+    return (r1_i64)(b->norm1 >> 64) == hi && (uint64_t)b->norm1 == lo && b->b1.p == row[0] &&
+           b->b1.q == row[1] && b->b2.p == row[2] && b->b2.q == row[3];
+}
+
+static void fuzz_batch(input *in)
+{
+    static r1_i64 ns[BATCH_ITEMS], g[2 * BATCH_ITEMS], g_out[2 * BATCH_ITEMS], hi[BATCH_ITEMS],
+        basis[4 * BATCH_ITEMS];
+    static uint64_t lo[BATCH_ITEMS];
+    static double seconds[BATCH_ITEMS];
+    size_t count = (size_t)take_range(in, 0, BATCH_ITEMS);
+    r1_method method = (r1_method)take_range(in, 0, 3);
+    r1_i64 k = take_range(in, 1, 12);
+    int threads = (int)take_range(in, 1, 3);
+    r1_norm w;
+    if (!take_norm(in, &w, take_bytes(in, 1) < 200))
+        return;
+    r1_i64 cap = method == R1_EXACT ? (1 << 13) : method == R1_EXHAUSTIVE ? (1 << 6) : (1 << 10);
+    /* the items from a seeded xorshift (an input is at most 128 bytes), one
+     * in 64 a bad n, generators sometimes the input's own edge values */
+    uint64_t x = take_bytes(in, 8) | 1;
+    for (size_t i = 0; i < count; i++) {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        ns[i] = x >> 58 == 0 ? -(r1_i64)(x % 3) : 1 + (r1_i64)(x % (uint64_t)cap);
+        bool edge = (x >> 20 & 7) == 0;
+        g[2 * i] = edge ? take_i64(in) : (r1_i64)(x >> 32 & 0xffff) - 0x8000;
+        g[2 * i + 1] = edge ? take_i64(in) : (r1_i64)(x & 0xffff);
+    }
+    r1_i64 block[3];
+    r1_control c = control_for(in, block);
+    bool give_up = take_bytes(in, 1) < 64;
+    size_t give_up_at = (size_t)take_range(in, 0, (r1_i64)count);
+
+    /* the single calls: the first failure and its status */
+    size_t first_bad = count;
+    r1_status bad_status = R1_OK;
+    for (size_t i = 0; i < count && first_bad == count; i++) {
+        r1_result r;
+        r1_status s = r1_search(method, ns[i], k, &w, NULL, &r);
+        if (s != R1_OK) {
+            first_bad = i;
+            bad_status = s;
+        }
+    }
+    r1_batch *b;
+    r1_status s = r1_search_many_start(method, ns, count, k, &w, threads, c, g_out, hi, lo, basis, seconds, &b);
+    if (s != R1_OK) {
+        CHECK(s == R1_ECANCELLED ? c && c[0] : s == R1_EOVERFLOW || s == R1_ENOMEM);
+        return;
+    }
+    size_t ready = r1_batch_wait(b, give_up ? give_up_at : count);
+    if (give_up)
+        r1_batch_stop(b);
+    size_t failed = 0;
+    s = r1_batch_finish(b, &failed);
+    size_t done = ready;    /* the items known to be done: the prefix waited for ... */
+    if (s == R1_ECANCELLED) {
+        CHECK(c && c[0]);
+    } else if (s != R1_OK) {
+        CHECK(s == bad_status && failed == first_bad);   /* ... or every item before the first failure */
+        done = failed;
+    } else if (!give_up) {
+        CHECK(first_bad == count && ready == count);
+    }
+    for (size_t i = 0; i < done && i < first_bad; i++) {
+        r1_result r;
+        CHECK(r1_search(method, ns[i], k, &w, NULL, &r) == R1_OK);
+        CHECK(r.g.p == g_out[2 * i] && r.g.q == g_out[2 * i + 1] && same_basis(&r.basis, hi[i], lo[i], basis + 4 * i));
+        CHECK(seconds[i] >= 0.0);
+    }
+
+    /* min_dist_many: one n for every generator, or one n per generator */
+    size_t n_count = take_bytes(in, 1) < 128 && count ? 1 : count;
+    c = control_for(in, block);
+    s = r1_min_dist_many(&w, ns, n_count, g, count, threads, c, hi, lo, basis, &failed);
+    if (s == R1_ECANCELLED) {
+        CHECK(c && c[0]);
+        return;
+    }
+    size_t want_failed = count;
+    r1_status want = R1_OK;
+    for (size_t i = 0; i < count; i++) {
+        r1_basis one;
+        r1_status t = r1_min_dist(&w, ns[n_count == 1 ? 0 : i], (r1_vec){g[2 * i], g[2 * i + 1]}, &one);
+        if (t != R1_OK) {
+            want_failed = i;
+            want = t;
+            break;
+        }
+        CHECK(same_basis(&one, hi[i], lo[i], basis + 4 * i));
+    }
+    CHECK(s == want && (s == R1_OK || failed == want_failed));
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     input in = {data, size};
     uint64_t entry = take_bytes(&in, 1);
-    if (entry == 255) {          /* a byte no seed uses, so the seeds keep their entry points */
+    if (entry == 255) {          /* bytes no older seed uses, so the seeds keep their entry points */
         fuzz_exact_fast(&in);
+        return 0;
+    }
+    if (entry == 254) {
+        fuzz_batch(&in);
         return 0;
     }
     switch (entry % 15) {
