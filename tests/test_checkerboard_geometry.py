@@ -103,3 +103,38 @@ def test_level_camera_projects_the_ground_normal_straight_up():
     below = -(frame[2] + (frame[3] - frame[2]) * 0.5 / 20)
     xs = frame[0] + (frame[1] - frame[0]) * (np.arange(40) + 0.5) / 40
     np.testing.assert_allclose(distance[0], np.sqrt(xs ** 2 + below ** 2 + 1) / below, rtol=1e-9)
+
+
+@pytest.mark.parametrize("camera_type", ["PERSP", "ORTHO"])
+def test_centre_directions_in_row_blocks_equal_one_whole_image_block(camera_type, monkeypatch):
+    """centre_directions works a few rows at a time (small temporaries); the blocks
+    give exactly what one block over the whole image gives, also for a height that
+    is no multiple of the block and a second, tilted plane."""
+    from rank1_lattice.checkerboard import projection
+    tilted = CheckerPlane(plane_matrix((0.0, 200.0, 0.0), axis=(1, 0, 0), angle=80.0), scale=2.0,
+                          color1=(1, 1, 1), color2=(0, 0, 0))
+    scene = ground_scene((37, 41), pitch=10.0, yaw=15.0, camera_type=camera_type)
+    scene = type(scene)(scene.camera, scene.planes + (tilted,), scene.world, scene.resolution)
+    view = View.of(scene)
+    maps = [PlaneMap.of(view, plane) for plane in scene.planes]
+    depth, plane_index = projection.centre_planes(view, maps)
+    assert len(set(plane_index.ravel().tolist())) >= 2      # the blocks see more than one plane
+    blocked = projection.centre_directions(view, maps, depth, plane_index)
+    monkeypatch.setattr(projection, "CENTRE_ROWS", scene.resolution[1])
+    whole = projection.centre_directions(view, maps, depth, plane_index)
+    for got, want in zip(blocked, whole):
+        assert np.array_equal(got, want)
+    distance, index, direction = centre_hits(view, maps)
+    assert np.array_equal(index, plane_index) and np.array_equal(distance, blocked[0])
+
+
+def test_the_footprint_samplers_never_compute_the_papers_directions():
+    """Only the paper's rule reads the distance and the normal's image direction."""
+    from rank1_lattice.checkerboard import samplers
+    from rank1_lattice.checkerboard.render import Prepared
+    prepared = Prepared(ground_scene((32, 16), pitch=-15.0))
+    for name in ("footprint", "footprint-isotropic", "mmd", "jittered"):
+        samplers.make(name, 9, 0, prepared.centre, 4.0)
+    assert callable(prepared.centre._hits)
+    samplers.make("anisotropic", 9, 0, prepared.centre, 4.0)
+    assert not callable(prepared.centre._hits) and prepared.centre.distance.shape == (16, 32)

@@ -112,11 +112,16 @@ def direction_bins(x, y, bins=EDGE_ANGLE_BINS):
     in the diamond angle q = 1 - x/(|x| + y) for y >= 0 (q in [0, 2], 0 along +x, 1 along +y):
     monotone in the angle like arctan2, a few multiply-adds instead (the widest bin is 0.25
     degrees, the narrowest 0.13, for 1024 bins)."""
-    flip = np.where(y < 0, -1.0, 1.0)              # (x, y) and (-x, -y) score alike
-    x, y = x * flip, y * flip
+    x = np.where(y < 0, -x, x)                     # (x, y) and (-x, -y) score alike: y >= 0
+    q = np.abs(x)
+    q += np.abs(y)
     with np.errstate(divide="ignore", invalid="ignore"):
-        q = 1.0 - x / (np.abs(x) + y)
-    return (q * (bins / 2.0) + 0.5).astype(np.int64) % bins     # q >= 0: the cast rounds; 2 wraps to 0
+        np.divide(x, q, out=q)
+    np.subtract(1.0, q, out=q)                     # in place: a pixel-sized temporary less per step
+    q *= bins / 2.0
+    q += 0.5
+    index = q.astype(np.int64)                     # q >= 0: the cast rounds
+    return np.remainder(index, bins, out=index)    # 2 wraps to 0
 
 
 def bin_normals(direction_bins, bins=EDGE_ANGLE_BINS):

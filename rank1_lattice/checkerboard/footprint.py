@@ -24,7 +24,7 @@ import dataclasses
 
 import numpy as np
 
-from .projection import PlaneMap, View, centre_hits
+from .projection import PlaneMap, View, centre_planes
 
 
 @dataclasses.dataclass(frozen=True)
@@ -108,5 +108,5 @@ def pixel_footprints(view, planes, plane_index):
 def scene_footprints(scene):
     """Footprints of every pixel of `scene` (for checks and reports)."""
     view = View.of(scene)
-    _, plane_index, _ = centre_hits(view, [PlaneMap.of(view, plane) for plane in scene.planes])
+    _, plane_index = centre_planes(view, [PlaneMap.of(view, plane) for plane in scene.planes])
     return pixel_footprints(view, scene.planes, plane_index)

@@ -106,9 +106,9 @@ class PlaneMap:
         return values[:3] / values[4], values[3] / values[4]
 
 
-def centre_hits(view, plane_maps):
-    """For every pixel centre: distance to the nearest visible hit (inf on a miss),
-    the index of that plane (-1 on a miss) and its normal's image direction."""
+def centre_planes(view, plane_maps):
+    """For every pixel centre: the depth of the nearest visible hit and the index of
+    that plane (-1 on a miss): all that the footprint samplers need."""
     width, height = view.resolution
     sy, sx = np.mgrid[0:height, 0:width] + 0.5
     best_depth = np.full((height, width), np.inf)
@@ -118,12 +118,39 @@ def centre_hits(view, plane_maps):
         visible = (depth >= view.clip[0]) & (depth <= view.clip[1]) & (depth < best_depth)
         best_depth[visible] = depth[visible]
         best[visible] = index
-    origins, directions = view.rays(sx, sy)
-    hit = best >= 0
-    points = origins + directions * np.where(hit, best_depth, 0.0)[..., None]
-    distance = np.where(hit, np.linalg.norm(points - origins, axis=-1), np.inf)
-    normals = np.zeros((height, width, 3))
-    for index, plane_map in enumerate(plane_maps):
-        normals[best == index] = plane_map.normal
-    direction = np.where(hit[..., None], view.image_direction(points, normals), 0.0)
+    return best_depth, best
+
+
+CENTRE_ROWS = 16       # rows per block: every temporary stays small, reused instead of faulted in
+
+
+def centre_directions(view, plane_maps, best_depth, best):
+    """For every pixel centre, from centre_planes: the distance to the hit (inf on a
+    miss) and its normal's image direction (0 on a miss), which the paper's rule reads.
+    Computed in blocks of rows: whole-image temporaries (a dozen of 3 MB at 512 x 256)
+    cost more in page faults than in arithmetic."""
+    width, height = view.resolution
+    distance = np.empty((height, width))
+    direction = np.empty((height, width, 2))
+    sx = np.arange(width) + 0.5
+    for top in range(0, height, CENTRE_ROWS):
+        rows = slice(top, min(top + CENTRE_ROWS, height))
+        sy = np.arange(rows.start, rows.stop)[:, None] + 0.5
+        origins, directions = view.rays(*np.broadcast_arrays(sx, sy))
+        depth, index = best_depth[rows], best[rows]
+        hit = index >= 0
+        points = origins + directions * np.where(hit, depth, 0.0)[..., None]
+        distance[rows] = np.where(hit, np.linalg.norm(points - origins, axis=-1), np.inf)
+        normals = np.zeros(index.shape + (3,))
+        for plane, plane_map in enumerate(plane_maps):
+            normals[index == plane] = plane_map.normal
+        direction[rows] = np.where(hit[..., None], view.image_direction(points, normals), 0.0)
+    return distance, direction
+
+
+def centre_hits(view, plane_maps):
+    """For every pixel centre: distance to the nearest visible hit (inf on a miss),
+    the index of that plane (-1 on a miss) and its normal's image direction."""
+    best_depth, best = centre_planes(view, plane_maps)
+    distance, direction = centre_directions(view, plane_maps, best_depth, best)
     return distance, best, direction

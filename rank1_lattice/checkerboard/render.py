@@ -16,7 +16,7 @@ import numpy as np
 from ..errors import Cancelled
 from .checker import NUDGE, SHRINK
 from .footprint import pixel_footprints
-from .projection import PlaneMap, View, centre_hits
+from .projection import PlaneMap, View, centre_directions, centre_planes
 from .samplers import PixelCentres
 from .scene import check_resolution, validate
 
@@ -44,9 +44,12 @@ class Prepared:
         """samplers.PixelCentres: distance, image direction of the normal and footprint at
         each pixel centre, rows bottom-up."""
         if self._centre is None:
-            distance, plane_index, direction = centre_hits(self.view, self.maps)
-            self._centre = PixelCentres(distance, direction,
-                                        lambda: pixel_footprints(self.view, self.scene.planes, plane_index))
+            # the functions hold what they read, not self: no reference cycle
+            # keeps a finished image's arrays alive until the collector runs
+            view, maps, planes = self.view, self.maps, self.scene.planes
+            depth, plane_index = centre_planes(view, maps)
+            self._centre = PixelCentres.on_first_use(lambda: centre_directions(view, maps, depth, plane_index),
+                                                     lambda: pixel_footprints(view, planes, plane_index))
         return self._centre
 
 

@@ -74,11 +74,32 @@ MAX_SPP = 1 << 20
 
 class PixelCentres:
     """What the per-pixel samplers read at each pixel centre (rows bottom-up): distance to
-    the hit (inf on a miss), image direction of the hit plane's normal (0 on a miss) and the
-    footprints, computed on first use (only the footprint samplers need them)."""
+    the hit (inf on a miss) and image direction of the hit plane's normal (0 on a miss),
+    which only the paper's rule reads, and the footprints, which only the footprint
+    samplers read.  on_first_use computes each of the two when first read."""
     def __init__(self, distance, direction, footprints):
-        self.distance, self.direction = distance, direction
+        self._hits = (distance, direction)
         self._footprints = footprints
+
+    @classmethod
+    def on_first_use(cls, hits, footprints):
+        """hits() gives (distance, direction), footprints() the Footprints."""
+        centres = cls(None, None, footprints)
+        centres._hits = hits
+        return centres
+
+    def _distance_and_direction(self):
+        if callable(self._hits):
+            self._hits = self._hits()
+        return self._hits
+
+    @property
+    def distance(self):
+        return self._distance_and_direction()[0]
+
+    @property
+    def direction(self):
+        return self._distance_and_direction()[1]
 
     @property
     def footprints(self):
