@@ -325,11 +325,14 @@ def main():
     rows = []
     setup = {}
     start = time.perf_counter()
-    centres = prepared.centre                           # hits and normals: every per-pixel sampler
+    centres = prepared.centre                           # the plane each pixel centre sees: every per-pixel sampler
     centre_seconds = time.perf_counter() - start
     start = time.perf_counter()
     centres.footprints                                  # the footprint samplers only
     footprint_seconds = time.perf_counter() - start
+    start = time.perf_counter()
+    centres.distance                                    # with the normals' image directions: the paper's rule only
+    directions_seconds = time.perf_counter() - start
     for name in samplers.SAMPLERS:
         start = time.perf_counter()
         pattern = samplers.make(name, SPP, 0, centres, 4.0)
@@ -368,6 +371,7 @@ def main():
                     "whole_image_seconds": whole,
                     "footprint_over_anisotropic_per_image": whole["footprint"] / whole["anisotropic"],
                     "pixel_centres_seconds": centre_seconds, "footprints_seconds": footprint_seconds,
+                    "paper_directions_seconds": directions_seconds,
                     "footprint_over_anisotropic_target": SPEED_TARGET,
                     "reference_4096spp_seconds": 30.0, "reference_4096spp_measured": ref_seconds},
     }
@@ -385,13 +389,15 @@ def main():
     lines += ["", f"Targets of issue 5: {SPP} spp within 0.2 s (measured {engine16['seconds']:.3f} s for the "
                   f"anisotropic sampler); reference at {REFERENCE_SPP} spp within 30 s (measured {ref_seconds:.1f} s).",
               f"Target of issue 14: the footprint sampler renders within {SPEED_TARGET}x of the paper's anisotropic "
-              f"sampler. One whole image each (pixel-centre hits, footprints, set-up with the lattice searches cached "
+              f"sampler. One whole image each (pixel-centre hits, footprints or the paper's directions, set-up with the "
+              f"lattice searches cached "
               f"by a first image, render), interleaved, best of 7: footprint {whole['footprint']:.3f} s, paper "
               f"{whole['anisotropic']:.3f} s, {whole['footprint'] / whole['anisotropic']:.2f}x "
               f"({'met' if whole['footprint'] / whole['anisotropic'] <= SPEED_TARGET else 'NOT met'}). "
               f"Its parts, measured apart: sampling and shading {footprint16['seconds'] / engine16['seconds']:.2f}x; "
               f"pixel-centre hits {centre_seconds:.3f} s (both); footprints {footprint_seconds:.3f} s (footprint "
-              f"only); set-up {footprint16['per_image_setup_seconds']:.3f} s against "
+              f"only); distances and normal directions {directions_seconds:.3f} s (paper only); "
+              f"set-up {footprint16['per_image_setup_seconds']:.3f} s against "
               f"{engine16['per_image_setup_seconds']:.3f} s; the first image also searches its lattices and fills its "
               f"discrepancy profiles: {footprint16['setup_seconds']:.2f} s against {engine16['setup_seconds']:.2f} s.",
               "", "Load average (1, 5, 15 min) before: " + ", ".join(f"{v:.1f}" for v in load_before) +
