@@ -1,6 +1,6 @@
 /* Many min_dist or search calls in one: the items are spread over threads
- * that run without the GIL (a search batch in the background, see
- * r1_search_many_start).
+ * that run in the background without the GIL (start, then finish; a
+ * search batch's caller takes the results as they come, r1_batch_wait).
  * Exact searches first share one table of candidate vectors (batch_exact.c).
  * Items are independent and each result goes to its own slot, so the
  * output does not depend on the number of threads. */
@@ -17,7 +17,7 @@ struct batch_job {
     r1_method method;
     r1_i64 k;
     const r1_norm *w;
-    const r1_exact_table *table;   /* exact searches: the batch's shared table, or NULL */
+    r1_exact_table *table;  /* exact searches: the batch's shared table (freed with it), or NULL */
     const r1_i64 *n;
     size_t n_count, count;
     const r1_i64 *g_in;
@@ -31,8 +31,6 @@ struct batch_job {
     pthread_mutex_t lock;
     size_t failed;          /* under lock: the smallest failing index */
     r1_status status;
-    /* a search batch started in the background (r1_search_many_start) */
-    r1_exact_table *own_table;
     pthread_cond_t changed; /* with lock: a chunk finished, or a thread stopped */
     bool *chunk_done;       /* under lock */
     size_t chunks, prefix;  /* under lock; prefix: the leading chunks done */
@@ -151,40 +149,62 @@ static void *background(void *arg)
     return NULL;
 }
 
-static r1_status run(batch_job *job, int threads, size_t *failed)
+/* Runs job (on the heap, its fields set) on up to `threads` threads, in the
+ * background; with `here` the calling thread is one of them and start
+ * returns once it runs out of items (a thread fewer to create: most of a
+ * small batch's time).  r1_batch_finish joins them and frees the job. */
+static r1_status start(batch_job *job, int threads, bool here, r1_batch **out)
 {
+    size_t chunks = (job->count + CHUNK - 1) / CHUNK;
+    job->chunks = chunks;
+    job->chunk_done = calloc(chunks + 1, sizeof *job->chunk_done);
+    if (!job->chunk_done) {
+        r1_exact_table_free(job->table);
+        free(job);
+        return R1_ENOMEM;
+    }
     if (job->control)
         job->control[2] = (r1_i64)job->count;
+    pthread_mutex_init(&job->lock, NULL);
+    pthread_cond_init(&job->changed, NULL);
     if (threads < 1)
         threads = 1;
     if (threads > R1_MAX_THREADS)
         threads = R1_MAX_THREADS;
-    size_t chunks = (job->count + CHUNK - 1) / CHUNK;
     if ((size_t)threads > chunks)
-        threads = chunks > 0 ? (int)chunks : 1;
-    pthread_mutex_init(&job->lock, NULL);
-    pthread_t ids[R1_MAX_THREADS];
-    bool started[R1_MAX_THREADS] = {false};
-    for (int i = 1; i < threads; i++)
-        started[i] = pthread_create(&ids[i], NULL, work, job) == 0;   /* if not: fewer threads */
-    work(job);
-    for (int i = 1; i < threads; i++)
-        if (started[i])
-            pthread_join(ids[i], NULL);
-    pthread_mutex_destroy(&job->lock);
-    *failed = job->failed;
-    return job->status;
+        threads = (int)chunks;
+    int background_threads = here && threads > 0 ? threads - 1 : threads;
+    job->running = background_threads;   /* before any thread runs: each counts itself out */
+    for (int i = 0; i < background_threads; i++) {
+        if (pthread_create(&job->ids[job->threads], NULL, background, job) == 0) {
+            job->threads++;
+        } else {
+            pthread_mutex_lock(&job->lock);
+            job->running--;
+            pthread_mutex_unlock(&job->lock);
+        }
+    }
+    if (here || job->threads == 0)
+        work(job);   /* here, or no thread could start (or nothing to do): all of it here */
+    *out = job;
+    return R1_OK;
 }
 
 r1_status r1_min_dist_many(const r1_norm *w, const r1_i64 *n, size_t n_count, const r1_i64 *g,
                            size_t count, int threads, r1_control c, r1_i64 *sq_hi, uint64_t *sq_lo,
                            r1_i64 *basis, size_t *failed)
 {
+    *failed = 0;
     if (n_count != 1 && n_count != count)
         return R1_EINVAL;
-    batch_job job = {.search = false, .w = w, .n = n, .n_count = n_count, .count = count, .g_in = g,
-                     .control = c, .sq_hi = sq_hi, .sq_lo = sq_lo, .basis = basis};
-    return run(&job, threads, failed);
+    batch_job *job = calloc(1, sizeof *job);
+    if (!job)
+        return R1_ENOMEM;
+    *job = (batch_job){.search = false, .w = w, .n = n, .n_count = n_count, .count = count, .g_in = g,
+                       .control = c, .sq_hi = sq_hi, .sq_lo = sq_lo, .basis = basis};
+    r1_batch *batch;
+    r1_status s = start(job, threads, true, &batch);
+    return s == R1_OK ? r1_batch_finish(batch, failed) : s;
 }
 
 /* A search batch runs on background threads while the caller takes the
@@ -204,40 +224,14 @@ r1_status r1_search_many_start(r1_method method, const r1_i64 *n, size_t count, 
             return s;
     }
     batch_job *job = calloc(1, sizeof *job);
-    size_t chunks = (count + CHUNK - 1) / CHUNK;
-    bool *chunk_done = calloc(chunks + 1, sizeof *chunk_done);
-    if (!job || !chunk_done) {
-        free(job);
-        free(chunk_done);
+    if (!job) {
         r1_exact_table_free(table);
         return R1_ENOMEM;
     }
     *job = (batch_job){.search = true, .method = method, .k = k, .w = w, .table = table, .n = n,
                        .n_count = count, .count = count, .control = c, .g_out = g, .sq_hi = sq_hi,
-                       .sq_lo = sq_lo, .basis = basis, .seconds = seconds, .own_table = table,
-                       .chunk_done = chunk_done, .chunks = chunks};
-    pthread_mutex_init(&job->lock, NULL);
-    pthread_cond_init(&job->changed, NULL);
-    if (threads < 1)
-        threads = 1;
-    if (threads > R1_MAX_THREADS)
-        threads = R1_MAX_THREADS;
-    if ((size_t)threads > chunks)
-        threads = chunks > 0 ? (int)chunks : 0;
-    job->running = threads;   /* before any thread runs: each counts itself out */
-    for (int i = 0; i < threads; i++) {
-        if (pthread_create(&job->ids[job->threads], NULL, background, job) == 0) {
-            job->threads++;
-        } else {
-            pthread_mutex_lock(&job->lock);
-            job->running--;
-            pthread_mutex_unlock(&job->lock);
-        }
-    }
-    if (job->threads == 0)
-        work(job);   /* no thread could start (or nothing to do): all of it here */
-    *out = job;
-    return R1_OK;
+                       .sq_lo = sq_lo, .basis = basis, .seconds = seconds};
+    return start(job, threads, false, out);   /* the caller makes records meanwhile */
 }
 
 size_t r1_batch_wait(r1_batch *job, size_t upto)
@@ -272,7 +266,7 @@ r1_status r1_batch_finish(r1_batch *job, size_t *failed)
     pthread_mutex_destroy(&job->lock);
     r1_status s = job->status;
     *failed = job->failed;
-    r1_exact_table_free(job->own_table);
+    r1_exact_table_free(job->table);
     free(job->chunk_done);
     free(job);
     return s;
