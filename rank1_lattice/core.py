@@ -65,7 +65,7 @@ class SearchColumns:
     array of exact ints where some value exceeds 2^63 - 1; basis: int64
     (count, 2, 2); seconds: float64, each item's own time in C.  Indexing
     gives row i as the SearchResult that search_many returns."""
-    __slots__ = ("n", "g", "min_dist_sq", "basis", "aspect", "method", "k", "seconds")
+    __slots__ = tuple(name for name, _ in SearchResult._fields)    # a column per field
 
     def __init__(self, n, g, min_dist_sq, basis, aspect, method, k, seconds):
         self.n, self.g, self.min_dist_sq, self.basis = n, g, min_dist_sq, basis

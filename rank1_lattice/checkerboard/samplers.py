@@ -88,24 +88,25 @@ class PixelCentres:
         centres._hits = hits
         return centres
 
-    def _distance_and_direction(self):
-        if callable(self._hits):
-            self._hits = self._hits()
-        return self._hits
+    def _computed(self, name):
+        """The attribute `name`, computed now if it is still the function that gives it."""
+        value = getattr(self, name)
+        if callable(value):
+            value = value()
+            setattr(self, name, value)
+        return value
 
     @property
     def distance(self):
-        return self._distance_and_direction()[0]
+        return self._computed("_hits")[0]
 
     @property
     def direction(self):
-        return self._distance_and_direction()[1]
+        return self._computed("_hits")[1]
 
     @property
     def footprints(self):
-        if callable(self._footprints):
-            self._footprints = self._footprints()
-        return self._footprints
+        return self._computed("_footprints")
 
 
 def check_spp(spp, parameter="spp"):
