@@ -12,8 +12,8 @@ from rank1_lattice.checkerboard import edges, samplers
 from rank1_lattice.checkerboard.footprint import (Footprints, axes, footprint_form, scene_footprints,
                                                   texture_gradients)
 from rank1_lattice.checkerboard.heldout import heldout_scenes
-from rank1_lattice.checkerboard.projected_lattice import (FORM_SCALE, MAX_RATIO_BIN, direction_bin, hnf_lattices,
-                                                          integer_form,
+from rank1_lattice.checkerboard.projected_lattice import (FORM_SCALE, MAX_RATIO_BIN, direction_bin, hnf, hnf_lattices,
+                                                          integer_form, lattice_count,
                                                           projected_lattice, ratio_bin, reduced_min_norm_sq)
 from rank1_lattice.checkerboard.projection import PlaneMap, View
 from rank1_lattice.checkerboard.render import Prepared
@@ -283,8 +283,8 @@ def test_a_line_of_points_measures_edges_across_it_and_not_along_it():
         weights, bins, single = edges.edge_rows(np.moveaxis(scale * jacobian, 0, -1))     # planes (3, 2, P)
         assert weights.shape == (1, 1)                            # the zero rows are no edges
         assert not single[0]                                      # 3 or 6 edges cross the pixel: the bound
-        score = profiles.scores([("line", line)], np.zeros((1, 1), dtype=np.int64), weights, bins, single)[0, 0]
-        assert score == pytest.approx(scale * 3.0 / 32 ** 2)
+        row, score = profiles.lowest([("line", line)], np.zeros((1, 1), dtype=np.int64), weights, bins, single)
+        assert row[0] == 0 and score[0] == pytest.approx(scale * 3.0 / 32 ** 2)
 
 
 def test_a_discrepancy_profile_is_the_same_at_opposite_normals_and_equals_the_direct_scan():
@@ -303,26 +303,90 @@ def test_a_discrepancy_profile_is_the_same_at_opposite_normals_and_equals_the_di
     np.testing.assert_array_equal(again, table)
 
 
-def test_the_footprint_sampler_picks_the_lowest_scoring_candidate():
+def footprint_scene(n=16):
     _, _, scene = heldout_scenes(2, resolution=(32, 16))[1]
     prepared = Prepared(scene)
-    n = 16
     pattern = samplers.make("footprint", n, 0, prepared.centre)
     footprints = prepared.centre.footprints
     keys = samplers.footprint_choice(footprints, 1.0).ravel()
-    directions = direction_bin(np.nan_to_num(footprints.angle)).ravel()
-    jacobians = footprints.jacobian.reshape(-1, 3, 2)
-    offsets = pattern.offsets(0, keys.size)
+    return prepared, pattern, footprints, keys, footprints.jacobian.reshape(-1, 3, 2), pattern.offsets(0, keys.size)
+
+
+def check_lowest_score(n, pixels, candidates_of, jacobians, offsets):
+    """The chosen point set's score is the lowest of the pixel's candidates, for one and several edges."""
     checked, single = 0, 0
-    for pixel in np.flatnonzero(keys >= 0)[::5]:
-        candidates = [rl.search(n).g, projected_lattice(n, *divmod(int(keys[pixel]), MAX_RATIO_BIN + 1)).g,
-                      rl.anisotropic_search(n, 0.0, angle=directions[pixel] * 2.0).g]
-        scores = [edge_score(samplers.lattice_points(n, g), jacobians[pixel]) for g in candidates]
+    for pixel in pixels:
+        scores = [edge_score(samplers.lattice_points(n, g), jacobians[pixel]) for g in candidates_of(pixel)]
         chosen_score = edge_score(offsets[:, pixel].T.astype(np.float64), jacobians[pixel])
         assert chosen_score == pytest.approx(min(scores), rel=1e-5)
         checked += 1
         single += all(abs(x) + abs(y) <= 1.0 for x, y in jacobians[pixel])
     assert checked > 10 and 0 < single < checked              # both scores were checked
-    again = samplers.make("footprint", n, 0, prepared.centre)
+
+
+def test_the_footprint_sampler_picks_the_lowest_scoring_of_every_lattice():
+    n = 16
+    _, pattern, _, keys, jacobians, offsets = footprint_scene(n)
+    every = [oracle_generator(n, a, b) for a, b in oracle.hnf_lattices(n)]      # the oracle's list, not the sampler's
+    check_lowest_score(n, np.flatnonzero(keys >= 0)[::5], lambda pixel: every, jacobians, offsets)
+    assert 1 < len(pattern.generators) + 1 <= oracle.psi(n)
+    for lattice in pattern.generators:                             # each row is the lattice it names
+        assert oracle.hnf(n, tuple(lattice["g"])) == tuple(lattice["hnf"]) != oracle.hnf(n, rl.search(n).g)
+
+
+def oracle_generator(n, a, b):
+    """A generator of the lattice with HNF (a, b), by search (independent of projected_lattice.generator)."""
+    return next((a, y) for y in range(b, n, n // a) if math.gcd(a, y, n) == 1)
+
+
+def test_scored_lattices_are_every_lattice_once_mmd_first():
+    for n in (1, 4, 12, 25, 36, 97):
+        lattices = samplers.scored_lattices(n)
+        assert tuple(lattices[0]) == tuple(rl.search(n).g)
+        assert sorted(oracle.hnf(n, g) for g in lattices) == sorted(oracle.hnf_lattices(n))
+    assert samplers.scored_lattices(1024) == ()                     # psi(1024) = 1536: the three candidates
+
+
+def test_hnf_and_lattice_count_match_the_oracle():
+    for n in (1, 2, 12, 36, 97, 128, 210):
+        assert lattice_count(n) == oracle.psi(n)
+        for a, b in oracle.hnf_lattices(n):
+            g = oracle_generator(n, a, b)
+            assert hnf(n, g) == oracle.hnf(n, g) == (a, b)
+        for g in [(1, 0), (0, 1), (n - 1, 3 % n), (2 % n, 1)]:
+            if math.gcd(*g, n) == 1:
+                assert hnf(n, g) == oracle.hnf(n, g)
+
+
+def test_ties_go_to_the_first_candidate():
+    points = samplers.lattice_points(16, rl.search(16).g)
+    jacobian = np.array([[0.3, -0.5], [0.2, 0.1], [0.0, 0.0]])
+    weights, bins, single = edges.edge_rows(jacobian[:, :, None])
+    profiles = edges.DiscrepancyProfiles()
+    for candidates in (np.array([[0], [1]]), np.array([[1], [0]])):
+        row, _ = profiles.lowest([("a", points), ("b", points.copy())], candidates, weights, bins, single)
+        assert row[0] == 0
+
+
+def test_above_the_limit_the_footprint_sampler_scores_three_candidates(monkeypatch):
+    n = 16
+    monkeypatch.setattr(samplers, "MAX_SCORED_LATTICES", 0)
+    samplers.scored_lattices.cache_clear()
+    try:
+        _, pattern, footprints, keys, jacobians, offsets = footprint_scene(n)
+    finally:
+        samplers.scored_lattices.cache_clear()
+    directions = direction_bin(np.nan_to_num(footprints.angle)).ravel()
+
+    def three(pixel):
+        return [rl.search(n).g, projected_lattice(n, *divmod(int(keys[pixel]), MAX_RATIO_BIN + 1)).g,
+                rl.anisotropic_search(n, 0.0, angle=directions[pixel] * 2.0).g]
+    check_lowest_score(n, np.flatnonzero(keys >= 0)[::5], three, jacobians, offsets)
+    assert {lattice["kind"] for lattice in pattern.generators} <= {"isotropic on the surface", "paper, w = 0"}
+
+
+def test_the_footprint_pattern_is_deterministic():
+    prepared, pattern, _, keys, _, offsets = footprint_scene()
+    again = samplers.make("footprint", 16, 0, prepared.centre)
     np.testing.assert_array_equal(again.offsets(0, keys.size), offsets)
     assert again.generators == pattern.generators

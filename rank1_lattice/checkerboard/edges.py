@@ -33,66 +33,77 @@ import numpy as np
 
 # Edge normals are quantised to 1024 directions over 180 degrees (0.13 to 0.25 degrees wide).
 EDGE_ANGLE_BINS = 1024
+# Projections computed at once while filling a profile (see DiscrepancyProfiles.table).
+PROFILE_CHUNK = 1 << 15
+
+
+def _sides(p, q):
+    """The trapezoid's short and long side, and 1/(short·long) (0 where the short side is 0)."""
+    low, high = np.minimum(p, q), np.maximum(p, q)
+    with np.errstate(divide="ignore"):
+        inverse = np.where(low > 0.0, 1.0 / (low * high), 0.0)
+    return low, high, inverse
 
 
 def trapezoid_cdf(c, p, q):
-    """P(p·U + q·V <= c) for U, V uniform on [0, 1] and p, q >= 0 (arrays broadcast)."""
-    low, high = np.minimum(p, q), np.maximum(p, q)
+    """P(p·U + q·V <= c) for U, V uniform on [0, 1] and p, q >= 0, not both 0 (arrays broadcast).
+
+    With l <= h the sides, F(c) = (c - l/2)/h + (((l - c)+)² - ((c - h)+)²)/(2lh) on [0, l + h]:
+    the middle piece's line plus the two corner pieces' truncated powers, which stay small as l -> 0
+    (they are nonzero only within l of an end), so there is no case for a flat trapezoid."""
+    low, high, inverse = _sides(p, q)
     c = np.clip(c, 0.0, low + high)
-    flat = low <= 1e-12 * high                           # one side only: uniform on [0, high]
-    safe = np.where(flat, 1.0, low)
-    rising = c * c / (2.0 * safe * high)
-    middle = (c - 0.5 * low) / high
-    falling = 1.0 - (low + high - c) ** 2 / (2.0 * safe * high)
-    trapezoid = np.where(c < low, rising, np.where(c < high, middle, falling))
-    return np.where(flat, c / high, trapezoid)
+    below, above = np.maximum(low - c, 0.0), np.maximum(c - high, 0.0)
+    return (c - 0.5 * low) / high + 0.5 * inverse * (below * below - above * above)
+
+
+def _trapezoid_integral(c, low, high, inverse):
+    """∫_0^c F, F = trapezoid_cdf: (l²/3 + c² - l·c)/(2h) - (((l - c)+)³ + ((c - h)+)³)/(6lh)."""
+    below, above = np.maximum(low - c, 0.0), np.maximum(c - high, 0.0)
+    return (low * low / 3.0 + c * (c - low)) / (2.0 * high) - inverse / 6.0 * (below ** 3 + above ** 3)
+
+
+def _trapezoid_square_integral(low, high):
+    """∫_0^(l + h) F² (continuous at l = 0, where it is h/3)."""
+    return (low ** 3 / (10.0 * high * high) + ((high - 0.5 * low) ** 3 - low ** 3 / 8.0) / (3.0 * high * high)
+            + low - low * low / (3.0 * high))
 
 
 def _projections(points, normals):
-    """Sorted projections (n, K) of points onto the unit normals, reflected into [0, |p| + |q|],
-    and the unit normals (K, 2)."""
+    """Sorted projections (K, n) of points onto the unit normals (K, 2), reflected into
+    [0, |p| + |q|], and the trapezoids' sides (K, 1) each: short, long, 1/(short·long)."""
     unit = normals / np.linalg.norm(normals, axis=-1, keepdims=True)
     # reflect the axes with negative components, so every projection lies in [0, |p| + |q|]
-    projections = points @ unit.T - np.minimum(unit[:, 0], 0.0) - np.minimum(unit[:, 1], 0.0)
-    projections.sort(axis=0)
-    return projections, unit
+    projections = unit @ points.T
+    projections -= (np.minimum(unit[:, 0], 0.0) + np.minimum(unit[:, 1], 0.0))[:, None]
+    projections.sort(axis=1)                   # rows: contiguous sorts
+    low, high, inverse = _sides(np.abs(unit[:, 0]), np.abs(unit[:, 1]))
+    np.clip(projections, 0.0, (low + high)[:, None], out=projections)
+    return projections, low[:, None], high[:, None], inverse[:, None]
 
 
 def projection_discrepancy(points, normals):
     """Star discrepancy of points (n, 2) in [0, 1)² projected onto each of normals (K, 2) (nonzero),
     against the projected area of the unit square: (K,)."""
-    projections, unit = _projections(points, normals)
-    cdf = trapezoid_cdf(projections, np.abs(unit[:, 0]), np.abs(unit[:, 1]))
+    projections, low, high, inverse = _projections(points, normals)
+    below, above = np.maximum(low - projections, 0.0), np.maximum(projections - high, 0.0)
+    cdf = (projections - 0.5 * low) / high + 0.5 * inverse * (below * below - above * above)
     n = len(points)
-    rank = np.arange(1, n + 1, dtype=np.float64)[:, None]
-    return np.maximum(rank / n - cdf, cdf - (rank - 1) / n).max(axis=0)
-
-
-# 3-point Gauss-Legendre on [-1, 1]: exact for the degree-4 pieces of (F_N - F)².
-_GAUSS_NODES = np.array([-np.sqrt(0.6), 0.0, np.sqrt(0.6)])
-_GAUSS_WEIGHTS = np.array([5.0, 8.0, 5.0]) / 9.0
+    rank = np.arange(1, n + 1, dtype=np.float64) / n
+    return np.maximum(rank - cdf, cdf - (rank - 1.0 / n)).max(axis=1)
 
 
 def projection_l2(points, normals):
-    """∫ (F_N - F)² dc over the projected span [0, |p| + |q|] of points (n, 2) projected onto each of
-    normals (K, 2) (nonzero), F the projected area of the unit square: (K,).  Exact up to rounding:
-    between the projections and the trapezoid's corners F_N is constant and F a polynomial of degree
-    at most 2, so each piece is integrated exactly by three Gauss-Legendre nodes."""
-    projections, unit = _projections(points, normals)
-    p, q = np.abs(unit[:, 0]), np.abs(unit[:, 1])
-    n, k = projections.shape
-    corners = np.stack([np.zeros(k), np.minimum(p, q), np.maximum(p, q), p + q])
-    knots = np.concatenate([projections, corners])                                 # (n + 4, K)
-    order = np.argsort(knots, axis=0, kind="stable")
-    knots = np.take_along_axis(knots, order, axis=0)
-    below = np.cumsum(order < n, axis=0)[:-1] / n          # F_N on each piece: projections at or left of it
-    half = 0.5 * (knots[1:] - knots[:-1])
-    middle = 0.5 * (knots[1:] + knots[:-1])
-    total = np.zeros(k)
-    for node, weight in zip(_GAUSS_NODES, _GAUSS_WEIGHTS):
-        error = below - trapezoid_cdf(middle + node * half, p, q)
-        total += weight * (half * error * error).sum(axis=0)
-    return total
+    """∫ (F_N - F)² dc over the projected span [0, S], S = |p| + |q|, of points (n, 2) projected onto
+    each of normals (K, 2) (nonzero), F the projected area of the unit square: (K,).  In closed form,
+    from one sort of the projections x_(1..n): ∫F_N² = Σ_k (k/n)²·(x_(k+1) - x_(k)) (x_(n+1) = S)
+    = S - Σ_k x_(k)·(2k - 1)/n², ∫F_N·F = (1/n)·Σ_j ∫_(x_j)^S F with ∫_0^S F = S/2, and ∫F²."""
+    projections, low, high, inverse = _projections(points, normals)
+    n = len(points)
+    ranks = (2.0 * np.arange(1, n + 1) - 1.0) / (n * n)
+    integral = _trapezoid_integral(projections, low, high, inverse).mean(axis=1)
+    low, high = low[:, 0], high[:, 0]
+    return _trapezoid_square_integral(low, high) - projections @ ranks + 2.0 * integral
 
 
 def edge_rows(gradients, bins=EDGE_ANGLE_BINS):
@@ -157,18 +168,40 @@ class DiscrepancyProfiles:
             missing = np.flatnonzero(needed[row] & np.isnan(profile))
             if len(missing):
                 points = points() if callable(points) else points
-                profile[missing] = function(points, bin_normals(missing, self.bins))
+                # a few directions at a time: temporaries of some 100 kB stay in the cache, where
+                # whole (bins, n) ones cost more in page faults than in arithmetic (3-5x at n = 256)
+                step = max(1, PROFILE_CHUNK // len(points))
+                for first in range(0, len(missing), step):
+                    part = missing[first:first + step]
+                    profile[part] = function(points, bin_normals(part, self.bins))
             out[row] = profile
         return out
 
-    def scores(self, point_sets, candidates, weights, angle_bins, single_edge):
-        """Each pixel's candidates' scores (C, P): Σ_i |a_i|·L_i where single_edge (P,), else
-        Σ_i |a_i|·D_i²; candidates (C, P) rows of point_sets, weights, angle_bins (F, P) and
-        single_edge from edge_rows."""
-        sets = len(point_sets)
-        # one look-up table: the D² profiles, then the L profiles; a pixel reads the half its kind needs
-        flat = candidates[None] * self.bins + (angle_bins + np.where(single_edge, sets * self.bins, 0))[:, None]
-        needed = (np.bincount(flat.ravel(), minlength=2 * sets * self.bins) > 0).reshape(2, sets, self.bins)
-        star = self.table(point_sets, needed[0], "star")
-        table = np.concatenate([star * star, self.table(point_sets, needed[1], "l2")])
-        return np.einsum("fcp,fp->cp", np.take(table, flat), weights)
+    def lowest(self, point_sets, candidates, weights, angle_bins, single_edge):
+        """Per pixel, the candidate with the lowest score: (its row in candidates, the score), (P,) each.
+
+        candidates (C, P) are rows of point_sets per pixel, or (C, 1) the same C for every pixel;
+        weights, angle_bins (F, P) and single_edge (P,) come from edge_rows.  The score is
+        Σ_i |a_i|·L_i where single_edge, else Σ_i |a_i|·D_i²; ties go to the first candidate."""
+        candidates = np.asarray(candidates, dtype=np.int64)
+        shared = candidates.shape[1] == 1
+        # one look-up row per point set: its D² profile, then its L profile; a pixel reads the half its kind needs
+        local = angle_bins + np.where(single_edge, self.bins, 0)                   # (F, P) in [0, 2·bins)
+        needed = np.zeros((len(point_sets), 2 * self.bins), dtype=bool)
+        if shared:
+            used = np.zeros(2 * self.bins, dtype=bool)
+            used[local] = True
+            needed[candidates[:, 0]] = used
+        else:
+            needed.ravel()[(candidates[:, None] * (2 * self.bins) + local).ravel()] = True
+        table = np.concatenate([self.table(point_sets, needed[:, :self.bins], "star") ** 2,
+                                self.table(point_sets, needed[:, self.bins:], "l2")], axis=1)
+        best_row = np.zeros(local.shape[1], dtype=np.int64)
+        best = np.full(local.shape[1], np.inf)
+        for row, sets in enumerate(candidates):
+            values = table[sets[0]][local] if shared else table.ravel()[sets * (2 * self.bins) + local]
+            score = np.einsum("fp,fp->p", values, weights)
+            better = score < best
+            best[better] = score[better]
+            best_row[better] = row
+        return best_row, best

@@ -123,6 +123,26 @@ def generator(n, a, b):
     raise ValueError(f"({a}, {b}) is not the HNF of a rank-1 lattice with {n} points")
 
 
+def hnf(n, g):
+    """The Hermite normal form (a, b) of the lattice Z·g + n·Z² (see hnf_lattices): a = gcd(g1, n)
+    and b the second coordinate, mod n/a, of its point with first coordinate a."""
+    a = math.gcd(g[0], n)
+    step = pow(g[0] // a, -1, n // a) if n // a > 1 else 0     # j·g1 = a (mod n)
+    return a, step * g[1] % (n // a)
+
+
+def lattice_count(n):
+    """ψ(n) = n·Π(1 + 1/p) over the primes p | n: how many distinct n-point rank-1 lattices there are."""
+    count, rest, p = n, n, 2
+    while p * p <= rest:
+        if rest % p == 0:
+            count = count // p * (p + 1)
+            while rest % p == 0:
+                rest //= p
+        p += 1
+    return count // rest * (rest + 1) if rest > 1 else count
+
+
 @functools.lru_cache(maxsize=None)
 def projected_lattice(n, direction, ratio_step, bins=DIRECTION_BINS):
     """The lattice of n points most isotropic under the footprint of (direction bin, ratio bin)."""

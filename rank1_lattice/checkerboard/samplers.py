@@ -13,13 +13,15 @@ contiguous).  The box filter is the plain mean over them.
   most isotropic for the pixel's footprint (footprint.py,
   projected_lattice.py), where the footprint's axis ratio is at least
   `ratio_bound`; the MMD lattice elsewhere.  Its width follows the footprint.
-- footprint: per pixel, of three candidates (the MMD lattice, the
-  footprint-isotropic lattice and the paper's w = 0 lattice along the
-  footprint's major axis) the one that integrates the pixel's checker
-  edges best (edges.py: how its projections onto the edges' normals
-  follow the pixel's area; the expected error of one edge at a random
-  offset where at most one edge of each family crosses, the discrepancy
-  bound elsewhere).  Pixels whose axis ratio is below `ratio_bound` get MMD.
+- footprint: per pixel, of every rank-1 lattice with N points, the one
+  that integrates the pixel's checker edges best (edges.py: how its
+  projections onto the edges' normals follow the pixel's area; the
+  expected error of one edge at a random offset where at most one edge of
+  each family crosses, the discrepancy bound elsewhere).  Where N has more
+  than MAX_SCORED_LATTICES lattices, of three candidates instead: the MMD
+  lattice, the footprint-isotropic lattice and the paper's w = 0 lattice
+  along the footprint's major axis.  Pixels whose axis ratio is below
+  `ratio_bound` get MMD.
 - anisotropic: the paper's rule (Section 5.1): per pixel, the anisotropic
   lattice of width `width` (the paper fixes 0) for the direction of the
   surface normal projected onto the image plane, where the centre ray's hit
@@ -42,15 +44,15 @@ import numpy as np
 from .. import core
 from ..errors import ParameterError
 from .edges import DiscrepancyProfiles, edge_rows
-from .projected_lattice import MAX_RATIO_BIN, direction_bin, projected_lattice, ratio_bin
+from .projected_lattice import (MAX_RATIO_BIN, direction_bin, generator, hnf, hnf_lattices, lattice_count,
+                                projected_lattice, ratio_bin)
 
 # The one list of samplers: (name, label, description).  The CLI, the
 # comparison and the render engine's menu all read it.
 SAMPLER_INFO = (
     ("footprint", "Anisotropic Lattice (Footprint)",
-     "Per pixel, of the MMD lattice, the lattice most isotropic on the surface and the paper's w = 0 lattice "
-     "along the pixel's footprint (ray differentials), the one whose projections onto the checker's edge "
-     "normals are spread most evenly"),
+     "Per pixel, of every rank-1 lattice of N points, the one whose projections onto the checker's edge "
+     "normals (from the pixel's footprint, by ray differentials) are spread most evenly"),
     ("footprint-isotropic", "Isotropic on the Surface (Footprint)",
      "Per pixel, the rank-1 lattice that is most isotropic on the surface for the pixel's footprint where its "
      "axis ratio is at least the bound; MMD lattice elsewhere"),
@@ -70,6 +72,9 @@ EDGE_PROFILES = DiscrepancyProfiles()
 DEFAULT_DIRECTION_BINS = 90
 DEFAULT_RATIO_BOUND = 1.0
 MAX_SPP = 1 << 20
+# The footprint sampler scores every lattice of N points where there are at most this many
+# (every N <= 256: ψ(252) = 576); beyond, three candidates per pixel (_three_candidates).
+MAX_SCORED_LATTICES = 576
 
 
 class PixelCentres:
@@ -278,11 +283,22 @@ def _describe_isotropic(lattice):
             "isotropy": lattice.isotropy}
 
 
-def _footprint_pattern(n, centres, ratio_bound, bins, centre):
-    """Per pixel the candidate (MMD, isotropic on the surface, paper's w = 0 along the major axis)
-    with the lowest edge score, from each candidate's discrepancy profile (edges.py)."""
-    footprints = centres.footprints
-    iso_key = footprint_choice(footprints, ratio_bound, bins).ravel()
+@functools.lru_cache(maxsize=None)
+def scored_lattices(n):
+    """The generators the footprint sampler scores in every pixel: the MMD lattice first (ties go to
+    it), then every other n-point rank-1 lattice in Hermite normal form order; () where there are
+    more than MAX_SCORED_LATTICES."""
+    if lattice_count(n) > MAX_SCORED_LATTICES:
+        return ()
+    mmd = tuple(mmd_lattice(n).g)
+    mmd_form = hnf(n, mmd)
+    others = [generator(n, int(a), int(b)) for a, b in zip(*hnf_lattices(n)) if (a, b) != mmd_form]
+    return (mmd, *others)
+
+
+def _three_candidates(n, iso_key, bins):
+    """Entries and each usable pixel's candidates (3, P): the MMD lattice, the lattice most isotropic
+    on the surface (iso_key: footprint_choice) and the paper's w = 0 lattice along the major axis."""
     usable = iso_key >= 0
     entries, iso_row = _keyed_entries(n, iso_key, lambda key: _isotropic_key(n, key, bins), _describe_isotropic)
     line_key = np.where(usable, iso_key // (MAX_RATIO_BIN + 1), -1)          # the major axis's direction bin
@@ -293,16 +309,30 @@ def _footprint_pattern(n, centres, ratio_bound, bins, centre):
     offset = len(entries) - 1
     entries += line_entries[1:]
     line_row = np.where(line_row > 0, line_row + offset, 0)
-    rows = np.zeros(len(iso_key), dtype=np.int64)
+    return entries, np.stack([np.zeros(np.count_nonzero(usable), dtype=np.int64), iso_row[usable], line_row[usable]])
+
+
+def _footprint_pattern(n, centres, ratio_bound, bins, centre):
+    """Per pixel the lattice with the lowest edge score (edges.py): of every n-point lattice where
+    there are at most MAX_SCORED_LATTICES (scored_lattices), else of three candidates per pixel."""
+    footprints = centres.footprints
+    iso_key = footprint_choice(footprints, ratio_bound, bins).ravel()
+    usable = iso_key >= 0
+    lattices = scored_lattices(n)
+    if lattices:
+        entries = [(lattices[0], {})] + [(g, {"kind": "lowest edge score", "hnf": list(hnf(n, g))})
+                                         for g in lattices[1:]]
+        candidates = np.arange(len(entries))[:, None]                     # the same for every pixel
+    else:
+        entries, candidates = _three_candidates(n, iso_key, bins)
+    rows = np.zeros(usable.size, dtype=np.int64)
     if usable.any():
-        candidates = np.stack([np.zeros(np.count_nonzero(usable), dtype=np.int64), iso_row[usable],
-                               line_row[usable]])                          # (3, P) entry rows
         gradients = footprints.gradients.reshape(3, 2, -1)[:, :, usable]
         weights, angle_bins, single_edge = edge_rows(gradients)
         point_sets = [((n, tuple(g), centre), functools.partial(lattice_points, n, g, centre)) for g, _ in entries]
-        scores = EDGE_PROFILES.scores(point_sets, candidates, weights, angle_bins, single_edge)
-        best = np.argmin(scores, axis=0)                      # ties: MMD, then isotropic, then the paper's
-        rows[usable] = np.take_along_axis(candidates, best[None], axis=0)[0]
+        best, _ = EDGE_PROFILES.lowest(point_sets, candidates, weights, angle_bins, single_edge)
+        rows[usable] = candidates[best, 0] if candidates.shape[1] == 1 else \
+            np.take_along_axis(candidates, best[None], axis=0)[0]
     return _lattice_table(n, entries, rows, centre)
 
 
