@@ -11,7 +11,7 @@ targets (issue 14: at most 1.05 x the best of MMD, MMD shift, jittered,
 random and Cycles at every N; log-log slope from 64 to 256 at least as
 steep as the jittered grid's) are measured and reported, never asserted;
 its ratio to the best of all others, the paper's rule included, is
-reported beside.  A second generated set (another seed) is reported apart,
+reported beside.  Two more generated sets (other seeds) are reported apart,
 for confidence, outside the targets.
 
 Speed of the footprint sampler against the paper's (issue 14: within 1.5x):
@@ -66,8 +66,9 @@ TARGET_RATIO = 1.05
 SPEED_TARGET = 1.5
 # The issue's list of samplers the footprint sampler is held against; "all" adds the paper's rule.
 ISSUE_OTHERS = ("mmd", "mmd-shift", "jittered", "random", "cycles")
-# A second generated set, reported apart for confidence: not in the targets, tuned on by no one.
-CONFIDENCE_SEED = HELDOUT_SEED + 1
+# More generated sets, reported apart for confidence: not in the targets, tuned on by no one.  The
+# third was added with the scoring of every lattice and first rendered after that choice was made.
+CONFIDENCE_SETS = (("second", HELDOUT_SEED + 1), ("third", HELDOUT_SEED + 2))
 BLEND_SCRIPT = os.path.join(ROOT, "rank1_lattice", "blender", "checkerboard_blend.py")
 
 
@@ -145,10 +146,13 @@ def quality(bundled_scene, out_dir, with_cycles=True):
     for name, summary, scene in scenes:
         results[name] = {"summary": summary, **scene_quality(scene, with_cycles)}
         print(f"quality: {name} done ({time.perf_counter() - start:.0f} s)", flush=True)
-    confidence = {}
-    for index, (_, summary, scene) in enumerate(heldout_scenes(seed=CONFIDENCE_SEED, resolution=QUALITY_RESOLUTION)):
-        confidence[f"second-{index}"] = {"summary": summary, **scene_quality(scene, with_cycles)}
-        print(f"quality: second-{index} done ({time.perf_counter() - start:.0f} s)", flush=True)
+    confidence = []
+    for set_name, seed in CONFIDENCE_SETS:
+        scenes = {}
+        for index, (_, summary, scene) in enumerate(heldout_scenes(seed=seed, resolution=QUALITY_RESOLUTION)):
+            scenes[f"{set_name}-{index}"] = {"summary": summary, **scene_quality(scene, with_cycles)}
+            print(f"quality: {set_name}-{index} done ({time.perf_counter() - start:.0f} s)", flush=True)
+        confidence.append({"name": set_name, "seed": seed, "scenes": scenes})
     held = [r for name, r in results.items() if name != "bundled"]
     names = list(held[0]["errors"])
     median = {name: [float(np.median([r["errors"][name][i] for r in held])) for i in range(len(QUALITY_SPP))]
@@ -159,7 +163,7 @@ def quality(bundled_scene, out_dir, with_cycles=True):
     data = {"resolution": list(QUALITY_RESOLUTION), "spp": list(QUALITY_SPP), "reference_spp": QUALITY_REFERENCE_SPP,
             "ratio_bound": samplers.DEFAULT_RATIO_BOUND, "threshold": 4.0, "scenes": results, "heldout_median": median,
             "issue_others": [name for name in ISSUE_OTHERS if name in names],
-            "confidence": {"seed": CONFIDENCE_SEED, "scenes": confidence},
+            "confidence": confidence,
             "targets": {"footprint_within_1.05_of_issue_list_everywhere": met_ratio,
                         "footprint_within_1.05_of_all_others_everywhere": met_all,
                         "footprint_slope_at_least_jittered_everywhere": met_slope},
@@ -236,20 +240,21 @@ def quality_markdown(data):
                   f"below the smallest error).{cycles}", ""]
         lines += table(r["errors"], [("footprint / best of the issue's list", r["footprint_over_best"]),
                                      ("footprint / best of all others", r["footprint_over_best_of_all"])]) + [""]
-    second = data["confidence"]["scenes"]
-    shallower = [name for name, r in second.items() if r["slope_64_256"]["footprint"] > r["slope_64_256"]["jittered"]]
-    lines += [f"## A second held-out set (seed {data['confidence']['seed']}), for confidence", "",
-              "Generated as the first set from another seed, reported apart and not in the targets. The footprint "
-              f"sampler over the best of the issue's list (bold: above {TARGET_RATIO}):", ""]
-    lines += ratio_table("footprint_over_best", second) + ["", "Cases above the bound:", ""]
-    lines += misses("footprint_over_best", "best_other", "best_other_name", second)
-    lines += ["", f"Against all others, the paper's rule included: "
-              f"{sum(v > TARGET_RATIO for r in second.values() for v in r['footprint_over_best_of_all'])} of "
-              f"{len(second) * len(spp)} cases above the bound. Slope 64→256 shallower than the jittered grid's on "
-              f"{len(shallower)} of {len(second)} scenes" + (f" ({', '.join(shallower)})." if shallower else "."), ""]
-    for name, r in second.items():
-        lines += [f"- {name}: {r['summary']}"]
-    lines += [""]
+    for extra in data["confidence"]:
+        scenes = extra["scenes"]
+        shallower = [name for name, r in scenes.items()
+                     if r["slope_64_256"]["footprint"] > r["slope_64_256"]["jittered"]]
+        lines += [f"## A {extra['name']} held-out set (seed {extra['seed']}), for confidence", "",
+                  "Generated as the first set from another seed, reported apart and not in the targets. The "
+                  f"footprint sampler over the best of the issue's list (bold: above {TARGET_RATIO}):", ""]
+        lines += ratio_table("footprint_over_best", scenes) + ["", "Cases above the bound:", ""]
+        lines += misses("footprint_over_best", "best_other", "best_other_name", scenes)
+        lines += ["", f"Against all others, the paper's rule included: "
+                  f"{sum(v > TARGET_RATIO for r in scenes.values() for v in r['footprint_over_best_of_all'])} of "
+                  f"{len(scenes) * len(spp)} cases above the bound. Slope 64→256 shallower than the jittered grid's "
+                  f"on {len(shallower)} of {len(scenes)} scenes" + (f" ({', '.join(shallower)})." if shallower else "."),
+                  ""]
+        lines += [f"- {name}: {r['summary']}" for name, r in scenes.items()] + [""]
     targets = data["targets"]
     lines += ["## Targets (measured)", "",
               f"- Footprint sampler within {TARGET_RATIO} x the best of the issue's list at every N on every held-out "
