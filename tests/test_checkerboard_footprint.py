@@ -294,11 +294,13 @@ def test_a_discrepancy_profile_is_the_same_at_opposite_normals_and_equals_the_di
     direct = edges.projection_discrepancy(points, normals)
     np.testing.assert_allclose(edges.projection_discrepancy(points, -normals), direct, atol=1e-12)
     profiles = edges.DiscrepancyProfiles()
-    needed = np.zeros((1, edges.EDGE_ANGLE_BINS), dtype=bool)
-    needed[0, bins] = True
+    needed = np.zeros((1, 2 * edges.EDGE_ANGLE_BINS), dtype=bool)
+    needed[0, bins] = True                                        # D at these bins (L then comes with it)
     table = profiles.table([("mmd", lambda: points)], needed)
     np.testing.assert_array_equal(table[0, bins], direct)
-    assert np.isnan(np.delete(table[0], bins)).all()             # nothing computed that was not asked for
+    np.testing.assert_array_equal(table[0, edges.EDGE_ANGLE_BINS + bins], edges.projection_l2(points, normals))
+    computed = np.concatenate([bins, edges.EDGE_ANGLE_BINS + bins])
+    assert np.isnan(np.delete(table[0], computed)).all()         # nothing computed that was not asked for
     again = profiles.table([("mmd", None)], needed)               # kept: the points are not needed again
     np.testing.assert_array_equal(again, table)
 

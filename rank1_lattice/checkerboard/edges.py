@@ -57,12 +57,6 @@ def trapezoid_cdf(c, p, q):
     return (c - 0.5 * low) / high + 0.5 * inverse * (below * below - above * above)
 
 
-def _trapezoid_integral(c, low, high, inverse):
-    """∫_0^c F, F = trapezoid_cdf: (l²/3 + c² - l·c)/(2h) - (((l - c)+)³ + ((c - h)+)³)/(6lh)."""
-    below, above = np.maximum(low - c, 0.0), np.maximum(c - high, 0.0)
-    return (low * low / 3.0 + c * (c - low)) / (2.0 * high) - inverse / 6.0 * (below ** 3 + above ** 3)
-
-
 def _trapezoid_square_integral(low, high):
     """∫_0^(l + h) F² (continuous at l = 0, where it is h/3)."""
     return (low ** 3 / (10.0 * high * high) + ((high - 0.5 * low) ** 3 - low ** 3 / 8.0) / (3.0 * high * high)
@@ -82,28 +76,36 @@ def _projections(points, normals):
     return projections, low[:, None], high[:, None], inverse[:, None]
 
 
-def projection_discrepancy(points, normals):
-    """Star discrepancy of points (n, 2) in [0, 1)² projected onto each of normals (K, 2) (nonzero),
-    against the projected area of the unit square: (K,)."""
+def projection_measures(points, normals):
+    """(D, L), (K,) each, of points (n, 2) in [0, 1)² projected onto each of normals (K, 2) (nonzero),
+    against the projected area F of the unit square, from one sort of the projections x_(1..n):
+
+    - D = sup |F_N - F|, the star discrepancy: the largest gap at the steps of F_N;
+    - L = ∫ (F_N - F)² over the projected span [0, S], S = |p| + |q|, in closed form:
+      ∫F_N² = Σ_k (k/n)²·(x_(k+1) - x_(k)) (x_(n+1) = S) = S - Σ_k x_(k)·(2k - 1)/n²,
+      ∫F_N·F = (1/n)·Σ_j ∫_(x_j)^S F with ∫_0^S F = S/2, and ∫F² per direction."""
     projections, low, high, inverse = _projections(points, normals)
-    below, above = np.maximum(low - projections, 0.0), np.maximum(projections - high, 0.0)
-    cdf = (projections - 0.5 * low) / high + 0.5 * inverse * (below * below - above * above)
     n = len(points)
+    below, above = np.maximum(low - projections, 0.0), np.maximum(projections - high, 0.0)
+    cdf = (projections - 0.5 * low) / high + 0.5 * inverse * (below * below - above * above)   # trapezoid_cdf
     rank = np.arange(1, n + 1, dtype=np.float64) / n
-    return np.maximum(rank - cdf, cdf - (rank - 1.0 / n)).max(axis=1)
+    star = np.maximum(rank - cdf, cdf - (rank - 1.0 / n)).max(axis=1)
+    # ∫_0^x F at each projection x: (l²/3 + x² - l·x)/(2h) - (((l - x)+)³ + ((x - h)+)³)/(6lh)
+    integral = ((low * low / 3.0 + projections * (projections - low)) / (2.0 * high)
+                - inverse / 6.0 * (below ** 3 + above ** 3)).mean(axis=1)
+    ranks = (2.0 * np.arange(1, n + 1) - 1.0) / (n * n)
+    l2 = _trapezoid_square_integral(low[:, 0], high[:, 0]) - projections @ ranks + 2.0 * integral
+    return star, l2
+
+
+def projection_discrepancy(points, normals):
+    """D of projection_measures."""
+    return projection_measures(points, normals)[0]
 
 
 def projection_l2(points, normals):
-    """∫ (F_N - F)² dc over the projected span [0, S], S = |p| + |q|, of points (n, 2) projected onto
-    each of normals (K, 2) (nonzero), F the projected area of the unit square: (K,).  In closed form,
-    from one sort of the projections x_(1..n): ∫F_N² = Σ_k (k/n)²·(x_(k+1) - x_(k)) (x_(n+1) = S)
-    = S - Σ_k x_(k)·(2k - 1)/n², ∫F_N·F = (1/n)·Σ_j ∫_(x_j)^S F with ∫_0^S F = S/2, and ∫F²."""
-    projections, low, high, inverse = _projections(points, normals)
-    n = len(points)
-    ranks = (2.0 * np.arange(1, n + 1) - 1.0) / (n * n)
-    integral = _trapezoid_integral(projections, low, high, inverse).mean(axis=1)
-    low, high = low[:, 0], high[:, 0]
-    return _trapezoid_square_integral(low, high) - projections @ ranks + 2.0 * integral
+    """L of projection_measures."""
+    return projection_measures(points, normals)[1]
 
 
 def edge_rows(gradients, bins=EDGE_ANGLE_BINS):
@@ -152,20 +154,18 @@ class DiscrepancyProfiles:
     lattice, cached like its search.  Keys name the point set (the caller's
     (n, g, centred)).
     """
-    MEASURES = {"star": projection_discrepancy, "l2": projection_l2}
-
     def __init__(self, bins=EDGE_ANGLE_BINS):
         self.bins = bins
         self._profiles = {}
 
-    def table(self, point_sets, needed, measure="star"):
-        """(E, bins) profiles ("star": D, "l2": L) of point_sets [(key, points or a callable giving
-        them)], with at least the bins marked in needed (E, bins) computed (others may be nan)."""
-        function = self.MEASURES[measure]
-        out = np.empty((len(point_sets), self.bins))
+    def table(self, point_sets, needed):
+        """(E, 2·bins) profiles of point_sets [(key, points or a callable giving them)]: D at each
+        bin, then L at each bin, with at least the entries marked in needed (E, 2·bins) computed
+        (others may be nan).  Both measures come from one sort, so a bin either needs gets both."""
+        out = np.empty((len(point_sets), 2 * self.bins))
         for row, (key, points) in enumerate(point_sets):
-            profile = self._profiles.setdefault((measure, key), np.full(self.bins, np.nan))
-            missing = np.flatnonzero(needed[row] & np.isnan(profile))
+            profile = self._profiles.setdefault(key, np.full((2, self.bins), np.nan))
+            missing = np.flatnonzero((needed[row].reshape(2, self.bins) & np.isnan(profile)).any(axis=0))
             if len(missing):
                 points = points() if callable(points) else points
                 # a few directions at a time: temporaries of some 100 kB stay in the cache, where
@@ -173,8 +173,8 @@ class DiscrepancyProfiles:
                 step = max(1, PROFILE_CHUNK // len(points))
                 for first in range(0, len(missing), step):
                     part = missing[first:first + step]
-                    profile[part] = function(points, bin_normals(part, self.bins))
-            out[row] = profile
+                    profile[:, part] = projection_measures(points, bin_normals(part, self.bins))
+            out[row] = profile.ravel()
         return out
 
     def lowest(self, point_sets, candidates, weights, angle_bins, single_edge):
@@ -194,8 +194,8 @@ class DiscrepancyProfiles:
             needed[candidates[:, 0]] = used
         else:
             needed.ravel()[(candidates[:, None] * (2 * self.bins) + local).ravel()] = True
-        table = np.concatenate([self.table(point_sets, needed[:, :self.bins], "star") ** 2,
-                                self.table(point_sets, needed[:, self.bins:], "l2")], axis=1)
+        table = self.table(point_sets, needed)
+        table[:, :self.bins] **= 2                                                 # D²
         best_row = np.zeros(local.shape[1], dtype=np.int64)
         best = np.full(local.shape[1], np.inf)
         for row, sets in enumerate(candidates):
