@@ -17,7 +17,8 @@ for confidence, outside the targets.
 Speed of the footprint sampler against the paper's (issue 14: within 1.5x):
 one whole image each, interleaved, best of several: pixel-centre hits,
 footprints (footprint only), the sampler's set-up with its lattice searches
-cached by a first image, and the render.
+cached by a first image, and the render; and, at 64, 144 and 256 spp, both
+samplers' first and later set-up beside their render.
 
 Baseline: the plainest vectorised numpy renderer of the same image, one
 thread: per sample a float64 camera ray, its intersection with the plane,
@@ -108,19 +109,15 @@ def scene_quality(scene, with_cycles):
     """Errors of every sampler (and Cycles) at every N, and what the footprint rule chose, on one scene."""
     prepared = Prepared(scene)
     ref, info = reference(prepared, QUALITY_REFERENCE_SPP)
-    errors, anisotropic, kinds = {}, {}, []
+    errors, anisotropic, lattices_used = {}, {}, {}
     for name in samplers.SAMPLERS:
         errors[name] = []
         for n in QUALITY_SPP:
             pattern = samplers.make(name, n, 0, prepared.centre, 4.0)
             errors[name].append(rmse(render(prepared, pattern), ref))
-            if name in samplers.PER_PIXEL:
+            if name in samplers.PER_PIXEL:     # pixels given a lattice other than MMD, and how many lattices
                 anisotropic.setdefault(name, []).append(pattern.anisotropic_fraction)
-            if name == "footprint":           # which candidate the edge score picked, per pixel
-                chosen = {}
-                for lattice in pattern.generators:
-                    chosen[lattice["kind"]] = chosen.get(lattice["kind"], 0) + lattice["pixels"] / pattern.index.size
-                kinds.append(chosen)
+                lattices_used.setdefault(name, []).append(pattern.used)
     cycles = {}
     if with_cycles:
         errors["cycles"], cycles["seconds"], cycles["blender"] = cycles_errors(scene, ref)
@@ -132,7 +129,7 @@ def scene_quality(scene, with_cycles):
     return {"errors": errors, "best_other": best, "footprint_over_best": ratio, "best_other_name": best_name,
             "best_of_all": best_all, "footprint_over_best_of_all": ratio_all, "best_of_all_name": best_all_name,
             "slope_64_256": {name: slope(values, list(QUALITY_SPP)) for name, values in errors.items()},
-            "anisotropic_pixels": anisotropic, "footprint_kinds": kinds, "hit_pixels": float(hit.mean()),
+            "anisotropic_pixels": anisotropic, "lattices_used": lattices_used, "hit_pixels": float(hit.mean()),
             "median_axis_ratio": float(np.median(ratios[hit])) if hit.any() else None, "cycles": cycles,
             "reference_error": info["estimated_error"],
             "reference_below_smallest": min(min(e) for e in errors.values()) / max(info["estimated_error"], 1e-30)}
@@ -226,17 +223,16 @@ def quality_markdown(data):
     lines += misses("footprint_over_best_of_all", "best_of_all", "best_of_all_name") + [""]
     lines += ["## Median over the held-out scenes", ""] + table(data["heldout_median"]) + [""]
     for name, r in data["scenes"].items():
-        fraction = r["anisotropic_pixels"]
-        chosen = [", ".join(f"{kind} {100 * share:.0f}%" for kind, share in sorted(r["footprint_kinds"][i].items()))
-                  or "MMD everywhere" for i in range(len(spp))]
+        fraction, used = r["anisotropic_pixels"], r["lattices_used"]["footprint"]
+        chosen = [f"{100 * fraction['footprint'][i]:.0f}% ({used[i]} lattices)" for i in range(len(spp))]
         cycles = (f" Cycles {r['cycles']['blender']}, {r['cycles']['seconds']:.1f} s for all N."
                   if r["cycles"] else "")
         lines += [f"## {name}: {r['summary']}", "",
                   f"Plane in {100 * r['hit_pixels']:.0f}% of the pixels, median footprint axis ratio "
                   f"{r['median_axis_ratio'] or float('nan'):.2f}. The paper's rule makes "
                   f"{100 * fraction['anisotropic'][0]:.0f}% of the pixels anisotropic; the footprint sampler's edge "
-                  f"score picks, of all pixels, at N = {spp[2]}: {chosen[2]}; at N = {spp[-1]}: {chosen[-1]} (the rest "
-                  f"MMD). Reference's own error {r['reference_error']:.1e} ({r['reference_below_smallest']:.0f}x "
+                  f"score gives a lattice other than MMD to, of all pixels, at N = {spp[2]}: {chosen[2]}; at "
+                  f"N = {spp[-1]}: {chosen[-1]}. Reference's own error {r['reference_error']:.1e} ({r['reference_below_smallest']:.0f}x "
                   f"below the smallest error).{cycles}", ""]
         lines += table(r["errors"], [("footprint / best of the issue's list", r["footprint_over_best"]),
                                      ("footprint / best of all others", r["footprint_over_best_of_all"])]) + [""]
@@ -316,6 +312,24 @@ def whole_images(scene, names, repeats=7):
     return {name: min(values) for name, values in times.items()}
 
 
+def setup_by_spp(prepared, counts=(64, 144, 256)):
+    """What the footprint sampler's choice costs at larger N, beside the paper's rule: the first
+    set-up in the process (lattice searches; for the footprint sampler the discrepancy profiles of
+    every lattice of N points), the set-up again and the render, single timings."""
+    rows = []
+    for n in counts:
+        row = {"spp": n}
+        for name in ("footprint", "anisotropic"):
+            start = time.perf_counter()
+            pattern = samplers.make(name, n, 0, prepared.centre, 4.0)
+            first = time.perf_counter() - start
+            again = best_of(2, lambda: samplers.make(name, n, 0, prepared.centre, 4.0))
+            row[name] = {"first_setup_seconds": first, "setup_seconds": again,
+                         "render_seconds": best_of(2, lambda: render(prepared, pattern))}
+        rows.append(row)
+    return rows
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", default=os.path.join(ROOT, "bench", "results"))
@@ -348,6 +362,7 @@ def main():
                      "speedup_over_baseline": baseline / seconds, "setup_seconds": setup[name],
                      "per_image_setup_seconds": again})
     whole = whole_images(scene, ("footprint", "anisotropic"))
+    larger = setup_by_spp(prepared)
     if not args.no_cycles:
         with tempfile.TemporaryDirectory() as folder:
             cycles = bpy_process.render_cycles(SCENE, folder, RESOLUTION, [SPP, SPP])["results"]
@@ -370,7 +385,7 @@ def main():
         "load_average_after": os.getloadavg(),
         "baseline": {"what": "plain numpy ray tracing, float64, one thread, jittered 16 spp", "seconds": baseline,
                      "samples_per_second": samples / baseline},
-        "rows": rows,
+        "rows": rows, "setup_by_spp": larger,
         "targets": {"engine_16spp_seconds": 0.2, "engine_16spp_measured": engine16["seconds"],
                     "footprint_over_anisotropic": footprint16["seconds"] / engine16["seconds"],
                     "whole_image_seconds": whole,
@@ -405,7 +420,16 @@ def main():
               f"set-up {footprint16['per_image_setup_seconds']:.3f} s against "
               f"{engine16['per_image_setup_seconds']:.3f} s; the first image also searches its lattices and fills its "
               f"discrepancy profiles: {footprint16['setup_seconds']:.2f} s against {engine16['setup_seconds']:.2f} s.",
-              "", "Load average (1, 5, 15 min) before: " + ", ".join(f"{v:.1f}" for v in load_before) +
+              "", "The footprint sampler at larger N (single timings, seconds): its set-up scores every lattice of "
+                  "N points in every pixel, and the first image at each N fills their discrepancy profiles.", "",
+              "| N | footprint set-up, first / again | its render | paper's set-up, first / again | its render |",
+              "|---:|---:|---:|---:|---:|"]
+    for row in larger:
+        f, a = row["footprint"], row["anisotropic"]
+        lines.append(f"| {row['spp']} | {f['first_setup_seconds']:.2f} / {f['setup_seconds']:.3f} | "
+                     f"{f['render_seconds']:.3f} | {a['first_setup_seconds']:.2f} / {a['setup_seconds']:.3f} | "
+                     f"{a['render_seconds']:.3f} |")
+    lines += ["", "Load average (1, 5, 15 min) before: " + ", ".join(f"{v:.1f}" for v in load_before) +
               "; after: " + ", ".join(f"{v:.1f}" for v in result["load_average_after"]) + "."]
     write_text(os.path.join(args.out, "checkerboard.md"), "\n".join(lines) + "\n")
     print("\n".join(lines))
