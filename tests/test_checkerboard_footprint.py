@@ -346,7 +346,9 @@ def test_scored_lattices_are_every_lattice_once_mmd_first():
         lattices = samplers.scored_lattices(n)
         assert tuple(lattices[0]) == tuple(rl.search(n).g)
         assert sorted(oracle.hnf(n, g) for g in lattices) == sorted(oracle.hnf_lattices(n))
-    assert samplers.scored_lattices(1024) == ()                     # psi(1024) = 1536: the three candidates
+    assert len(samplers.scored_lattices(252)) == 576               # every N <= 256 has all its lattices scored
+    assert samplers.scored_lattices(257) and not samplers.scored_lattices(571)   # 257·258 and 571·572 points
+    assert all(n * oracle.psi(n) <= samplers.MAX_SCORED_POINTS for n in range(1, 257))
 
 
 def test_hnf_and_lattice_count_match_the_oracle():
@@ -372,7 +374,7 @@ def test_ties_go_to_the_first_candidate():
 
 def test_above_the_limit_the_footprint_sampler_scores_three_candidates(monkeypatch):
     n = 16
-    monkeypatch.setattr(samplers, "MAX_SCORED_LATTICES", 0)
+    monkeypatch.setattr(samplers, "MAX_SCORED_POINTS", 0)
     samplers.scored_lattices.cache_clear()
     try:
         _, pattern, footprints, keys, jacobians, offsets = footprint_scene(n)

@@ -17,8 +17,8 @@ contiguous).  The box filter is the plain mean over them.
   that integrates the pixel's checker edges best (edges.py: how its
   projections onto the edges' normals follow the pixel's area; the
   expected error of one edge at a random offset where at most one edge of
-  each family crosses, the discrepancy bound elsewhere).  Where N has more
-  than MAX_SCORED_LATTICES lattices, of three candidates instead: the MMD
+  each family crosses, the discrepancy bound elsewhere).  Where N has too
+  many lattices (MAX_SCORED_POINTS), of three candidates instead: the MMD
   lattice, the footprint-isotropic lattice and the paper's w = 0 lattice
   along the footprint's major axis.  Pixels whose axis ratio is below
   `ratio_bound` get MMD.
@@ -72,9 +72,10 @@ EDGE_PROFILES = DiscrepancyProfiles()
 DEFAULT_DIRECTION_BINS = 90
 DEFAULT_RATIO_BOUND = 1.0
 MAX_SPP = 1 << 20
-# The footprint sampler scores every lattice of N points where there are at most this many
-# (every N <= 256: ψ(252) = 576); beyond, three candidates per pixel (_three_candidates).
-MAX_SCORED_LATTICES = 576
+# The footprint sampler scores every lattice of N points where their profiles' cost, N·ψ(N)
+# points to project, is at most this (every N <= 256; the largest, N = 252, has 576 lattices);
+# beyond, three candidates per pixel (_three_candidates).
+MAX_SCORED_POINTS = 252 * 576
 
 
 class PixelCentres:
@@ -286,9 +287,9 @@ def _describe_isotropic(lattice):
 @functools.lru_cache(maxsize=None)
 def scored_lattices(n):
     """The generators the footprint sampler scores in every pixel: the MMD lattice first (ties go to
-    it), then every other n-point rank-1 lattice in Hermite normal form order; () where there are
-    more than MAX_SCORED_LATTICES."""
-    if lattice_count(n) > MAX_SCORED_LATTICES:
+    it), then every other n-point rank-1 lattice in Hermite normal form order; () where
+    n·ψ(n) > MAX_SCORED_POINTS."""
+    if n * lattice_count(n) > MAX_SCORED_POINTS:
         return ()
     mmd = tuple(mmd_lattice(n).g)
     mmd_form = hnf(n, mmd)
@@ -314,7 +315,7 @@ def _three_candidates(n, iso_key, bins):
 
 def _footprint_pattern(n, centres, ratio_bound, bins, centre):
     """Per pixel the lattice with the lowest edge score (edges.py): of every n-point lattice where
-    there are at most MAX_SCORED_LATTICES (scored_lattices), else of three candidates per pixel."""
+    there are not too many (scored_lattices), else of three candidates per pixel."""
     footprints = centres.footprints
     iso_key = footprint_choice(footprints, ratio_bound, bins).ravel()
     usable = iso_key >= 0
