@@ -21,6 +21,16 @@ from rank1_lattice.checkerboard.scene import CheckerPlane
 from checkerboard_helpers import ground_scene, plane_matrix
 
 
+def discrepancy(points, normals):
+    """D of edges.projection_measures (the two measures apart, for the checks below)."""
+    return edges.projection_measures(points, normals)[0]
+
+
+def l2(points, normals):
+    """L of edges.projection_measures."""
+    return edges.projection_measures(points, normals)[1]
+
+
 def finite_difference_jacobian(view, plane, sx, sy, h=1e-4):
     """d tex / d(sx, sy) by central differences of the homography (projection.PlaneMap)."""
     plane_map = PlaneMap.of(view, plane)
@@ -198,7 +208,7 @@ def test_projection_discrepancy_against_a_dense_scan():
     rng = np.random.default_rng(5)
     points = rng.random((20, 2))
     normals = rng.normal(size=(6, 2))
-    got = edges.projection_discrepancy(points, normals)
+    got = discrepancy(points, normals)
     for normal, value in zip(normals, got):
         unit = normal / np.linalg.norm(normal)
         t = points @ unit
@@ -211,7 +221,7 @@ def test_projection_l2_against_a_dense_scan():
     rng = np.random.default_rng(6)
     points = rng.random((20, 2))
     normals = np.concatenate([rng.normal(size=(4, 2)), [[1.0, 0.0], [0.0, -1.0]]])
-    got = edges.projection_l2(points, normals)
+    got = l2(points, normals)
     for normal, value in zip(normals, got):
         unit = normal / np.linalg.norm(normal)
         span = abs(unit[0]) + abs(unit[1])
@@ -235,7 +245,7 @@ def test_one_edge_at_a_random_offset_has_the_l2_score_as_its_expected_squared_er
     edge = (np.floor(phases + low) + 1 - phases - low) / norm              # the next edge, along a/|a| from there
     exact = start * (2.0 * edges.trapezoid_cdf(edge, abs(a[0]) / norm, abs(a[1]) / norm) - 1.0)   # the box filter's
     errors = wave(points @ a + phases[:, None]).mean(axis=1) - exact
-    expected = 4.0 * norm * edges.projection_l2(points, a[None])[0]
+    expected = 4.0 * norm * l2(points, a[None])[0]
     assert (errors ** 2).mean() == pytest.approx(expected, rel=0.05)
 
 
@@ -254,8 +264,8 @@ def edge_score(points, jacobian):
             centre = (math.floor(diamond * edges.EDGE_ANGLE_BINS / 2 + 0.5) % edges.EDGE_ANGLE_BINS) * 2 / \
                 edges.EDGE_ANGLE_BINS
             normal = np.array([[1 - centre, centre if centre <= 1 else 2 - centre]])
-            total += weight * (edges.projection_l2(points, normal)[0] if single
-                               else edges.projection_discrepancy(points, normal)[0] ** 2)
+            total += weight * (l2(points, normal)[0] if single
+                               else discrepancy(points, normal)[0] ** 2)
     return total
 
 
@@ -275,7 +285,7 @@ def test_direction_bins_follow_the_angle_and_their_centres_invert_them():
 
 def test_a_line_of_points_measures_edges_across_it_and_not_along_it():
     line = samplers.lattice_points(16, (0, 1))                # x = 1/2, y = (i + 1/2)/16
-    across, along = edges.projection_discrepancy(line, np.array([[0.0, 1.0], [1.0, 0.0]]))
+    across, along = discrepancy(line, np.array([[0.0, 1.0], [1.0, 0.0]]))
     assert across == pytest.approx(1 / 32) and along == pytest.approx(0.5)
     jacobian = np.array([[[0.0, 3.0], [0.0, 0.0], [0.0, 0.0]]])   # edges of one family, normal along y
     profiles = edges.DiscrepancyProfiles()
@@ -291,14 +301,14 @@ def test_a_discrepancy_profile_is_the_same_at_opposite_normals_and_equals_the_di
     points = samplers.lattice_points(25, rl.search(25).g)
     bins = np.arange(0, edges.EDGE_ANGLE_BINS, 37)
     normals = edges.bin_normals(bins)
-    direct = edges.projection_discrepancy(points, normals)
-    np.testing.assert_allclose(edges.projection_discrepancy(points, -normals), direct, atol=1e-12)
+    direct = discrepancy(points, normals)
+    np.testing.assert_allclose(discrepancy(points, -normals), direct, atol=1e-12)
     profiles = edges.DiscrepancyProfiles()
     needed = np.zeros((1, 2 * edges.EDGE_ANGLE_BINS), dtype=bool)
     needed[0, bins] = True                                        # D at these bins (L then comes with it)
     table = profiles.table([("mmd", lambda: points)], needed)
     np.testing.assert_array_equal(table[0, bins], direct)
-    np.testing.assert_array_equal(table[0, edges.EDGE_ANGLE_BINS + bins], edges.projection_l2(points, normals))
+    np.testing.assert_array_equal(table[0, edges.EDGE_ANGLE_BINS + bins], l2(points, normals))
     computed = np.concatenate([bins, edges.EDGE_ANGLE_BINS + bins])
     assert np.isnan(np.delete(table[0], computed)).all()         # nothing computed that was not asked for
     again = profiles.table([("mmd", None)], needed)               # kept: the points are not needed again

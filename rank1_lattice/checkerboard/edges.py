@@ -52,9 +52,13 @@ def trapezoid_cdf(c, p, q):
     the middle piece's line plus the two corner pieces' truncated powers, which stay small as l -> 0
     (they are nonzero only within l of an end), so there is no case for a flat trapezoid."""
     low, high, inverse = _sides(p, q)
-    c = np.clip(c, 0.0, low + high)
+    return _cdf_pieces(np.clip(c, 0.0, low + high), low, high, inverse)[0]
+
+
+def _cdf_pieces(c, low, high, inverse):
+    """F(c) for c in [0, l + h], and the corner pieces' truncated terms (l - c)+ and (c - h)+."""
     below, above = np.maximum(low - c, 0.0), np.maximum(c - high, 0.0)
-    return (c - 0.5 * low) / high + 0.5 * inverse * (below * below - above * above)
+    return (c - 0.5 * low) / high + 0.5 * inverse * (below * below - above * above), below, above
 
 
 def _trapezoid_square_integral(low, high):
@@ -86,8 +90,7 @@ def projection_measures(points, normals):
       ∫F_N·F = (1/n)·Σ_j ∫_(x_j)^S F with ∫_0^S F = S/2, and ∫F² per direction."""
     projections, low, high, inverse = _projections(points, normals)
     n = len(points)
-    below, above = np.maximum(low - projections, 0.0), np.maximum(projections - high, 0.0)
-    cdf = (projections - 0.5 * low) / high + 0.5 * inverse * (below * below - above * above)   # trapezoid_cdf
+    cdf, below, above = _cdf_pieces(projections, low, high, inverse)
     rank = np.arange(1, n + 1, dtype=np.float64) / n
     star = np.maximum(rank - cdf, cdf - (rank - 1.0 / n)).max(axis=1)
     # ∫_0^x F at each projection x: (l²/3 + x² - l·x)/(2h) - (((l - x)+)³ + ((x - h)+)³)/(6lh)
@@ -96,16 +99,6 @@ def projection_measures(points, normals):
     ranks = (2.0 * np.arange(1, n + 1) - 1.0) / (n * n)
     l2 = _trapezoid_square_integral(low[:, 0], high[:, 0]) - projections @ ranks + 2.0 * integral
     return star, l2
-
-
-def projection_discrepancy(points, normals):
-    """D of projection_measures."""
-    return projection_measures(points, normals)[0]
-
-
-def projection_l2(points, normals):
-    """L of projection_measures."""
-    return projection_measures(points, normals)[1]
 
 
 def edge_rows(gradients, bins=EDGE_ANGLE_BINS):

@@ -332,8 +332,8 @@ def _footprint_pattern(n, centres, ratio_bound, bins, centre):
         weights, angle_bins, single_edge = edge_rows(gradients)
         point_sets = [((n, tuple(g), centre), functools.partial(lattice_points, n, g, centre)) for g, _ in entries]
         best, _ = EDGE_PROFILES.lowest(point_sets, candidates, weights, angle_bins, single_edge)
-        rows[usable] = candidates[best, 0] if candidates.shape[1] == 1 else \
-            np.take_along_axis(candidates, best[None], axis=0)[0]
+        rows[usable] = np.take_along_axis(np.broadcast_to(candidates, (len(candidates), best.size)),
+                                          best[None], axis=0)[0]
     return _lattice_table(n, entries, rows, centre)
 
 
