@@ -15,7 +15,7 @@ def pixel_centres(distance, direction, ratio=None, angle=None):
     shape = distance.shape
     ratio = np.full(shape, np.nan) if ratio is None else ratio
     angle = np.zeros(shape) if angle is None else angle
-    return samplers.PixelCentres(distance, direction, Footprints(np.full((3, 2) + shape, np.nan), ratio, angle))
+    return samplers.PixelCentres((distance, direction), Footprints(np.full((3, 2) + shape, np.nan), ratio, angle))
 
 
 @pytest.mark.parametrize("n", [1, 4, 12, 16, 7])

@@ -48,8 +48,8 @@ class Prepared:
             # keeps a finished image's arrays alive until the collector runs
             view, maps, planes = self.view, self.maps, self.scene.planes
             depth, plane_index = centre_planes(view, maps)
-            self._centre = PixelCentres.on_first_use(lambda: centre_directions(view, maps, depth, plane_index),
-                                                     lambda: pixel_footprints(view, planes, plane_index))
+            self._centre = PixelCentres(lambda: centre_directions(view, maps, depth, plane_index),
+                                        lambda: pixel_footprints(view, planes, plane_index))
         return self._centre
 
 

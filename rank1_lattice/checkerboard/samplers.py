@@ -82,17 +82,11 @@ class PixelCentres:
     """What the per-pixel samplers read at each pixel centre (rows bottom-up): distance to
     the hit (inf on a miss) and image direction of the hit plane's normal (0 on a miss),
     which only the paper's rule reads, and the footprints, which only the footprint
-    samplers read.  on_first_use computes each of the two when first read."""
-    def __init__(self, distance, direction, footprints):
-        self._hits = (distance, direction)
+    samplers read.  hits is (distance, direction) and footprints the Footprints, or each a
+    function that gives it, called when first read."""
+    def __init__(self, hits, footprints):
+        self._hits = hits
         self._footprints = footprints
-
-    @classmethod
-    def on_first_use(cls, hits, footprints):
-        """hits() gives (distance, direction), footprints() the Footprints."""
-        centres = cls(None, None, footprints)
-        centres._hits = hits
-        return centres
 
     def _computed(self, name):
         """The attribute `name`, computed now if it is still the function that gives it."""
