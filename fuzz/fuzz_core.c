@@ -778,6 +778,10 @@ static void fuzz_sequence(input *in)
         /* any base, but only the argument checks can run: the search would be long */
         if (!(m_min < 0 || m_max < m_min || m_max > 62 || k < 1))
             m_max = 63;   /* still refused: out of range */
+    } else if (k > 64) {
+        /* a small search runs, but the ring's work grows as k²: k = 23435 at b^m = 8
+         * took 75 s (fuzz/seeds/sequence_wide_ring) */
+        k = 1 + k % 64;
     }
     r1_i64 block[3];
     r1_control c = control_for(in, block);
