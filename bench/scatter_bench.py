@@ -32,7 +32,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 from rank1_lattice import scatter  # noqa: E402
-from rank1_lattice.blender import scatter_io, scatter_ops  # noqa: E402
+from rank1_lattice.blender import scatter_io, scatter_ops, startup_data  # noqa: E402
 from rank1_lattice.scatter import spatial  # noqa: E402
 from rank1_lattice.scatter.pairs import close_pairs  # noqa: E402
 
@@ -42,7 +42,7 @@ HELD_OUT_SEED = 730141       # drawn once; never changed to improve a result
 
 # ------------------------------------------------------------------ scenes
 def make_meshes():
-    bpy.ops.wm.read_factory_settings(use_empty=True)
+    startup_data.clear(bpy)
     meshes = {}
     bpy.ops.mesh.primitive_grid_add(x_subdivisions=33, y_subdivisions=33, size=2)
     meshes["plane"] = (bpy.context.active_object, "UV")
@@ -74,7 +74,7 @@ def smart_uv(obj, angle):
 def held_out_meshes():
     """Six meshes drawn from HELD_OUT_SEED (see the module text): name -> (object, placement)."""
     draw = random.Random(HELD_OUT_SEED)
-    bpy.ops.wm.read_factory_settings(use_empty=True)
+    startup_data.clear(bpy)
     meshes = {}
     bpy.ops.mesh.primitive_monkey_add(size=draw.uniform(1, 3))
     head = bpy.context.active_object
@@ -366,7 +366,7 @@ def rank1_points(obj, count, placement, sequence=False, detail=False):
 
 
 def time_big(big_count, repeats, even_count):
-    bpy.ops.wm.read_factory_settings(use_empty=True)
+    startup_data.clear(bpy)
     bpy.ops.mesh.primitive_uv_sphere_add(segments=400, ring_count=250, radius=1)
     obj = bpy.context.active_object
     faces = len(obj.data.polygons)
@@ -420,7 +420,7 @@ def time_big(big_count, repeats, even_count):
 def render_picture(path, count):
     """The three distributions side by side (Cycles, CPU): a plane facing the camera on top,
     a UV sphere below, each at the same density of `count` points per sphere."""
-    bpy.ops.wm.read_factory_settings(use_empty=True)
+    startup_data.clear(bpy)
     scene = bpy.context.scene
     dot = bpy.data.meshes.new("dot")
     import bmesh

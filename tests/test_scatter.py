@@ -110,13 +110,13 @@ def test_uv_lookup_with_overlapping_islands_matches_brute_force():
     assert 0 < len(kept) < n
 
 
-def test_cell_order_is_a_stable_sort():
+def test_sort_by_key_is_a_stable_sort():
     # The packed-key sort, and the argsort it falls back to when a key would overflow.
-    from rank1_lattice.scatter.uv_grid import _cell_order
+    from rank1_lattice.scatter.uv_grid import sort_by_key
     cells = np.random.default_rng(5).integers(0, 300, 4000)
     expected = np.argsort(cells, kind="stable")
     for values in (cells, cells + (1 << 56)):
-        order, sorted_cells = _cell_order(values)
+        order, sorted_cells = sort_by_key(values)
         assert np.array_equal(order, expected) and np.array_equal(sorted_cells, values[expected])
 
 
@@ -353,6 +353,39 @@ def cube_atlas(cuts=1):
                     faces.append(f * cuts * cuts + a * cuts + b)
     return scatter.surface_from_arrays(np.array(vertices), np.array(triangles), np.array(faces),
                                        uv=np.array(uv).reshape(-1, 3, 2))
+
+
+def test_row_ids_group_equal_rows_and_survive_hash_collisions(monkeypatch):
+    rng = np.random.default_rng(11)
+    rows = rng.integers(0, 40, (3000, 5)).astype(float)
+    rows[::7, 2] = -0.0                       # -0.0 and 0.0 are one value
+    rows[3::7, 2] = 0.0
+    expected = np.unique(rows + 0.0, axis=0, return_inverse=True)[1].ravel()
+    ids = scatter.seams._ids(rows)
+    # the same partition: equal rows share an id, different rows do not
+    assert np.array_equal(ids[:, None] == ids[None, :], expected[:, None] == expected[None, :])
+    # every hash made equal (a collision everywhere): the check falls back to sorting the rows
+    real = scatter.seams.sort_by_key
+    monkeypatch.setattr(scatter.seams, "sort_by_key", lambda keys: real(np.zeros_like(keys)))
+    collided = scatter.seams._ids(rows)
+    assert np.array_equal(collided[:, None] == collided[None, :], expected[:, None] == expected[None, :])
+
+
+def test_components_match_a_union_find():
+    rng = np.random.default_rng(12)
+    for _ in range(200):
+        n = int(rng.integers(1, 120))
+        t1, t2 = rng.integers(0, n, (2, int(rng.integers(0, 200))))
+        parent = list(range(n))
+
+        def root(x):
+            while parent[x] != x:
+                x = parent[x]
+            return x
+        for a, b in zip(t1, t2):
+            ra, rb = root(a), root(b)
+            parent[max(ra, rb)] = min(ra, rb)
+        assert scatter.seams._components(n, t1, t2).tolist() == [root(x) for x in range(n)]
 
 
 @pytest.mark.parametrize("cuts, n", [(1, 1000), (1, 4000), (12, 300)])   # 12: triangles far below the spacing

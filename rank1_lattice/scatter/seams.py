@@ -25,14 +25,16 @@ import numpy as np
 from ..limits import check_allocation
 from .disks import throw
 from .pairs import close_pairs
+from .uv_grid import sort_by_key
 
 SEAM_SPACING = 0.5        # of the in-island spacing: the closest a cross-island pair may be
 
 
 def _ids(rows):
-    """An integer id per distinct row of a float array.  The rows are hashed to one int64
-    (sorting that is several times faster than sorting the rows); a hash shared by two
-    different rows, which the check below finds, falls back to sorting the rows."""
+    """An integer id per distinct row of a float array.  The rows are hashed to one integer
+    that leaves room for the row's index below it, so one plain sort groups them (several
+    times faster than sorting the rows, or an argsort); a hash shared by two different
+    rows, which the check below finds, falls back to sorting the rows."""
     rows = np.ascontiguousarray(rows, dtype=np.float64) + 0.0         # -0.0 and 0.0 alike
     bits = rows.view(np.uint64)
     key = np.zeros(len(rows), np.uint64)
@@ -40,8 +42,13 @@ def _ids(rows):
         for column in bits.T:
             key = (key ^ column) * np.uint64(0x9E3779B97F4A7C15)
             key ^= key >> np.uint64(29)
-    _, first, ids = np.unique(key, return_index=True, return_inverse=True)
-    ids = ids.ravel()
+    room = max(len(rows).bit_length(), 1) + 2
+    row, hashed = sort_by_key((key >> np.uint64(room)).astype(np.int64))
+    new = np.ones(len(row), bool)
+    new[1:] = hashed[1:] != hashed[:-1]
+    ids = np.empty(len(row), np.int64)
+    ids[row] = np.cumsum(new) - 1
+    first = row[new]                    # the lowest row of each hash
     if np.array_equal(rows, rows[first[ids]]):
         return ids
     packed = rows.view(np.dtype((np.void, rows.dtype.itemsize * rows.shape[1]))).ravel()
@@ -54,25 +61,34 @@ def islands(surface):
     corner = _ids(np.concatenate([surface.corners, surface.uv], axis=2).reshape(-1, 5)).reshape(count, 3)
     a, b = corner, np.roll(corner, -1, axis=1)
     key = (np.minimum(a, b) * (3 * count) + np.maximum(a, b)).ravel()
-    order = np.argsort(key, kind="stable")
-    sorted_key = key[order]
+    order, sorted_key = sort_by_key(key)
     same = np.flatnonzero(sorted_key[1:] == sorted_key[:-1])
     shared = np.zeros(3 * count, bool)
     shared[order[same]] = shared[order[same + 1]] = True
     t1, t2 = order[same] // 3, order[same + 1] // 3
-    label = np.arange(count)
-    while True:                 # connected components: min label over edges, then pointer jumping
-        low = np.minimum(label[t1], label[t2])
-        before = label.copy()
-        np.minimum.at(label, t1, low)
-        np.minimum.at(label, t2, low)
+    return _components(count, t1, t2), ~shared.reshape(count, 3)
+
+
+def _components(count, t1, t2):
+    """Connected components of the graph with edges (t1, t2): the smallest node of each.
+    Hook and compress: every root with an edge to a smaller root points at the smallest
+    such root, then every node jumps to its root; the trees merge in a few rounds (a label
+    pulled along the edges one step a round took ~200 rounds on a 400 × 250 grid)."""
+    parent = np.arange(count)
+    while len(t1):
+        r1, r2 = parent[t1], parent[t2]           # roots: the parents are compressed
+        low, high = np.minimum(r1, r2), np.maximum(r1, r2)
+        apart = low != high
+        if not apart.any():
+            return parent
+        t1, t2, low, high = t1[apart], t2[apart], low[apart], high[apart]
+        np.minimum.at(parent, high, low)           # a root's new parent is smaller: no cycles
         while True:
-            jumped = label[label]
-            if np.array_equal(jumped, label):
+            jumped = parent[parent]
+            if np.array_equal(jumped, parent):
                 break
-            label = jumped
-        if np.array_equal(label, before):
-            return label, ~shared.reshape(count, 3)
+            parent = jumped
+    return parent
 
 
 def _near_borders(surface, border, positions, spacing):
@@ -96,7 +112,13 @@ def _near_borders(surface, border, positions, spacing):
     near = np.unique(keys(samples))
     offsets = [(dx * size[1] + dy) * size[2] + dz for dx in (-1, 0, 1) for dy in (-1, 0, 1) for dz in (-1, 0, 1)]
     marked = np.unique((near[:, None] + np.array(offsets)[None, :]).ravel())
-    return np.isin(keys(positions), marked)
+    return _members(keys(positions), marked)
+
+
+def _members(values, sorted_unique):
+    """values in sorted_unique, by binary search (np.isin sorts the values too)."""
+    at = np.minimum(np.searchsorted(sorted_unique, values), len(sorted_unique) - 1)
+    return sorted_unique.take(at) == values
 
 
 def too_close(surface, triangle, positions, uv, spacing):
@@ -113,13 +135,17 @@ def too_close(surface, triangle, positions, uv, spacing):
     # Across a seam: another island, or the same island reached through a cut, where the UV
     # step does not match the 3D step (on one side of a seam, P(uv_b) ≈ P_a + J·(uv_b − uv_a)),
     # mapped by either point's triangle.
-    step = positions[b] - positions[a]
-    length = np.linalg.norm(step, axis=1)
-    mismatch = np.zeros(len(a), bool)
-    for t in (a, b):
-        predicted = np.einsum("kij,kj->ki", surface.uv_jacobians(triangle[t])[0], uv[b] - uv[a])
-        mismatch |= np.linalg.norm(step - predicted, axis=1) > 0.5 * length + 1e-12 * spacing
-    across = (island[triangle[a]] != island[triangle[b]]) | mismatch
+    across = island[triangle[a]] != island[triangle[b]]
+    same = np.flatnonzero(~across)
+    a_same, b_same = a[same], b[same]
+    step = positions[b_same] - positions[a_same]
+    limit = 0.5 * np.linalg.norm(step, axis=1) + 1e-12 * spacing
+    # one Jacobian per triangle: the pairs near a seam share few triangles
+    triangles, which = np.unique(triangle[np.concatenate([a_same, b_same])], return_inverse=True)
+    jacobian = surface.uv_jacobians(triangles)[0]
+    for end in np.split(which.ravel(), 2):
+        predicted = np.einsum("kij,kj->ki", jacobian[end], uv[b_same] - uv[a_same])
+        across[same] |= np.linalg.norm(step - predicted, axis=1) > limit
     kept = throw(i[across], j[across], np.arange(len(candidate)), len(candidate))
     drop[candidate[~kept]] = True
     return drop

@@ -23,9 +23,9 @@ CELLS_PER_TRIANGLE = 4         # at most this many grid cells per triangle
 CELLS_PER_EXTENT = 2.0         # cells across the median triangle extent, per axis
 
 
-def _cell_order(cells):
+def sort_by_key(cells):
     """(items sorted by cell, stable; their cells) for non-negative int64 `cells` (grid
-    cells, or query indices).  Sorting the packed key cell << bits | item is several
+    cells, query indices, or any keys: seams.py sorts its edges and hashes with it).  Sorting the packed key cell << bits | item is several
     times faster than an argsort; a key that would not fit in 63 bits takes the argsort."""
     bits = max(int(len(cells)).bit_length(), 1)
     if len(cells) and int(cells.max()).bit_length() + bits > 62:
@@ -63,7 +63,7 @@ class UVGrid:
         nx_rep = np.repeat(nx, per)
         cells = (np.repeat(cmin[:, 1], per) + local // nx_rep) * side[0] + np.repeat(cmin[:, 0], per) + local % nx_rep
         cell_count = int(side[0] * side[1])
-        entry, cells = _cell_order(cells)        # stable: lower triangles first in a cell
+        entry, cells = sort_by_key(cells)        # stable: lower triangles first in a cell
         self.cell_triangles = np.repeat(np.arange(len(ids)), per).take(entry)
         counts = np.bincount(cells, minlength=cell_count)
         self.cell_start = np.cumsum(counts) - counts
@@ -107,7 +107,7 @@ class UVGrid:
         valid = (cu >= 0) & (cu < self.side[0]) & (cv >= 0) & (cv < self.side[1])
         point = np.flatnonzero(valid)
         cell = cv.take(point) * self.side[0] + cu.take(point)
-        by_cell, cell = _cell_order(cell)   # neighbouring queries share triangles
+        by_cell, cell = sort_by_key(cell)   # neighbouring queries share triangles
         point = point.take(by_cell)
         first, tests = self.cell_start.take(cell), self.cell_count.take(cell)
         keep = np.flatnonzero(tests > 0)
@@ -131,7 +131,7 @@ class UVGrid:
             rest = np.flatnonzero((entry < end) > hit)          # more triangles, and no hit yet
             slot, entry, end, u, v = (a.take(rest) for a in (slot, entry, end, u, v))
         kept = np.flatnonzero(found >= 0)
-        by_index, point = _cell_order(point.take(kept))       # back to query order
+        by_index, point = sort_by_key(point.take(kept))       # back to query order
         found = found.take(kept).take(by_index)
         b1, b2 = self._barycentric(self.params.take(found, axis=0), qu.take(point), qv.take(point))
         np.maximum(b1, 0.0, out=b1)
