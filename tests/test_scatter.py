@@ -371,6 +371,24 @@ def test_row_ids_group_equal_rows_and_survive_hash_collisions(monkeypatch):
     assert np.array_equal(collided[:, None] == collided[None, :], expected[:, None] == expected[None, :])
 
 
+def test_dart_throw_is_the_first_maximal_independent_set():
+    # against one dart at a time, in priority order (duplicate edges included)
+    rng = np.random.default_rng(13)
+    for _ in range(300):
+        n = int(rng.integers(1, 150))
+        i, j = rng.integers(0, n, (2, int(rng.integers(0, 400))))
+        i, j = i[i != j], j[i != j]
+        priority = rng.permutation(n)
+        neighbours = [set() for _ in range(n)]
+        for a, b in zip(i, j):
+            neighbours[a].add(b)
+            neighbours[b].add(a)
+        taken = np.zeros(n, bool)
+        for dart in np.argsort(priority):
+            taken[dart] = not any(taken[other] for other in neighbours[dart])
+        assert np.array_equal(scatter.disks.throw(i, j, priority, n), taken)
+
+
 def test_components_match_a_union_find():
     rng = np.random.default_rng(12)
     for _ in range(200):

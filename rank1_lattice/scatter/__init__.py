@@ -27,8 +27,8 @@ PLACEMENTS = ("UV", "AREA")
 SPREADS = ("EVEN", "DIRECT")
 MAX_COUNT = MAX_N
 EXACT_TRIES = 6             # scaled lattices tried for an exact UV count
-# The even Area spread throws darts in Python: about a second per thousand points
-# at 10,000 and faster than linear beyond (minutes at 100,000), with no cancel
+# The even Area spread throws darts in numpy: about 3 s at 10,000 points and 9 s at
+# 20,000 (faster than linear: the pool's pairs outgrow the caches), with no cancel
 # inside.  Above this count it is refused with the way out (DIRECT), not started.
 MAX_EVEN_COUNT = 20_000
 

@@ -27,6 +27,7 @@ import math
 import numpy as np
 
 from .pairs import close_pairs
+from .uv_grid import sort_by_key
 from .spatial import spatial_order
 
 POOL = 16                 # darts per point
@@ -43,29 +44,60 @@ def hexagonal_spacing(area, count):
 def throw(i, j, priority, size):
     """Taken mask: the lexicographically first maximal independent set of the graph
     with edges (i, j), lower `priority` first (every priority distinct)."""
+    u, v, _ = _oriented(i, j, priority)
+    return _wave(u, v, size)
+
+
+def _oriented(i, j, priority):
+    """The edges as (u, v), u the dart that goes first, sorted by u; and their order."""
     swap = priority[i] > priority[j]
-    u, v = np.where(swap, j, i), np.where(swap, i, j)      # u goes before v
+    u, v = np.where(swap, j, i), np.where(swap, i, j)
+    by_u, u = sort_by_key(u)
+    return u, v.take(by_u), by_u
+
+
+def _wave(u, v, size):
+    """throw() over edges (u, v) sorted by u, in rounds, as a wave: a dart is decided once
+    every dart before it on an edge is (taken when all of those were refused).  Each
+    round touches only the edges out of the darts it decided, so a throw costs about one
+    pass over the edges (a pass over all of them in every round made the even spread
+    superlinear)."""
+    start = np.zeros(size + 1, np.int64)
+    np.cumsum(np.bincount(u, minlength=size), out=start[1:])
+    waiting = np.bincount(v, minlength=size)                 # undecided darts before it
     state = np.zeros(size, np.int8)                          # 0 undecided, 1 taken, -1 refused
-    undecided = np.arange(size)
-    while len(undecided):
-        waiting = np.zeros(size, bool)
-        waiting[v] = True                                    # an undecided dart before it
-        take = undecided[~waiting[undecided]]
-        state[take] = 1
-        state[v[state[u] == 1]] = -1                         # the later end of a taken dart's edge
-        # only edges between undecided darts matter from here on
-        live = (state[u] == 0) & (state[v] == 0)
-        u, v = u[live], v[live]
-        undecided = undecided[state[undecided] == 0]
+    ready = np.flatnonzero(waiting == 0)
+
+    def later(darts):
+        """The later ends of the edges out of `darts`."""
+        first, count = start.take(darts), start.take(darts + 1) - start.take(darts)
+        return v.take(np.repeat(first - (np.cumsum(count) - count), count) + np.arange(int(count.sum())))
+
+    while len(ready):
+        state[ready] = 1
+        refused = later(ready)
+        refused = np.unique(refused[state.take(refused) == 0])
+        state[refused] = -1
+        after = later(refused)
+        after = after[state.take(after) == 0]
+        np.subtract.at(waiting, after, 1)
+        ready = np.unique(after[waiting.take(after) == 0])
     return state == 1
 
 
-def _level(i, j, d, radius, first, order):
-    """Taken mask: a dart throw at `radius` over the pairs (i, j, d) of the level's darts,
-    with `first` (a mask) taken before the rest, in `order` (distinct ranks) otherwise."""
-    near = (d < radius) & ~(first[i] & first[j])     # the coarser levels' points all stay
-    priority = order + np.where(first, 0, len(order))
-    return throw(i[near], j[near], priority, len(first))
+def _thrower(positions, radius, first, order):
+    """throw_at(r): the taken mask of a dart throw at r <= radius over the darts
+    `positions`, with `first` (a mask) taken before the rest, in `order` (distinct ranks)
+    otherwise.  The pairs are found and put in order once for every r."""
+    i, j, d = close_pairs(positions, radius)
+    u, v, by_u = _oriented(i, j, order + np.where(first, 0, len(order)))
+    d = d.take(by_u)
+    free = ~(first.take(u) & first.take(v))          # the coarser levels' points all stay
+
+    def throw_at(r):
+        near = (d < r) & free
+        return _wave(u[near], v[near], len(first))
+    return throw_at
 
 
 def _trim(positions, taken, optional, surplus, radius):
@@ -95,10 +127,10 @@ def _exact_level(positions, count, area, taken, order):
     radius (searched) that still gives at least `count`, its surplus eliminated."""
     spacing = hexagonal_spacing(area, count)
     low, high = RATIO_LOW, RATIO_HIGH
-    pairs = close_pairs(positions, high * spacing)
+    throw_at = _thrower(positions, high * spacing, taken, order)
     best, ratio = None, RATIO_START
     for _ in range(TRIES):
-        fine = _level(*pairs, ratio * spacing, taken, order)
+        fine = throw_at(ratio * spacing)
         got = int(fine.sum())
         if got >= count:
             best, low = fine, ratio
@@ -112,7 +144,7 @@ def _exact_level(positions, count, area, taken, order):
         moved = abs(guess - ratio) > 1e-4 * ratio
         ratio = guess if low < guess < high and moved else 0.5 * (low + high)
     if best is None:
-        best = _level(*pairs, low * spacing, taken, order)
+        best = throw_at(low * spacing)
     return _trim(positions, best, ~taken, int(best.sum()) - count, spacing)
 
 
