@@ -11,16 +11,18 @@ dart at a time.  One level (a lattice: no order promised) throws along a
 Z-order curve through the darts: the taken points grow as a front and pack
 nearly hexagonally.
 
-Levels make the order progressive: level k has exactly count/2^k points
-(count//2, then its half, ... down to 1, coarse first) and is the throw of
-the first POOL·count/2^k darts, the points of the coarser levels taken
-first, in pool order.  Each level's radius is searched to the largest that
-still gives its count, and the few points too many go by weighted sample
-elimination (Yuksel 2015: the one whose weight Σ (1 − d/2r)^8 over its neighbours is
-largest goes first; only the level's own points can go).  The order is
-coarse levels first, each in pool order, so the first count/2^k points are
-a disk set of their own.  Without nesting (a lattice, no order promised)
-the whole count is one level.
+Levels make the order progressive (a sequence).  The first half, count//2
+points, is thrown first and on its own from the first POOL·count//2 darts,
+along the curve, so it packs as closely as one level does; then the whole
+count is thrown around it (the half taken first), along the curve too.  The
+coarser levels, count//4, count//8, ... 1, are each a disk set of the level
+above it, thrown in pool order.  Each throw's radius is searched to the
+largest that still gives its count, and the few points too many go by
+weighted sample elimination (Yuksel 2015: the one whose weight
+Σ (1 − d/2r)^8 over its neighbours is largest goes first; only the level's
+own points can go).  The order is coarse levels first, each in pool order,
+so the first count/2^k points are a disk set of their own.  Without nesting
+(a lattice, no order promised) the whole count is one level.
 """
 import math
 
@@ -31,6 +33,7 @@ from .uv_grid import sort_by_key
 from .spatial import spatial_order
 
 POOL = 16                 # darts per point
+LEVEL_POOL = 16           # darts per point of a coarser level (a prefix of the pool)
 TRIES = 12               # throws per level while searching the radius
 RATIO_LOW, RATIO_HIGH, RATIO_START = 0.5, 1.0, 0.75     # r / hexagonal spacing
 SWEEP_BITS = 16           # Z-order cells per axis: 2^16
@@ -152,26 +155,25 @@ def nested_disks(positions, count, area, nested=True):
     """(pool indices of `count` points, in progressive order): see the module text.
     `positions` are the pool in pool order (at least POOL·count of them)."""
     positions = np.asarray(positions, dtype=np.float64)
-    levels = []
-    m = count
-    while nested and m > 1:
+    curve = np.empty(len(positions), np.int64)
+    curve[spatial_order(positions, bits=SWEEP_BITS)] = np.arange(len(positions))
+    nothing = np.zeros(len(positions), bool)
+    if not nested or count < 2:
+        return np.flatnonzero(_exact_level(positions, count, area, nothing, curve))
+    # the first half, unconstrained, from its own prefix of the pool; then the rest
+    # around it; both along the curve
+    half = count // 2
+    darts = min(len(positions), POOL * half)
+    first = nothing.copy()
+    first[:darts] = _exact_level(positions[:darts], half, area, nothing[:darts], curve[:darts])
+    chosen = _exact_level(positions, count, area, first, curve)
+    # the coarser levels, each a disk set of the level above it, thrown in pool order
+    level = np.where(first, -1, 0)
+    members, m = np.flatnonzero(first), half
+    while m > 1:
         m //= 2
-        levels.append(m)
-    levels = levels[::-1] + [count]                     # coarse to fine
-    level_of = np.full(len(positions), len(levels))
-    taken = np.zeros(len(positions), bool)
-    # One level: the darts go along a Z-order curve, which packs them far closer (a front
-    # that advances, as Blender's triangle order does).  Nested: in pool order, where a
-    # prefix is spread; a close-packed coarse level would leave the finer ones no room.
-    sweep = np.arange(len(positions))
-    if not nested:
-        sweep[spatial_order(positions, bits=SWEEP_BITS)] = np.arange(len(positions))
-    for k, m in enumerate(levels):
-        darts = len(positions) if m == count else min(len(positions), POOL * m)
-        fine = _exact_level(positions[:darts], m, area, taken[:darts], sweep[:darts])
-        level_of[:darts][fine & ~taken[:darts]] = k
-        taken[:darts] |= fine
-    chosen = np.flatnonzero(taken)
-    return chosen[np.lexsort((chosen, level_of[chosen]))]
-
-
+        members = members[_exact_level(positions[members], m, area, nothing[:len(members)],
+                                       np.arange(len(members)))]
+        level[members] -= 1
+    chosen = np.flatnonzero(chosen)
+    return chosen[np.lexsort((chosen, level[chosen]))]
