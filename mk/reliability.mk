@@ -2,8 +2,8 @@
 # Sanitizer (the whole core test suite against an instrumented module), and a
 # libFuzzer harness over every entry point of the C library (fuzz/fuzz_core.c).
 # `make test` runs `sanitize` and `fuzz-short` (30 s, one worker); `make fuzz`
-# is the long run: 30 minutes, one worker per core sharing one corpus (over
-# 10 million executions on two idle cores).
+# is the long run: 30 minutes, one worker per core sharing one corpus (13.9
+# million executions, 0 failures, on the 2-core machine: docs/results.md).
 CLANG ?= clang
 FUZZ_SECONDS ?= 1800
 FUZZ_WORKERS ?= 2
