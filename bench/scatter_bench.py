@@ -245,17 +245,40 @@ class AreaBins:
 
 def cross_seam_pairs(surface, placed, spacing):
     """(pairs closer than 0.5 × spacing across a UV seam, coincident pairs), in 3D.  Across:
-    two islands, or a cut inside one, where the UV step mapped by the second point's
-    triangle is more than twice the 3D step."""
-    island, _ = scatter.seams.islands(surface)
+    two islands, or a cut inside one: the UV step mapped by the second point's triangle is
+    more than twice the 3D step, and both points lie within 1.5 × their distance of an island
+    border (the path between them crosses the cut there; a fold inside an island between
+    faces of very different UV density also passes the first test, but not the second)."""
+    island, border = scatter.seams.islands(surface)
     i, j, d = close_pairs(placed.positions, 0.5 * spacing)
     step = placed.positions[i] - placed.positions[j]
     jacobian = surface.uv_jacobians(placed.triangle[j])[0]
     predicted = np.einsum("kij,kj->ki", jacobian, placed.uv[i] - placed.uv[j])
-    cut = np.linalg.norm(predicted, axis=1) > 2.0 * np.linalg.norm(step, axis=1)
-    across = (island[placed.triangle[i]] != island[placed.triangle[j]]) | cut
+    cut = np.flatnonzero(np.linalg.norm(predicted, axis=1) > 2.0 * np.linalg.norm(step, axis=1))
+    reach = 1.5 * d[cut] + 1e-9 * spacing      # room for the surface's curvature
+    cut = cut[(border_distance(surface, border, placed.positions[i[cut]]) <= reach)
+              & (border_distance(surface, border, placed.positions[j[cut]]) <= reach)]
+    across = island[placed.triangle[i]] != island[placed.triangle[j]]
+    across[cut] = True
     size = float(np.linalg.norm(np.ptp(surface.corners.reshape(-1, 3), axis=0)))
     return int(across.sum()), int((d <= 1e-9 * size).sum())
+
+
+def border_distance(surface, border, points):
+    """3D distance of each point to the nearest island-border edge (brute force)."""
+    t, k = np.nonzero(border)
+    if len(t) == 0:
+        return np.full(len(points), np.inf)
+    a, b = surface.corners[t, k], surface.corners[t, (k + 1) % 3]
+    edge = b - a
+    length = np.maximum(np.einsum("ij,ij->i", edge, edge), 1e-300)
+    out = np.full(len(points), np.inf)
+    for start in range(0, len(points), 64):
+        p = points[start:start + 64, None, :]
+        along = np.clip(np.einsum("pej,ej->pe", p - a, edge) / length, 0.0, 1.0)
+        gap = p - (a + along[..., None] * edge)
+        out[start:start + 64] = np.sqrt(np.einsum("pej,pej->pe", gap, gap).min(axis=1))
+    return out
 
 
 def on_surface(surface, placed):
