@@ -15,6 +15,8 @@ import zipfile
 
 import pytest
 
+from check_results import assert_check_passed, assert_console_clean
+
 TESTS = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BLENDER = os.environ.get("RANK1_BLENDER")
 ZIP = os.environ.get("RANK1_EXTENSION_ZIP")
@@ -87,13 +89,8 @@ def test_installs_with_the_extension_command(user_blender):
 
 @pytest.mark.parametrize("name", CHECKS)
 def test_operator(operators, name):
-    found = realblender.results(operators.output)
-    assert name in found, f"{name} did not run:\n{operators.output[-3000:]}"
-    passed, detail = found[name]
-    assert passed, detail
+    assert_check_passed(operators.output, name)
 
 
 def test_console_is_clean(operators):
-    assert "RANK1 DONE" in operators.output, operators.output[-3000:]
-    problems = realblender.console_problems(operators.output)
-    assert not problems, problems
+    assert_console_clean(operators.output)

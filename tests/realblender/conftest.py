@@ -3,7 +3,6 @@ chroot's tools/realblender/blender) with the extension zip (RANK1_EXTENSION_ZIP)
 installed the way a user does.  `make test-realblender` sets both; a plain
 pytest run skips this folder with that reason."""
 import os
-import re
 import subprocess
 
 import pytest
@@ -11,23 +10,10 @@ import pytest
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 BLENDER = os.environ.get("RANK1_BLENDER")
 ZIP = os.environ.get("RANK1_EXTENSION_ZIP")
-RESULT = re.compile(r"^RANK1 (PASS|FAIL) ([\w.-]+)(?:: (.*))?$", re.M)
 
 # Each test module here is marked with this.
 needs_real_blender = pytest.mark.skipif(not (BLENDER and ZIP),
                                         reason="needs a real Blender and the zip: run `make test-realblender`")
-
-
-def results(output):
-    """{behaviour: (passed, detail)} from a check script's `RANK1 PASS|FAIL name: detail` lines."""
-    return {name: (verdict == "PASS", detail or "") for verdict, name, detail in RESULT.findall(output)}
-
-
-def console_problems(output):
-    """Lines of a Blender console that a user must never see."""
-    bad = ("Traceback", "OpenImageIO was not compiled", "Could not set default font", "font face",
-           "No module named")
-    return [line for line in output.splitlines() if any(word in line for word in bad)]
 
 
 class UserBlender:

@@ -7,7 +7,8 @@ import time
 
 import pytest
 
-from conftest import REPO, console_problems, needs_real_blender, results
+from check_results import assert_check_passed, assert_console_clean, assert_done, results
+from conftest import REPO, needs_real_blender
 
 pytestmark = needs_real_blender
 
@@ -75,17 +76,14 @@ def gui(user_blender, display, tmp_path_factory):
 
 @pytest.mark.parametrize("name", BEHAVIOURS)
 def test_behaviour(gui, name):
-    found = results(gui.output)
-    assert name in found, f"{name} was not reached:\n{gui.output[-3000:]}"
-    passed, detail = found[name]
-    assert passed, detail
+    assert_check_passed(gui.output, name)
 
 
 def test_driver_ran_every_scenario(gui):
-    assert "RANK1 DONE" in gui.output, gui.output[-3000:]
+    assert_done(gui.output)
     crashed = [name for name, (passed, _) in results(gui.output).items() if name.endswith("_ran_to_the_end")]
     assert not crashed, crashed
 
 
 def test_console_has_no_tracebacks_nor_image_or_font_warnings(gui):
-    assert not console_problems(gui.output), console_problems(gui.output)
+    assert_console_clean(gui.output, done=False)      # the end is test_driver_ran_every_scenario's

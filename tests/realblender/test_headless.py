@@ -6,7 +6,8 @@ import os
 
 import pytest
 
-from conftest import REPO, console_problems, needs_real_blender, results
+from check_results import assert_check_passed, assert_console_clean
+from conftest import REPO, needs_real_blender
 
 pytestmark = needs_real_blender
 
@@ -37,15 +38,11 @@ def operators(user_blender, scene, tmp_path_factory):
 
 @pytest.mark.parametrize("name", OPERATOR_CHECKS)
 def test_operator(operators, name):
-    found = results(operators.output)
-    assert name in found, f"{name} did not run:\n{operators.output[-3000:]}"
-    passed, detail = found[name]
-    assert passed, detail
+    assert_check_passed(operators.output, name)
 
 
 def test_operators_console_is_clean(operators):
-    assert "RANK1 DONE" in operators.output, operators.output[-3000:]
-    assert not console_problems(operators.output), console_problems(operators.output)
+    assert_console_clean(operators.output)
 
 
 def rank1(user_blender, *args, cwd=None):
@@ -92,7 +89,7 @@ def test_command_checkerboard(user_blender, scene, tmp_path):
                 "--spp", "4", "--reference-spp", "256", "--json")
     assert run.returncode == 0, run.output
     assert (tmp_path / "cmp" / "comparison.json").is_file() and (tmp_path / "cmp" / "error_vs_spp.png").is_file()
-    assert not console_problems(run.output), console_problems(run.output)
+    assert_console_clean(run.output, done=False)
 
 
 SCATTER_SCENE = ("import bpy, sys; bpy.data.batch_remove(bpy.data.objects); "
@@ -123,7 +120,7 @@ def test_command_scatter(user_blender, tmp_path):
     area = rank1(user_blender, "scatter", str(scene), "--object", "Rock", "--count", "500", "--area", "--sequence",
                  "--out", str(tmp_path / "seq.blend"), "--json")
     assert area.returncode == 0 and json_lines(area)[-1]["points"] == 500, area.output
-    assert not console_problems(run.output + area.output), console_problems(run.output + area.output)
+    assert_console_clean(run.output + area.output, done=False)
 
 
 def test_command_reproduce(user_blender, tmp_path):

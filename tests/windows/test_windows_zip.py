@@ -24,7 +24,7 @@ from blender_run import CheckRun  # noqa: E402
 from test_extension_install import FEATURE_CHECKS  # noqa: E402
 from test_extension_source import CHECKS as EXTENSION_CHECKS, NAMES, check_output  # noqa: E402
 from test_headless import OPERATOR_CHECKS  # noqa: E402
-from conftest import console_problems, results  # noqa: E402   (tests/realblender's)
+from check_results import assert_check_passed, assert_console_clean  # noqa: E402
 
 ZIP = os.environ.get("RANK1_WINDOWS_ZIP")
 WINDOWS_PYTHON = os.path.join(REPO, "tools", "windows", "python")
@@ -87,12 +87,8 @@ def test_extension_checks_install_use_and_remove_the_zip(extension_checks):
 
 @pytest.mark.parametrize("name", ZIP_OPERATOR_CHECKS)
 def test_zip_operator(zip_operators, name):
-    found = results(zip_operators.output)
-    assert name in found, f"{name} did not run:\n{zip_operators.output[-3000:]}"
-    passed, detail = found[name]
-    assert passed, detail
+    assert_check_passed(zip_operators.output, name)
 
 
 def test_zip_operators_console_is_clean(zip_operators):
-    assert "RANK1 DONE" in zip_operators.output, zip_operators.output[-3000:]
-    assert not console_problems(zip_operators.output), console_problems(zip_operators.output)
+    assert_console_clean(zip_operators.output)
