@@ -263,12 +263,22 @@ def check_lattice_points_nodes():
         check("gcd" in failed and len(bpy.data.objects) == before, f"nodes refuse g = {g} for n = 4 ({failed.strip()})")
 
 
-rank1_lattice.register()
-sphere, points_obj = check_scatter_on_sphere()
-check_area_and_errors()
-check_instances(sphere, points_obj)
-check_lattice_points_nodes()
-# The bpy 4.2.23 module crashes (SIGSEGV) at exit while any Python operator class is still
-# registered (docs/platforms.md); unregistering first is what a clean exit needs anyway.
-rank1_lattice.unregister()
-print("ALL SCATTER CHECKS PASSED")
+def main():
+    """Every check, with the add-on registered; it stays registered (a driver that runs
+    these among other checks, tests/arm64/blender_checks.py, goes on using it)."""
+    rank1_lattice.register()
+    sphere, points_obj = check_scatter_on_sphere()
+    check_area_and_errors()
+    check_instances(sphere, points_obj)
+    check_lattice_points_nodes()
+
+
+if __name__ == "__main__":
+    try:
+        main()
+    finally:
+        # The bpy 4.2.23 module crashes (SIGSEGV) at exit while any Python operator class is
+        # still registered (docs/platforms.md): this process exits next, so unregister, also
+        # after a failed check (its traceback and exit status 1 then, not a crash).
+        rank1_lattice.unregister()
+    print("ALL SCATTER CHECKS PASSED")

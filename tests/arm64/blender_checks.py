@@ -70,10 +70,8 @@ def main(out_dir, image_path):
     @check("scatter_on_a_mesh")
     def _():
         sys.argv = [sys.argv[0], "--", os.path.join(out_dir, "scatter")]
-        runpy.run_path(os.path.join(TESTS, "scatter_blender_checks.py"))   # raises at its first failed check
-        # That script registers the add-on and unregisters it at its end (a clean exit of the
-        # bpy 4.2 module needs it); the enabled extension's state comes back for the checks below.
-        importlib.import_module(ADDON).register()
+        scatter = importlib.import_module("scatter_blender_checks")   # imported here: it checks the zip's package
+        scatter.main()                              # raises at its first failed check; leaves the add-on registered
 
     @check("plot_text_from_the_zips_matplotlib")
     def _():
