@@ -171,10 +171,13 @@ class ModalWorker:
             self._control.cancel()
             self.job.text = "Cancelling"
             return {'RUNNING_MODAL'}
-        if event.type != 'TIMER':       # Events carry no timer id: any tick polls the worker
-            return {'PASS_THROUGH'}
+        # Any event polls the worker, not only our timer's ticks: in the GUI test, after a
+        # file was saved mid-run, a cancelled job once waited 30 s for a tick that never came.
         if not self._thread.is_alive():
-            return self._finish(context)
+            ended = self._finish(context)
+            return ended if event.type == 'TIMER' else set(ended) | {'PASS_THROUGH'}
+        if event.type != 'TIMER':       # Events carry no timer id: any tick shows progress
+            return {'PASS_THROUGH'}
         try:
             self._show_progress(context)
         except Exception as error:       # a bug in on_progress: stop the job, as the policy says

@@ -122,15 +122,17 @@ def set_props(group, **values):
         setattr(group, key, value)
 
 
-def cancel_with_escape(idname, name, cancel_within=5.0):
-    """Press Esc while `idname` runs; PASS when its job ends within `cancel_within` seconds
-    (generous for a loaded 2-core machine; callers also check that nothing was finished)."""
+def cancel_with_escape(idname, name, cancel_within=30.0):
+    """Press Esc while `idname` runs; PASS when its job ends within `cancel_within` seconds.
+    Not a speed limit (a 5 s one failed at 5.3 s on a loaded machine): a job that never
+    hears the Esc runs on, and the callers check that nothing was finished (the last
+    result kept, no summary written).  The detail gives the seconds it took."""
     if job(idname) is None:
         result(name, False, f"{idname} was not running when Esc was to be pressed")
         return
     press("Escape")
     start = time.monotonic()
-    yield until(lambda: job(idname) is None, 30)
+    yield until(lambda: job(idname) is None, cancel_within)
     elapsed = time.monotonic() - start
     left = job(idname)             # still running: did the Esc arrive ("Cancelling"), and where was the focus?
     focus = subprocess.run(["xdotool", "getwindowfocus", "getwindowname"], capture_output=True, text=True).stdout
