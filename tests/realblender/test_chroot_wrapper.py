@@ -28,9 +28,20 @@ def make_clone(parent):
     return os.path.join(tools, "run"), marker
 
 
+def scratch_base():
+    """A folder for the fake clone outside everything the wrapper binds as a whole: /tmp,
+    and this clone's own parent.  Inside the real clone's parent (a clone at /var/tmp/ci),
+    the fake clone's binding would be a folder bound onto itself through that parent's
+    binding, and the host could not remove it (EBUSY)."""
+    share = os.path.dirname(REPO)
+    for base in ("/var/tmp", "/srv", "/opt", "/mnt"):
+        if os.path.isdir(base) and os.path.commonpath([base, share]) != share and not base.startswith("/tmp"):
+            return base
+    pytest.skip(f"no folder outside {share} and /tmp for the fake clone")
+
+
 def test_a_clone_made_again_at_the_same_path_is_seen():
-    # Outside /tmp: /tmp is bound as a whole, so only the clone's parent binding is under test.
-    parent = tempfile.mkdtemp(prefix="rank1-wrapper-", dir="/var/tmp")
+    parent = tempfile.mkdtemp(prefix="rank1-wrapper-", dir=scratch_base())
     try:
         for attempt in range(2):
             wrapper, marker = make_clone(parent)
