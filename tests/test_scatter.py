@@ -112,7 +112,7 @@ def test_uv_lookup_with_overlapping_islands_matches_brute_force():
 
 def test_sort_by_key_is_a_stable_sort():
     # The packed-key sort, and the argsort it falls back to when a key would overflow.
-    from rank1_lattice.scatter.uv_grid import sort_by_key
+    from rank1_lattice.scatter.sorting import sort_by_key
     cells = np.random.default_rng(5).integers(0, 300, 4000)
     expected = np.argsort(cells, kind="stable")
     for values in (cells, cells + (1 << 56)):

@@ -27,9 +27,9 @@ PLACEMENTS = ("UV", "AREA")
 SPREADS = ("EVEN", "DIRECT")
 MAX_COUNT = MAX_N
 EXACT_TRIES = 6             # scaled lattices tried for an exact UV count
-# The even Area spread throws darts in numpy: about 3 s at 10,000 points and 9 s at
-# 20,000 (faster than linear: the pool's pairs outgrow the caches), with no cancel
-# inside.  Above this count it is refused with the way out (DIRECT), not started.
+# The even Area spread throws darts in numpy: seconds at 10,000 to 20,000 points
+# (docs/scatter.md), faster than linear, with no cancel inside.  Above this count it
+# is refused with the way out (DIRECT), not started.
 MAX_EVEN_COUNT = 20_000
 
 

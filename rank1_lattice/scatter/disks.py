@@ -29,11 +29,10 @@ import math
 import numpy as np
 
 from .pairs import close_pairs
-from .uv_grid import sort_by_key
+from .sorting import sort_by_key
 from .spatial import spatial_order
 
 POOL = 16                 # darts per point
-LEVEL_POOL = 16           # darts per point of a coarser level (a prefix of the pool)
 TRIES = 12               # throws per level while searching the radius
 RATIO_LOW, RATIO_HIGH, RATIO_START = 0.5, 1.0, 0.75     # r / hexagonal spacing
 SWEEP_BITS = 16           # Z-order cells per axis: 2^16
@@ -73,7 +72,8 @@ def _wave(u, v, size):
 
     def later(darts):
         """The later ends of the edges out of `darts`."""
-        first, count = start.take(darts), start.take(darts + 1) - start.take(darts)
+        first = start.take(darts)
+        count = start.take(darts + 1) - first
         return v.take(np.repeat(first - (np.cumsum(count) - count), count) + np.arange(int(count.sum())))
 
     while len(ready):

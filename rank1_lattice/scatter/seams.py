@@ -25,7 +25,7 @@ import numpy as np
 from ..limits import check_allocation
 from .disks import throw
 from .pairs import close_pairs
-from .uv_grid import sort_by_key
+from .sorting import sort_by_key
 
 SEAM_SPACING = 0.5        # of the in-island spacing: the closest a cross-island pair may be
 

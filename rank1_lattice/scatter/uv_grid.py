@@ -16,24 +16,12 @@ at once.
 import numpy as np
 
 from ..limits import check_allocation
+from .sorting import sort_by_key
 
 EDGE_TOLERANCE = 1e-9          # barycentric slack, so points on an edge are not lost to rounding
 MAX_CELLS_PER_SIDE = 4096
 CELLS_PER_TRIANGLE = 4         # at most this many grid cells per triangle
 CELLS_PER_EXTENT = 2.0         # cells across the median triangle extent, per axis
-
-
-def sort_by_key(cells):
-    """(items sorted by cell, stable; their cells) for non-negative int64 `cells` (grid
-    cells, query indices, or any keys: seams.py sorts its edges and hashes with it).  Sorting the packed key cell << bits | item is several
-    times faster than an argsort; a key that would not fit in 63 bits takes the argsort."""
-    bits = max(int(len(cells)).bit_length(), 1)
-    if len(cells) and int(cells.max()).bit_length() + bits > 62:
-        order = np.argsort(cells, kind="stable")
-        return order, cells.take(order)
-    key = (cells << bits) | np.arange(len(cells), dtype=np.int64)
-    key.sort()
-    return key & ((1 << bits) - 1), key >> bits
 
 
 class UVGrid:
