@@ -1,21 +1,17 @@
 """Blender checks for Rank-1 Scatter and its node groups (run by test_scatter_blender.py).
 
-    python tests/scatter_blender_checks.py WORKDIR            (bpy module)
-    blender -b --factory-startup --python tests/scatter_blender_checks.py -- WORKDIR
+    python tests/scatter_blender_checks.py                    (bpy module)
+    blender -b --factory-startup --python tests/scatter_blender_checks.py
 
 Every check reads the result back from Blender (attributes, the evaluated
 depsgraph) and compares it with an independent computation: Python-integer
 lattice numerators and point-to-triangle distances on the source mesh.
 """
-import sys
-
 import bpy
 import numpy as np
 
 import rank1_lattice
 from rank1_lattice.blender import geometry_nodes, scatter_io, scatter_ops
-
-ARGS = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else sys.argv[1:]
 
 
 def check(condition, what):

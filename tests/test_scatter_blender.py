@@ -29,7 +29,7 @@ def _env(tmp_path):
 def test_scatter_in_blender(tmp_path):
     if not os.environ.get("RANK1_BLENDER"):
         pytest.importorskip("bpy")
-    result = subprocess.run(blender_argv(os.path.join(REPO, "tests", "scatter_blender_checks.py"), str(tmp_path)),
+    result = subprocess.run(blender_argv(os.path.join(REPO, "tests", "scatter_blender_checks.py")),
                             cwd=REPO, env=_env(tmp_path), capture_output=True, text=True, timeout=600)
     output = result.stdout + result.stderr
     assert result.returncode == 0, output

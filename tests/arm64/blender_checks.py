@@ -69,7 +69,6 @@ def main(out_dir, image_path):
 
     @check("scatter_on_a_mesh")
     def _():
-        sys.argv = [sys.argv[0], "--", os.path.join(out_dir, "scatter")]
         scatter = importlib.import_module("scatter_blender_checks")   # imported here: it checks the zip's package
         scatter.main()                              # raises at its first failed check; leaves the add-on registered
 
