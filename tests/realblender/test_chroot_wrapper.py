@@ -1,7 +1,8 @@
 """The chroot wrapper (tools/realblender/run) on a machine that keeps the
 cached chroot between clones: a clone whose folder was deleted and made again
 at the same path must still be seen inside the chroot (a CI machine does this;
-the bind mount of the old folder showed an empty directory)."""
+the bind mount of the old folder showed an empty directory), and a clone inside
+a folder the chroot shows already must stay deletable on the host."""
 import os
 import shutil
 import subprocess
@@ -28,20 +29,34 @@ def make_clone(parent):
     return os.path.join(tools, "run"), marker
 
 
-def scratch_base():
-    """A folder for the fake clone outside everything the wrapper binds as a whole: /tmp,
-    and this clone's own parent.  Inside the real clone's parent (a clone at /var/tmp/ci),
-    the fake clone's binding would be a folder bound onto itself through that parent's
-    binding, and the host could not remove it (EBUSY)."""
-    share = os.path.dirname(REPO)
+def shown_inside(path):
+    """Whether the chroot already shows the host's folder at path (through a binding of it
+    or of a folder above it)."""
+    try:
+        inside, host = os.stat(ROOT + path), os.stat(path)
+    except FileNotFoundError:
+        return False
+    return (inside.st_dev, inside.st_ino) == (host.st_dev, host.st_ino)
+
+
+def unbound_base():
+    """A host folder the chroot does not show yet, so that the wrapper must bind the fake
+    clone's parent itself (which is what a clone made again at the same path tests)."""
     for base in ("/var/tmp", "/srv", "/opt", "/mnt"):
-        if os.path.isdir(base) and os.path.commonpath([base, share]) != share and not base.startswith("/tmp"):
+        if os.path.isdir(base) and not shown_inside(base):
             return base
-    pytest.skip(f"no folder outside {share} and /tmp for the fake clone")
+    pytest.skip("every candidate folder for the fake clone is already bound into the chroot")
+
+
+def remove_binding(parent):
+    inside = ROOT + parent
+    subprocess.run(["umount", "-l", inside], capture_output=True)
+    if not os.path.ismount(inside) and os.path.isdir(inside) and not os.listdir(inside):
+        os.rmdir(inside)
 
 
 def test_a_clone_made_again_at_the_same_path_is_seen():
-    parent = tempfile.mkdtemp(prefix="rank1-wrapper-", dir=scratch_base())
+    parent = tempfile.mkdtemp(prefix="rank1-wrapper-", dir=unbound_base())
     try:
         for attempt in range(2):
             wrapper, marker = make_clone(parent)
@@ -53,8 +68,24 @@ def test_a_clone_made_again_at_the_same_path_is_seen():
             shutil.rmtree(parent)
             os.makedirs(parent)
     finally:
-        inside = ROOT + parent
-        subprocess.run(["umount", "-l", inside], capture_output=True)
-        if not os.path.ismount(inside) and os.path.isdir(inside) and not os.listdir(inside):
-            os.rmdir(inside)
+        remove_binding(parent)
         shutil.rmtree(parent, ignore_errors=True)
+
+
+def test_a_clone_inside_a_bound_folder_can_still_be_deleted():
+    """/tmp is bound as a whole, so a clone under it is seen already; binding its parent
+    again would mount that folder onto itself and the host's rmtree would fail (EBUSY)."""
+    parent = tempfile.mkdtemp(prefix="rank1-wrapper-", dir="/tmp")
+    try:
+        wrapper, marker = make_clone(parent)
+        seen = subprocess.run([wrapper, "cat", marker], capture_output=True, text=True, timeout=60,
+                              cwd=os.path.dirname(marker))
+        with open(marker) as f:
+            assert seen.returncode == 0 and seen.stdout == f.read(), (seen.stdout, seen.stderr)
+        assert shown_inside(parent)
+        shutil.rmtree(parent)
+        assert not os.path.exists(parent)
+    finally:
+        if os.path.exists(parent):
+            subprocess.run(["umount", "-l", ROOT + parent], capture_output=True)
+            shutil.rmtree(parent, ignore_errors=True)
