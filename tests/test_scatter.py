@@ -108,6 +108,12 @@ def test_uv_lookup_with_overlapping_islands_matches_brute_force():
         holders = [t for t in range(count) if contains(uv[t], unit[i])]
         assert placed.get(i) == (holders[0] if holders else None), i
     assert 0 < len(kept) < n
+    # queries outside the grid's rectangle are left out, the others found as before
+    lo, hi = np.array([0.2, 0.3]), np.array([0.8, 0.9])
+    kept, triangle, _ = UVGrid(surface.uv, np.ones(count, bool), lo, hi).locate(unit)
+    inside = [i for i in range(n) if (lo <= unit[i]).all() and (unit[i] < hi).all()]
+    assert dict(zip(kept.tolist(), triangle.tolist())) == {i: t for i, t in placed.items() if i in inside}
+    assert 0 < len(kept) < len(inside)
 
 
 def test_sort_by_key_is_a_stable_sort():
@@ -425,6 +431,19 @@ def test_no_close_pairs_across_uv_seams(cuts, n):
     # what stays is the lattice, in order (its uv the exact lattice points)
     scaled = points.uv * n
     assert np.array_equal(np.round(scaled).astype(np.int64), numerators(n, lattice.g)[points.index])
+
+
+def test_exact_uv_count_finds_the_islands_once(monkeypatch):
+    vertices, triangles, faces = grid(5, warp=0.2)
+    uv = (0.15 + 0.7 * vertices[:, :2])[triangles]
+    uv[:25, :, 0] += 0.01                               # two islands, so there are seams to test
+    surface = scatter.surface_from_arrays(vertices, triangles, faces, uv=uv)
+    calls, islands = [], scatter.seams.islands
+    monkeypatch.setattr(scatter.seams, "islands", lambda s: calls.append(s) or islands(s))
+    lattice, points = scatter.scatter(surface, 1000, exact=True)
+    assert points.count == 1000 and lattice.count > 1000     # retried with a larger lattice
+    assert calls == [surface]
+    assert surface.computed("islands", islands)[0].max() > 0
 
 
 @pytest.mark.parametrize("kind", ["LATTICE", "SEQUENCE"])

@@ -81,11 +81,17 @@ def _check_choice(value, allowed, name):
     return value
 
 
-def _finish(surface, triangle, bary, index, total, uv, placement, normals, skipped, losses=None):
+def _positions(surface, triangle, bary):
     c = surface.corners.take(triangle, axis=0)          # one gather of the nine corner coordinates
     positions = bary[:, :1] * c[:, 0]
     positions += bary[:, 1:2] * c[:, 1]
     positions += bary[:, 2:] * c[:, 2]
+    return positions
+
+
+def _finish(surface, triangle, bary, index, total, uv, placement, normals, skipped, losses=None, positions=None):
+    if positions is None:
+        positions = _positions(surface, triangle, bary)
     face_unit, _ = surface.face_normals()
     normal = face_unit.take(triangle, axis=0)
     if normals == "SMOOTH" and surface.corner_normals is not None:
@@ -144,14 +150,16 @@ def scatter_uv(surface, unit_points, domain="UNIT", repeat=1, normals="FACE", sp
         unit = ((points[:, None, :] + shift[None, :, :]) / repeat).reshape(-1, 2)
     queries = unit if domain == "UNIT" else lo + unit * (hi - lo)
     kept, triangle, bary = UVGrid(surface.uv, usable, lo, hi).locate(queries)
-    placed = _finish(surface, triangle, bary, kept, total, queries.take(kept, axis=0), "UV", normals,
-                     int((~usable).sum()))
-    outside = total - placed.count
+    uv = queries.take(kept, axis=0)
+    positions = _positions(surface, triangle, bary)
     area = _area_in_domain(surface, usable, lo, hi)
-    spacing = disks.hexagonal_spacing(area, max(spacing_count or placed.count, 1))
-    close = seams.too_close(surface, placed.triangle, placed.positions, placed.uv, spacing)
-    keep = np.flatnonzero(~close)
-    return dataclasses.replace(subset(placed, keep), losses={LOST_OUTSIDE: outside, LOST_SEAM: int(close.sum())})
+    spacing = disks.hexagonal_spacing(area, max(spacing_count or len(kept), 1))
+    close = seams.too_close(surface, triangle, positions, uv, spacing)
+    losses = {LOST_OUTSIDE: total - len(kept), LOST_SEAM: int(close.sum())}
+    if losses[LOST_SEAM]:
+        keep = np.flatnonzero(~close)
+        kept, triangle, bary, uv, positions = (a.take(keep, axis=0) for a in (kept, triangle, bary, uv, positions))
+    return _finish(surface, triangle, bary, kept, total, uv, "UV", normals, int((~usable).sum()), losses, positions)
 
 
 def subset(points, keep):
@@ -162,8 +170,11 @@ def subset(points, keep):
 
 def _area_in_domain(surface, usable, lo, hi):
     """3D area of the usable triangles whose UV centroid lies in the domain [lo, hi)."""
-    centre = surface.uv.mean(axis=1)
-    inside = usable & np.all((centre >= lo) & (centre < hi), axis=1)
+    w = surface.uv
+    inside = usable.copy()
+    for k in range(2):
+        centre = (w[:, 0, k] + w[:, 1, k] + w[:, 2, k]) / 3
+        inside &= (centre >= lo[k]) & (centre < hi[k])
     return float(surface.face_normals()[1][inside].sum()) or float(surface.face_normals()[1].sum())
 
 

@@ -102,8 +102,9 @@ def _near_borders(surface, border, positions, spacing):
     check_allocation(int(steps.sum()) * 48, f"{int(steps.sum())} seam samples")
     at = (np.arange(int(steps.sum())) - np.repeat(np.cumsum(steps) - steps, steps)) / np.repeat(np.maximum(steps - 1, 1), steps)
     samples = np.repeat(a, steps, axis=0) + at[:, None] * np.repeat(b - a, steps, axis=0)
-    lo = np.minimum(positions.min(axis=0), samples.min(axis=0)) - 2 * spacing
-    size = np.floor((np.maximum(positions.max(axis=0), samples.max(axis=0)) - lo) / spacing).astype(np.int64) + 3
+    low, high = _bounds(p.reshape(-1, 3))                # the points lie on the triangles
+    lo = low - 2 * spacing
+    size = np.floor((high - lo) / spacing).astype(np.int64) + 3
 
     def keys(q):
         c = np.floor((q - lo) / spacing).astype(np.int64)
@@ -113,6 +114,13 @@ def _near_borders(surface, border, positions, spacing):
     offsets = [(dx * size[1] + dy) * size[2] + dz for dx in (-1, 0, 1) for dy in (-1, 0, 1) for dz in (-1, 0, 1)]
     marked = np.unique((near[:, None] + np.array(offsets)[None, :]).ravel())
     return _members(keys(positions), marked)
+
+
+def _bounds(points):
+    """Per-axis min and max of (N, 3) points, one column at a time (a reduction over
+    axis 0 of a narrow array is several times slower)."""
+    return (np.array([points[:, k].min() for k in range(3)]),
+            np.array([points[:, k].max() for k in range(3)]))
 
 
 def _members(values, sorted_unique):
@@ -126,7 +134,7 @@ def too_close(surface, triangle, positions, uv, spacing):
     drop = np.zeros(len(positions), bool)
     if len(positions) < 2 or not spacing > 0:
         return drop
-    island, border = islands(surface)
+    island, border = surface.computed("islands", islands)
     if not border.any():
         return drop
     candidate = np.flatnonzero(_near_borders(surface, border, positions, spacing))
@@ -135,16 +143,21 @@ def too_close(surface, triangle, positions, uv, spacing):
     # Across a seam: another island, or the same island reached through a cut, where the UV
     # step does not match the 3D step (on one side of a seam, P(uv_b) ≈ P_a + J·(uv_b − uv_a)),
     # mapped by either point's triangle.
-    across = island[triangle[a]] != island[triangle[b]]
-    same = np.flatnonzero(~across)
+    # Two points of one triangle match by construction (P is affine there), so only pairs of
+    # two triangles of one island are tested (a UV sphere's crowded poles have many pairs).
+    ta, tb = triangle[a], triangle[b]
+    across = island[ta] != island[tb]
+    same = np.flatnonzero(~across & (ta != tb))
     a_same, b_same = a[same], b[same]
     step = positions[b_same] - positions[a_same]
     limit = 0.5 * np.linalg.norm(step, axis=1) + 1e-12 * spacing
+    uv_step = uv[b_same] - uv[a_same]
     # one Jacobian per triangle: the pairs near a seam share few triangles
-    triangles, which = np.unique(triangle[np.concatenate([a_same, b_same])], return_inverse=True)
+    triangles, which = np.unique(np.concatenate([ta[same], tb[same]]), return_inverse=True)
     jacobian = surface.uv_jacobians(triangles)[0]
     for end in np.split(which.ravel(), 2):
-        predicted = np.einsum("kij,kj->ki", jacobian[end], uv[b_same] - uv[a_same])
+        j_end = jacobian[end]
+        predicted = j_end[:, :, 0] * uv_step[:, :1] + j_end[:, :, 1] * uv_step[:, 1:]
         across[same] |= np.linalg.norm(step - predicted, axis=1) > limit
     kept = throw(i[across], j[across], np.arange(len(candidate)), len(candidate))
     drop[candidate[~kept]] = True

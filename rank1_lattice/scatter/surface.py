@@ -32,6 +32,14 @@ class Surface:
             unit = np.where(length[:, None] > 0, cross / length[:, None], 0.0)
         object.__setattr__(self, "_normals", (unit, 0.5 * length))
 
+    def computed(self, name, make):
+        """make(self), computed once per surface and kept (the UV islands: each try of an
+        exact UV count needs them)."""
+        kept = self.__dict__.setdefault("_computed", {})
+        if name not in kept:
+            kept[name] = make(self)
+        return kept[name]
+
     def face_normals(self):
         """Unit normals of the triangles (zero for a degenerate one) and their areas."""
         return self._normals

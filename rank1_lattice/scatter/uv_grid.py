@@ -11,7 +11,10 @@ Speed: the grid's entries and the queries are each put in cell order by
 sorting one packed integer key (cell << bits | item) with np.sort, several
 times faster than an argsort, and the item in the key keeps the triangle
 order inside a cell; the tests then run in rounds over all unresolved points
-at once.
+at once.  Each entry keeps its own copy of its triangle's six solve values,
+as six rows, so that a round over queries in cell order reads them nearly in
+sequence (a gather of rows from the per-triangle table took 1.7 times as long, measured
+on one round at 1M points).
 """
 import numpy as np
 
@@ -39,13 +42,13 @@ class UVGrid:
         side = self.side
         cmin = np.floor((low - self.lo) * self.scale).astype(np.int64)
         cmax = np.floor((high - self.lo) * self.scale).astype(np.int64)
-        inside = np.flatnonzero((cmax >= 0).all(axis=1) & (cmin < side).all(axis=1))
+        inside = np.flatnonzero((cmax[:, 0] >= 0) & (cmax[:, 1] >= 0) & (cmin[:, 0] < side[0]) & (cmin[:, 1] < side[1]))
         ids, w0, w1, w2 = ids[inside], w0[inside], w1[inside], w2[inside]
         cmin, cmax = np.clip(cmin[inside], 0, side - 1), np.clip(cmax[inside], 0, side - 1)
         nx = cmax[:, 0] - cmin[:, 0] + 1
         per = nx * (cmax[:, 1] - cmin[:, 1] + 1)
         total = int(per.sum())
-        check_allocation(total * 88 + len(ids) * 200, f"a UV lookup grid of {total} cell entries")  # peak bytes
+        check_allocation(total * 136 + len(ids) * 200, f"a UV lookup grid of {total} cell entries")  # peak bytes
         first = np.repeat(np.cumsum(per) - per, per)
         local = np.arange(total, dtype=np.int64) - first
         nx_rep = np.repeat(nx, per)
@@ -60,10 +63,11 @@ class UVGrid:
         # Barycentric solve per triangle: (b1, b2) = M⁻¹ (q - w0), M = [w1 - w0, w2 - w0].
         e1, e2 = w1 - w0, w2 - w0
         det = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
-        # One row per triangle: its origin u, v and the inverse's four entries, read with one
-        # gather per test (queries in cell order read neighbouring rows).
+        # Per triangle its origin u, v and the inverse's four entries; copied per grid entry
+        # as six rows, so that queries in cell order read them nearly in sequence.
         self.params = np.stack([w0[:, 0], w0[:, 1], e2[:, 1] / det, -e2[:, 0] / det,
-                                -e1[:, 1] / det, e1[:, 0] / det], axis=1)
+                                -e1[:, 1] / det, e1[:, 0] / det])
+        self.entry_params = self.params.take(self.cell_triangles, axis=1)
 
     def _sides(self, extent, count):
         """Cells per axis: about the median triangle's UV extent on each axis (so a
@@ -77,12 +81,12 @@ class UVGrid:
 
     @staticmethod
     def _barycentric(p, u, v):
-        """(b1, b2) of points (u, v) in the triangles whose parameter rows are p."""
-        du, dv = u - p[:, 0], v - p[:, 1]
-        b1 = p[:, 2] * du
-        b1 += p[:, 3] * dv
-        b2 = p[:, 4] * du
-        b2 += p[:, 5] * dv
+        """(b1, b2) of points (u, v) in the triangles whose parameter columns are p (6, N)."""
+        du, dv = u - p[0], v - p[1]
+        b1 = p[2] * du
+        b1 += p[3] * dv
+        b2 = p[4] * du
+        b2 += p[5] * dv
         return b1, b2
 
     def locate(self, queries):
@@ -93,13 +97,17 @@ class UVGrid:
         cu = np.floor((qu - self.lo[0]) * self.scale[0]).astype(np.int64)
         cv = np.floor((qv - self.lo[1]) * self.scale[1]).astype(np.int64)
         valid = (cu >= 0) & (cu < self.side[0]) & (cv >= 0) & (cv < self.side[1])
-        point = np.flatnonzero(valid)
-        cell = cv.take(point) * self.side[0] + cu.take(point)
+        if valid.all():
+            point, cell = np.arange(len(queries)), cv * self.side[0] + cu
+        else:
+            point = np.flatnonzero(valid)
+            cell = cv.take(point) * self.side[0] + cu.take(point)
         by_cell, cell = sort_by_key(cell)   # neighbouring queries share triangles
         point = point.take(by_cell)
         first, tests = self.cell_start.take(cell), self.cell_count.take(cell)
-        keep = np.flatnonzero(tests > 0)
-        point, first, tests = point.take(keep), first.take(keep), tests.take(keep)
+        if not tests.all():                     # queries in cells without triangles
+            keep = np.flatnonzero(tests)
+            point, first, tests = point.take(keep), first.take(keep), tests.take(keep)
         # Work in cell order (slot s holds query point[s]).
         u, v = qu.take(point), qv.take(point)
         found = np.full(len(point), -1, dtype=np.int64)
@@ -109,19 +117,19 @@ class UVGrid:
         # first hit is the lowest triangle; most points resolve in the first rounds.  Only
         # the hit is kept: the barycentrics are recomputed once, the same way, at the end.
         while len(slot):
-            candidate = self.cell_triangles.take(entry)
-            b1, b2 = self._barycentric(self.params.take(candidate, axis=0), u, v)
+            b1, b2 = self._barycentric(self.entry_params.take(entry, axis=1), u, v)
             hit = np.minimum(b1, b2) >= -EDGE_TOLERANCE
             b1 += b2
             hit &= b1 <= 1.0 + EDGE_TOLERANCE
-            found[slot[hit]] = candidate[hit]
+            found[slot[hit]] = self.cell_triangles.take(entry[hit])
             entry += 1
             rest = np.flatnonzero((entry < end) > hit)          # more triangles, and no hit yet
             slot, entry, end, u, v = (a.take(rest) for a in (slot, entry, end, u, v))
-        kept = np.flatnonzero(found >= 0)
-        by_index, point = sort_by_key(point.take(kept))       # back to query order
-        found = found.take(kept).take(by_index)
-        b1, b2 = self._barycentric(self.params.take(found, axis=0), qu.take(point), qv.take(point))
+        by_query = np.full(len(queries), -1, dtype=np.int64)    # back to query order
+        by_query[point] = found
+        point = np.flatnonzero(by_query >= 0)
+        found = by_query.take(point)
+        b1, b2 = self._barycentric(self.params.take(found, axis=1), qu.take(point), qv.take(point))
         np.maximum(b1, 0.0, out=b1)
         np.maximum(b2, 0.0, out=b2)
         b0 = np.maximum(1.0 - b1 - b2, 0.0)
