@@ -116,6 +116,19 @@ def test_uv_lookup_with_overlapping_islands_matches_brute_force():
     assert 0 < len(kept) < len(inside)
 
 
+def test_uv_lookup_in_parts_on_threads_is_the_same(monkeypatch):
+    from rank1_lattice.scatter import uv_grid
+    surface = plane_surface(7, warp=0.3)
+    grid = uv_grid.UVGrid(surface.uv, np.ones(surface.count, bool), np.zeros(2), np.ones(2))
+    queries = np.random.default_rng(5).uniform(-0.1, 1.1, (5000, 2))
+    alone = grid.locate(queries, threads=1)
+    monkeypatch.setattr(uv_grid, "QUERIES_PER_THREAD", 700)
+    for threads in (2, 3, 7):
+        parted = grid.locate(queries, threads=threads)
+        assert all(np.array_equal(a, b) for a, b in zip(alone, parted)), threads
+    assert 0 < len(alone[0]) < len(queries)
+
+
 def test_sort_by_key_is_a_stable_sort():
     # The packed-key sort, and the argsort it falls back to when a key would overflow.
     from rank1_lattice.scatter.sorting import sort_by_key
@@ -337,6 +350,24 @@ def test_even_area_is_exact_on_the_surface_and_spread(kind):
         half = points.positions[points.rank < 0.5]
         assert len(half) == count // 2
         assert nearest(half).min() > 0.6 * np.sqrt(2 * area / (np.sqrt(3) * len(half)))
+
+
+@pytest.mark.parametrize("kind", ["LATTICE", "SEQUENCE"])
+def test_even_area_pairs_found_out_to_a_shorter_reach_give_the_same_points(kind, monkeypatch):
+    # the pairs are found out to PAIR_RATIO of the spacing first, and again out to
+    # RATIO_HIGH when the radius search goes past it: either way the same throw
+    surface = scatter.surface_from_arrays(*grid(6, warp=0.4))
+    wide, narrow = [], []
+    for reach, out in ((scatter.disks.RATIO_HIGH, wide), (0.55, narrow)):   # 0.55: below every radius found
+        monkeypatch.setattr(scatter.disks, "PAIR_RATIO", reach)
+        calls = []
+        thrower = scatter.disks._thrower
+        monkeypatch.setattr(scatter.disks, "_thrower", lambda *a: calls.append(a[1]) or thrower(*a))
+        out.append(scatter.scatter(surface, 600, placement="AREA", kind=kind)[1].positions)
+        out.append(len(calls))
+        monkeypatch.setattr(scatter.disks, "_thrower", thrower)
+    assert np.array_equal(wide[0], narrow[0])
+    assert narrow[1] > wide[1]                      # the shorter reach was widened
 
 
 def cube_atlas(cuts=1):

@@ -35,6 +35,9 @@ from .spatial import spatial_order
 POOL = 16                 # darts per point
 TRIES = 12               # throws per level while searching the radius
 RATIO_LOW, RATIO_HIGH, RATIO_START = 0.5, 1.0, 0.75     # r / hexagonal spacing
+# The pairs are first found out to this ratio only: the radius found is 0.6-0.8 of the
+# spacing, and the pairs grow as r² (out to RATIO_HIGH only when the search goes past it).
+PAIR_RATIO = 0.85
 SWEEP_BITS = 16           # Z-order cells per axis: 2^16
 SURPLUS = 0.003          # the search stops once the throw is at most this much too big
 
@@ -130,9 +133,13 @@ def _exact_level(positions, count, area, taken, order):
     radius (searched) that still gives at least `count`, its surplus eliminated."""
     spacing = hexagonal_spacing(area, count)
     low, high = RATIO_LOW, RATIO_HIGH
-    throw_at = _thrower(positions, high * spacing, taken, order)
+    reach = PAIR_RATIO
+    throw_at = _thrower(positions, reach * spacing, taken, order)
     best, ratio = None, RATIO_START
     for _ in range(TRIES):
+        if ratio > reach:
+            reach = RATIO_HIGH
+            throw_at = _thrower(positions, reach * spacing, taken, order)
         fine = throw_at(ratio * spacing)
         got = int(fine.sum())
         if got >= count:
