@@ -32,7 +32,8 @@ def close_pairs(positions, radius):
     key = key[order]
     cells, start, count = np.unique(key, return_index=True, return_counts=True)
     found = [empty]
-    columns = [np.ascontiguousarray(positions[:, k]) for k in range(3)]
+    # the coordinates in cell order: the candidates of a cell pair read neighbouring entries
+    columns = [positions[:, k].take(order) for k in range(3)]
     for offset in [(0, 0, 0)] + HALF_NEIGHBOURS:
         shift = (offset[0] * side[1] + offset[1]) * side[2] + offset[2]
         where = np.searchsorted(cells, cells + shift)
@@ -57,12 +58,11 @@ def close_pairs(positions, radius):
             if offset == (0, 0, 0):
                 keep = i < j
                 i, j = i[keep], j[keep]
-            i, j = order.take(i), order.take(j)
             d = np.zeros(len(i))
             for axis in columns:
                 d += (axis.take(i) - axis.take(j)) ** 2
             np.sqrt(d, out=d)
-            near = d < radius
-            i, j, d = i[near], j[near], d[near]
+            near = np.flatnonzero(d < radius)
+            i, j, d = order.take(i.take(near)), order.take(j.take(near)), d.take(near)
             found.append((np.minimum(i, j), np.maximum(i, j), d))
     return tuple(np.concatenate(parts) for parts in zip(*found))
