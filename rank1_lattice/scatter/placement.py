@@ -28,6 +28,7 @@ closer than half the in-island spacing across a UV seam, the later one
 
 Triangles with zero area in 3D (or, for UV, in UV) never get points.
 """
+import concurrent.futures
 import dataclasses
 
 import numpy as np
@@ -149,7 +150,11 @@ def scatter_uv(surface, unit_points, domain="UNIT", repeat=1, normals="FACE", sp
         shift = np.stack(np.meshgrid(np.arange(repeat), np.arange(repeat)), -1).reshape(-1, 2)
         unit = ((points[:, None, :] + shift[None, :, :]) / repeat).reshape(-1, 2)
     queries = unit if domain == "UNIT" else lo + unit * (hi - lo)
-    kept, triangle, bary = UVGrid(surface.uv, usable, lo, hi).locate(queries)
+    with concurrent.futures.ThreadPoolExecutor(1) as pool:
+        # the islands depend on the surface alone: found beside the lookup, on another CPU
+        islands = pool.submit(surface.computed, "islands", seams.islands)
+        kept, triangle, bary = UVGrid(surface.uv, usable, lo, hi).locate(queries)
+        islands.result()
     uv = queries.take(kept, axis=0)
     positions = _positions(surface, triangle, bary)
     area = _area_in_domain(surface, usable, lo, hi)
