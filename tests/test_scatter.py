@@ -116,17 +116,20 @@ def test_uv_lookup_with_overlapping_islands_matches_brute_force():
     assert 0 < len(kept) < len(inside)
 
 
-def test_uv_lookup_in_parts_on_threads_is_the_same(monkeypatch):
-    from rank1_lattice.scatter import uv_grid
+def test_work_in_parts_on_threads_is_the_same(monkeypatch):
+    from rank1_lattice.scatter import threads, uv_grid
     surface = plane_surface(7, warp=0.3)
     grid = uv_grid.UVGrid(surface.uv, np.ones(surface.count, bool), np.zeros(2), np.ones(2))
     queries = np.random.default_rng(5).uniform(-0.1, 1.1, (5000, 2))
-    alone = grid.locate(queries, threads=1)
-    monkeypatch.setattr(uv_grid, "QUERIES_PER_THREAD", 700)
-    for threads in (2, 3, 7):
-        parted = grid.locate(queries, threads=threads)
-        assert all(np.array_equal(a, b) for a, b in zip(alone, parted)), threads
+    unit = core.points(5003, (1, 1476))
+    alone, placed = grid.locate(queries), scatter.scatter_uv(surface, unit)
+    monkeypatch.setattr(threads, "ITEMS_PER_THREAD", 700)
+    for count in (2, 3, 7):
+        assert all(np.array_equal(a, b) for a, b in zip(alone, grid.locate(queries, threads=count))), count
+    parted = scatter.scatter_uv(surface, unit)                  # the lookup and the positions in parts
+    assert np.array_equal(parted.positions, placed.positions) and np.array_equal(parted.index, placed.index)
     assert 0 < len(alone[0]) < len(queries)
+    assert [len(p) for p in threads.in_parts(lambda a, b: range(a, b), 2100, threads=3)] == [700, 700, 700]
 
 
 def test_sort_by_key_is_a_stable_sort():

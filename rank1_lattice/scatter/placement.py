@@ -37,6 +37,7 @@ from ..errors import ParameterError
 from ..limits import check_allocation
 from . import disks, seams
 from .spatial import spatial_order
+from .threads import in_parts
 from .uv_grid import UVGrid
 
 NORMALS = ("FACE", "SMOOTH")
@@ -83,11 +84,14 @@ def _check_choice(value, allowed, name):
 
 
 def _positions(surface, triangle, bary):
-    c = surface.corners.take(triangle, axis=0)          # one gather of the nine corner coordinates
-    positions = bary[:, :1] * c[:, 0]
-    positions += bary[:, 1:2] * c[:, 1]
-    positions += bary[:, 2:] * c[:, 2]
-    return positions
+    def part(start, stop):
+        c = surface.corners.take(triangle[start:stop], axis=0)   # one gather of the nine corner coordinates
+        b = bary[start:stop]
+        positions = b[:, :1] * c[:, 0]
+        positions += b[:, 1:2] * c[:, 1]
+        positions += b[:, 2:] * c[:, 2]
+        return positions
+    return np.concatenate(in_parts(part, len(triangle)))
 
 
 def _finish(surface, triangle, bary, index, total, uv, placement, normals, skipped, losses=None, positions=None):

@@ -16,19 +16,16 @@ as six rows, so that a round over queries in cell order reads them nearly in
 sequence (a gather of rows from the per-triangle table took 1.7 times as long, measured
 on one round at 1M points).
 """
-import concurrent.futures
-import os
-
 import numpy as np
 
 from ..limits import check_allocation
 from .sorting import sort_by_key
+from .threads import in_parts
 
 EDGE_TOLERANCE = 1e-9          # barycentric slack, so points on an edge are not lost to rounding
 MAX_CELLS_PER_SIDE = 4096
 CELLS_PER_TRIANGLE = 4         # at most this many grid cells per triangle
 CELLS_PER_EXTENT = 2.0         # cells across the median triangle extent, per axis
-QUERIES_PER_THREAD = 250_000   # a lookup this large runs in parts, one thread each (numpy lets go of the GIL)
 
 
 class UVGrid:
@@ -95,19 +92,14 @@ class UVGrid:
 
     def locate(self, queries, threads=None):
         """(query indices, increasing; their triangles; barycentrics (M, 3)) of the UV points
-        (N, 2) that fall in a triangle; the others are left out.  Large lookups run in
-        consecutive parts on up to `threads` threads (default: every CPU); each part's
-        answer is the same as alone, so the result does not depend on the threads."""
+        (N, 2) that fall in a triangle; the others are left out.  A large lookup runs in
+        parts on up to `threads` threads (threads.py), with the same answer."""
         queries = np.asarray(queries, dtype=np.float64)
-        parts = min(threads or os.cpu_count() or 1, len(queries) // QUERIES_PER_THREAD)
-        if parts <= 1:
-            return self._locate(queries)
-        bounds = np.linspace(0, len(queries), parts + 1).astype(np.int64)
-        with concurrent.futures.ThreadPoolExecutor(parts) as pool:
-            found = list(pool.map(self._locate, [queries[a:b] for a, b in zip(bounds[:-1], bounds[1:])]))
-        return (np.concatenate([point + a for (point, _, _), a in zip(found, bounds)]),
-                np.concatenate([triangle for _, triangle, _ in found]),
-                np.concatenate([bary for _, _, bary in found]))
+
+        def part(start, stop):
+            point, triangle, bary = self._locate(queries[start:stop])
+            return point + start, triangle, bary
+        return tuple(np.concatenate(column) for column in zip(*in_parts(part, len(queries), threads)))
 
     def _locate(self, queries):
         qu, qv = np.ascontiguousarray(queries[:, 0]), np.ascontiguousarray(queries[:, 1])
