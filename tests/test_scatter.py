@@ -467,16 +467,17 @@ def test_no_close_pairs_across_uv_seams(cuts, n):
     assert np.array_equal(np.round(scaled).astype(np.int64), numerators(n, lattice.g)[points.index])
 
 
-def test_exact_uv_count_finds_the_islands_once(monkeypatch):
+def test_exact_uv_count_finds_the_islands_and_the_grid_once(monkeypatch):
     vertices, triangles, faces = grid(5, warp=0.2)
     uv = (0.15 + 0.7 * vertices[:, :2])[triangles]
     uv[:25, :, 0] += 0.01                               # two islands, so there are seams to test
     surface = scatter.surface_from_arrays(vertices, triangles, faces, uv=uv)
-    calls, islands = [], scatter.seams.islands
+    calls, grids, islands, grid_class = [], [], scatter.seams.islands, scatter.placement.UVGrid
     monkeypatch.setattr(scatter.seams, "islands", lambda s: calls.append(s) or islands(s))
+    monkeypatch.setattr(scatter.placement, "UVGrid", lambda *a: grids.append(a) or grid_class(*a))
     lattice, points = scatter.scatter(surface, 1000, exact=True)
     assert points.count == 1000 and lattice.count > 1000     # retried with a larger lattice
-    assert calls == [surface]
+    assert calls == [surface] and len(grids) == 1
     assert surface.computed("islands", islands)[0].max() > 0
 
 

@@ -157,7 +157,8 @@ def scatter_uv(surface, unit_points, domain="UNIT", repeat=1, normals="FACE", sp
     with concurrent.futures.ThreadPoolExecutor(1) as pool:
         # the islands depend on the surface alone: found beside the lookup, on another CPU
         islands = pool.submit(surface.computed, "islands", seams.islands)
-        kept, triangle, bary = UVGrid(surface.uv, usable, lo, hi).locate(queries)
+        grid = surface.computed(("uv grid", *lo, *hi), lambda s: UVGrid(s.uv, usable, lo, hi))
+        kept, triangle, bary = grid.locate(queries)
         islands.result()
     uv = queries.take(kept, axis=0)
     positions = _positions(surface, triangle, bary)

@@ -26,6 +26,7 @@ from ..limits import check_allocation
 from .disks import throw
 from .pairs import close_pairs
 from .sorting import sort_by_key
+from .threads import in_parts
 
 SEAM_SPACING = 0.5        # of the in-island spacing: the closest a cross-island pair may be
 
@@ -113,7 +114,7 @@ def _near_borders(surface, border, positions, spacing):
     near = np.unique(keys(samples))
     offsets = [(dx * size[1] + dy) * size[2] + dz for dx in (-1, 0, 1) for dy in (-1, 0, 1) for dz in (-1, 0, 1)]
     marked = np.unique((near[:, None] + np.array(offsets)[None, :]).ravel())
-    return _members(keys(positions), marked)
+    return np.concatenate(in_parts(lambda start, stop: _members(keys(positions[start:stop]), marked), len(positions)))
 
 
 def _bounds(points):

@@ -33,8 +33,8 @@ class Surface:
         object.__setattr__(self, "_normals", (unit, 0.5 * length))
 
     def computed(self, name, make):
-        """make(self), computed once per surface and kept (the UV islands: each try of an
-        exact UV count needs them)."""
+        """make(self), computed once per surface and kept (the UV islands and lookup grid:
+        each try of an exact UV count needs them)."""
         kept = self.__dict__.setdefault("_computed", {})
         if name not in kept:
             kept[name] = make(self)
