@@ -13,8 +13,8 @@ times faster than an argsort, and the item in the key keeps the triangle
 order inside a cell; the tests then run in rounds over all unresolved points
 at once.  Each entry keeps its own copy of its triangle's six solve values,
 as six rows, so that a round over queries in cell order reads them nearly in
-sequence (a gather of rows from the per-triangle table took 1.7 times as long, measured
-on one round at 1M points).
+sequence (a gather of rows from the per-triangle table took 1.7 times as
+long, measured on one round at 1M points).
 """
 import numpy as np
 
