@@ -29,6 +29,15 @@ def make_clone(parent):
     return os.path.join(tools, "run"), marker
 
 
+def assert_marker_seen(wrapper, marker, context):
+    """The wrapper, run in the fake clone, reads the clone's marker as the host has it."""
+    seen = subprocess.run([wrapper, "cat", marker], capture_output=True, text=True, timeout=60,
+                          cwd=os.path.dirname(marker))
+    with open(marker) as f:
+        expected = f.read()
+    assert seen.returncode == 0 and seen.stdout == expected, (context, seen.stdout, seen.stderr)
+
+
 def shown_inside(path):
     """Whether the chroot already shows the host's folder at path (through a binding of it
     or of a folder above it)."""
@@ -59,12 +68,7 @@ def test_a_clone_made_again_at_the_same_path_is_seen():
     parent = tempfile.mkdtemp(prefix="rank1-wrapper-", dir=unbound_base())
     try:
         for attempt in range(2):
-            wrapper, marker = make_clone(parent)
-            seen = subprocess.run([wrapper, "cat", marker], capture_output=True, text=True, timeout=60,
-                                  cwd=os.path.dirname(marker))
-            with open(marker) as f:
-                expected = f.read()
-            assert seen.returncode == 0 and seen.stdout == expected, (attempt, seen.stdout, seen.stderr)
+            assert_marker_seen(*make_clone(parent), attempt)
             shutil.rmtree(parent)
             os.makedirs(parent)
     finally:
@@ -77,15 +81,11 @@ def test_a_clone_inside_a_bound_folder_can_still_be_deleted():
     again would mount that folder onto itself and the host's rmtree would fail (EBUSY)."""
     parent = tempfile.mkdtemp(prefix="rank1-wrapper-", dir="/tmp")
     try:
-        wrapper, marker = make_clone(parent)
-        seen = subprocess.run([wrapper, "cat", marker], capture_output=True, text=True, timeout=60,
-                              cwd=os.path.dirname(marker))
-        with open(marker) as f:
-            assert seen.returncode == 0 and seen.stdout == f.read(), (seen.stdout, seen.stderr)
+        assert_marker_seen(*make_clone(parent), "under /tmp")
         assert shown_inside(parent)
         shutil.rmtree(parent)
         assert not os.path.exists(parent)
     finally:
         if os.path.exists(parent):
-            subprocess.run(["umount", "-l", ROOT + parent], capture_output=True)
+            remove_binding(parent)
             shutil.rmtree(parent, ignore_errors=True)
