@@ -586,7 +586,7 @@ def main(argv):
     parser.add_argument("--out", required=True)
     parser.add_argument("--counts", default="1000,4000,10000")
     parser.add_argument("--big-count", type=int, default=1_000_000)
-    parser.add_argument("--even-count", type=int, default=20_000, help="count of the even Area timing (at most scatter.MAX_EVEN_COUNT)")
+    parser.add_argument("--even-count", type=int, default=200_000, help="count of the even Area timing (at most scatter.MAX_EVEN_COUNT)")
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--picture-count", type=int, default=1500)
     parser.add_argument("--no-picture", action="store_true")

@@ -15,7 +15,7 @@ def core_extension(src_dir, extra=()):
         sources=sorted(glob.glob(os.path.join(src_dir, "*.c"))),
         define_macros=[("Py_LIMITED_API", "0x030B0000")],
         py_limited_api=True,
-        extra_compile_args=["-std=c11", "-O2", "-Wall", "-Wextra", "-Werror=implicit-function-declaration",
+        extra_compile_args=["-std=c11", "-O2", "-ffp-contract=off", "-Wall", "-Wextra", "-Werror=implicit-function-declaration",
                             "-pthread", *extra],
         extra_link_args=["-pthread", *extra],   # batch calls and the exact search use threads
     )

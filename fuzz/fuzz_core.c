@@ -1014,6 +1014,85 @@ static void fuzz_sequence_d(input *in)
     }
 }
 
+/* The dart throw against a replay one dart at a time over every taken dart
+ * (brute force), and its refusals against the rules in r1.h.  Coordinates on
+ * a quarter grid put darts exactly r apart. */
+static double dart_distance(const double *a, const double *b)
+{
+    double ex = a[0] - b[0], ey = a[1] - b[1], ez = a[2] - b[2];
+    double d = ex * ex;
+    d = d + ey * ey;
+    d = d + ez * ez;
+    return sqrt(d);
+}
+
+static void fuzz_darts(input *in)
+{
+    size_t count = (size_t)take_range(in, 0, size_cap(1024, 48));
+    size_t visits = (size_t)take_range(in, 0, 2 * (r1_i64)count + 1);
+    bool with_first = take_bytes(in, 1) & 1, on_grid = take_bytes(in, 1) & 1;
+    double radius = on_grid ? 0.25 * (double)take_range(in, -1, 12) : take_double(in);
+    double *xyz = malloc((3 * count + 1) * sizeof *xyz);
+    r1_i64 *visit = malloc((visits + 1) * sizeof *visit);
+    uint8_t *first = malloc(count + 1), *taken = malloc(count + 1), *expect = calloc(count + 1, 1);
+    for (size_t i = 0; i < 3 * count; i++)
+        xyz[i] = on_grid ? 0.25 * (double)take_range(in, -8, 8) : take_double(in);
+    bool bad_visit = false;
+    for (size_t i = 0; i < visits; i++) {
+        visit[i] = (take_bytes(in, 1) & 31) == 0 ? take_i64(in)
+                   : take_range(in, 0, count ? (r1_i64)count - 1 : 0);
+        bad_visit |= visit[i] < 0 || (uint64_t)visit[i] >= count;
+    }
+    bool *met = calloc(count + 1, 1);
+    for (size_t i = 0; i < count; i++) {
+        first[i] = with_first && (take_bytes(in, 1) & 3) == 0;
+        met[i] = first[i];
+    }
+    for (size_t i = 0; i < visits && !bad_visit; i++)
+        met[visit[i]] = true;
+    r1_status s = r1_dart_throw(count, xyz, visit, visits, with_first ? first : NULL, radius, NULL, taken);
+    if (bad_visit || !(radius > 0) || !isfinite(radius)) {
+        CHECK(s == R1_EINVAL);
+        goto done;
+    }
+    /* refused exactly when a dart met is not finite or spans too many cells */
+    double width = 2.0 * radius * (1.0 + 1.0 / (1 << 20)), lo[3], hi[3];
+    bool any = false, refuse = false;
+    for (size_t i = 0; i < count; i++)
+        if (met[i])
+            for (int k = 0; k < 3; k++) {
+                double v = xyz[3 * i + k];
+                refuse |= !isfinite(v);
+                lo[k] = any && lo[k] < v ? lo[k] : v;
+                hi[k] = any && hi[k] > v ? hi[k] : v;
+                any |= k == 2;
+            }
+    for (int k = 0; k < 3 && any; k++)
+        refuse |= !((hi[k] - lo[k]) / width < (1 << 24) - 2);
+    CHECK(s == (refuse ? R1_EINVAL : R1_OK));
+    if (refuse)
+        goto done;
+    for (size_t i = 0; i < count; i++)
+        expect[i] = with_first && first[i];
+    for (size_t i = 0; i < visits; i++) {
+        size_t v = (size_t)visit[i];
+        if (expect[v])
+            continue;
+        bool free_here = true;
+        for (size_t j = 0; j < count && free_here; j++)
+            free_here = !expect[j] || !(dart_distance(&xyz[3 * v], &xyz[3 * j]) < radius);
+        expect[v] = free_here;
+    }
+    CHECK(memcmp(expect, taken, count) == 0);
+done:
+    free(met);
+    free(xyz);
+    free(visit);
+    free(first);
+    free(taken);
+    free(expect);
+}
+
 static void fuzz_fold_key(input *in)
 {
     r1_vec v = {take_i64(in), take_i64(in)};
@@ -1179,6 +1258,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     }
     if (entry == 254) {
         fuzz_batch(&in);
+        return 0;
+    }
+    if (entry == 253) {
+        fuzz_darts(&in);
         return 0;
     }
     switch (entry % 15) {

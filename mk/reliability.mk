@@ -29,7 +29,7 @@ clang-toolchain:
 
 $(FUZZ_BIN): fuzz/fuzz_core.c $(CORE_LIBRARY) core_c/src/r1.h | clang-toolchain
 	mkdir -p $(FUZZ_DIR)
-	$(CLANG) -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -Wall -Wextra \
+	$(CLANG) -g -O1 -ffp-contract=off -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -Wall -Wextra \
 	  -Icore_c/src fuzz/fuzz_core.c $(CORE_LIBRARY) -lm -o $@
 
 # Runs the seeds, then mutates for the given time ($(1) seconds, $(2)

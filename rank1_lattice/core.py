@@ -480,5 +480,32 @@ def sequence_points(count, base, g, dtype="float64", control=None):
                         out, control)
 
 
+def dart_throw(positions, radius, visit, first=None, control=None):
+    """The taken mask of a dart throw over 3D darts: every `first` dart (a mask), then
+    the darts visit[0], visit[1], ... in that order, each taken unless a taken dart lies
+    closer than `radius`.  Darts not in `visit` are not taken.  (Floats: the darts are
+    output coordinates.)"""
+    import numpy as np
+    positions = np.ascontiguousarray(positions, dtype=np.float64)
+    if positions.ndim != 2 or positions.shape[1] != 3:
+        raise ParameterError(f"positions must be an array of shape (count, 3), got {positions.shape}")
+    radius = _real(radius, "radius", 0.0)
+    if radius == 0:
+        raise ParameterError(f"radius must be a finite number > 0, got {radius}")
+    visit = np.ascontiguousarray(visit, dtype=np.int64)
+    if len(visit) and not (0 <= int(visit.min()) and int(visit.max()) < len(positions)):
+        raise ParameterError(f"visit must hold dart indices in 0..{len(positions) - 1}")
+    if first is not None:
+        first = np.ascontiguousarray(first, dtype=bool)
+        if first.shape != (len(positions),):
+            raise ParameterError(f"first must be a mask of {len(positions)} items, got shape {first.shape}")
+    taken = np.empty(len(positions), bool)
+    try:
+        _call(_core.dart_throw, positions.reshape(-1), visit, radius, taken, first, _control(control))
+    except ValueError as error:        # coordinates not finite, or too many radii across
+        raise ParameterError(f"positions: {error}") from None
+    return taken
+
+
 def _control(control):
     return None if control is None else control.array

@@ -355,22 +355,49 @@ def test_even_area_is_exact_on_the_surface_and_spread(kind):
         assert nearest(half).min() > 0.6 * np.sqrt(2 * area / (np.sqrt(3) * len(half)))
 
 
-@pytest.mark.parametrize("kind", ["LATTICE", "SEQUENCE"])
-def test_even_area_pairs_found_out_to_a_shorter_reach_give_the_same_points(kind, monkeypatch):
-    # the pairs are found out to PAIR_RATIO of the spacing first, and again out to
-    # RATIO_HIGH when the radius search goes past it: either way the same throw
-    surface = scatter.surface_from_arrays(*grid(6, warp=0.4))
-    wide, narrow = [], []
-    for reach, out in ((scatter.disks.RATIO_HIGH, wide), (0.55, narrow)):   # 0.55: below every radius found
-        monkeypatch.setattr(scatter.disks, "PAIR_RATIO", reach)
-        calls = []
-        thrower = scatter.disks._thrower
-        monkeypatch.setattr(scatter.disks, "_thrower", lambda *a: calls.append(a[1]) or thrower(*a))
-        out.append(scatter.scatter(surface, 600, placement="AREA", kind=kind)[1].positions)
-        out.append(len(calls))
-        monkeypatch.setattr(scatter.disks, "_thrower", thrower)
-    assert np.array_equal(wide[0], narrow[0])
-    assert narrow[1] > wide[1]                      # the shorter reach was widened
+def reference_trim(positions, taken, optional, surplus, radius):
+    """Weighted sample elimination one point at a time over every candidate (the trim as
+    first written: an argmax over all candidates and a pass over all pairs per point)."""
+    index = np.flatnonzero(taken)
+    i, j, d = scatter.pairs.close_pairs(positions[index], 2.0 * radius)
+    w = (1.0 - d / (2.0 * radius)) ** 8
+    size = len(index)
+    weight = np.bincount(i, w, size) + np.bincount(j, w, size)
+    alive = np.ones(size, bool)
+    removable = optional[index]
+    for _ in range(surplus):
+        candidate = np.flatnonzero(alive & removable)
+        go = candidate[np.argmax(weight[candidate])]
+        alive[go] = False
+        near = (i == go) | (j == go)
+        weight -= np.bincount(np.where(i[near] == go, j[near], i[near]), w[near], size)
+    out = taken.copy()
+    out[index[~alive]] = False
+    return out
+
+
+def test_trim_by_shortlist_equals_one_argmax_over_every_candidate():
+    rng = np.random.default_rng(5)
+    for trial in range(40):
+        n = int(rng.integers(50, 3000))
+        positions = rng.random((n, 3))
+        positions[:, 2] *= rng.choice([0.0, 0.1, 1.0])
+        if trial % 5 == 0:
+            positions = np.round(positions * 8) / 8           # ties in the weights
+        taken = rng.random(n) < 0.5
+        optional = rng.random(n) < rng.choice([0.3, 1.0])
+        surplus = int(min(rng.integers(0, 400), (taken & optional).sum()))
+        radius = float(rng.choice([0.02, 0.05, 0.2]))
+        assert np.array_equal(scatter.disks._trim(positions, taken, optional, surplus, radius),
+                              reference_trim(positions, taken, optional, surplus, radius)), trial
+
+
+def test_spread_bits_moves_bit_b_to_bit_3b():
+    values = np.random.default_rng(4).integers(0, 1 << 21, 20000)
+    expected = np.zeros_like(values)
+    for bit in range(21):
+        expected |= ((values >> bit) & 1) << (3 * bit)
+    assert np.array_equal(scatter.spatial.spread_bits(values), expected)
 
 
 def cube_atlas(cuts=1):
@@ -516,7 +543,7 @@ def test_uv_sequence_search_uses_the_aspect():
     ({"count": 10, "normals": "face"}, "normals"), ({"count": 10, "spread": "EVENLY"}, "spread"),
     ({"count": 10, "exact": "yes"}, "exact must be True or False"),
     ({"count": 10, "placement": "AREA", "g": (1, 3)}, "g: a custom lattice generator needs spread DIRECT"),
-    ({"count": 20_001, "placement": "AREA"}, "count: the even Area spread places 1..20000 points, got 20001"),
+    ({"count": 200_001, "placement": "AREA"}, "count: the even Area spread places 1..200000 points, got 200001"),
 ])
 def test_arguments_are_type_checked(arguments, message):
     with pytest.raises(ParameterError, match=message):

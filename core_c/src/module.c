@@ -16,6 +16,7 @@
 #define Py_LIMITED_API 0x030B0000
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -403,6 +404,100 @@ static PyObject *py_fill_sequence_points(PyObject *self, PyObject *args, PyObjec
         return PyErr_Format(PyExc_ValueError, "float32 cannot keep base^M > 2^24 coordinates distinct; use float64");
     if (s != R1_OK)
         return raise_status(self, s, "sequence_points", "base >= 2");
+    Py_RETURN_NONE;
+}
+
+/* A C-contiguous buffer of items of `itemsize` bytes in one of the formats;
+ * *count: how many. */
+static bool get_array(PyObject *obj, Py_buffer *view, Py_ssize_t itemsize, bool writable, const char *formats,
+                      const char *name, Py_ssize_t *count)
+{
+    if (PyObject_GetBuffer(obj, view, (writable ? PyBUF_WRITABLE : 0) | PyBUF_FORMAT | PyBUF_C_CONTIGUOUS) < 0)
+        return false;
+    const char *f = view->format ? view->format : "B";
+    if (*f == '<' || *f == '=' || *f == '@')
+        f++;
+    if (view->itemsize != itemsize || strlen(f) != 1 || !strchr(formats, *f)) {
+        PyBuffer_Release(view);
+        PyErr_Format(PyExc_TypeError, "%s must be a contiguous%s buffer of %zd-byte items ('%s')", name,
+                     writable ? " writable" : "", itemsize, formats);
+        return false;
+    }
+    *count = view->len / itemsize;
+    return true;
+}
+
+/* dart_throw(positions, visit, radius, taken, first=None, control=None) */
+static PyObject *py_dart_throw(PyObject *self, PyObject *args, PyObject *kwargs)
+{
+    static char *keywords[] = {"positions", "visit", "radius", "taken", "first", "control", NULL};
+    PyObject *positions, *visit, *taken, *first = Py_None, *control_obj = Py_None;
+    double radius;
+    Py_buffer pv, vv, tv, fv;
+    Py_ssize_t coordinates, visits, taken_count, first_count;
+    if (!PyArg_ParseTupleAndKeywords(args, kwargs, "OOdO|OO", keywords, &positions, &visit, &radius, &taken,
+                                     &first, &control_obj))
+        return NULL;
+    if (!(radius > 0) || !isfinite(radius)) {
+        PyObject *given = PyFloat_FromDouble(radius);
+        if (given) {
+            PyErr_Format(PyExc_ValueError, "radius must be a finite number > 0, got %R", given);
+            Py_DECREF(given);
+        }
+        return NULL;
+    }
+    if (!get_array(positions, &pv, 8, false, "d", "positions", &coordinates))
+        return NULL;
+    Py_ssize_t count = coordinates / 3;
+    bool ok = false;
+    if (coordinates % 3 != 0 || count >= INT32_MAX) {
+        PyErr_Format(PyExc_ValueError, "positions must hold count × 3 coordinates with count in 0..%d, got %zd",
+                     INT32_MAX - 1, coordinates);
+        goto positions_held;
+    }
+    if (!get_array(visit, &vv, 8, false, "ql", "visit", &visits))
+        goto positions_held;
+    if (!get_array(taken, &tv, 1, true, "?Bb", "taken", &taken_count))
+        goto visit_held;
+    if (taken_count != count) {
+        PyErr_Format(PyExc_ValueError, "taken must have count = %zd items, got %zd", count, taken_count);
+        goto taken_held;
+    }
+    if (first != Py_None) {
+        if (!get_array(first, &fv, 1, false, "?Bb", "first", &first_count))
+            goto taken_held;
+        if (first_count != count) {
+            PyErr_Format(PyExc_ValueError, "first must have count = %zd items, got %zd", count, first_count);
+            goto first_held;
+        }
+    }
+    control_hold hold;
+    r1_control control;
+    if (!get_control(control_obj, &hold, &control))
+        goto first_held;
+    r1_status s;
+    Py_BEGIN_ALLOW_THREADS
+    s = r1_dart_throw((size_t)count, pv.buf, vv.buf, (size_t)visits, first != Py_None ? fv.buf : NULL, radius,
+                      control, tv.buf);
+    Py_END_ALLOW_THREADS
+    release_control(&hold);
+    if (s == R1_EINVAL)
+        PyErr_Format(PyExc_ValueError, "dart_throw: every visit must be in 0..%zd, and the positions finite and "
+                     "at most 2^25 - 4 radii across on each axis", count - 1);
+    else if (s != R1_OK)
+        raise_status(self, s, "dart_throw", NULL);
+    ok = s == R1_OK;
+first_held:
+    if (first != Py_None)
+        PyBuffer_Release(&fv);
+taken_held:
+    PyBuffer_Release(&tv);
+visit_held:
+    PyBuffer_Release(&vv);
+positions_held:
+    PyBuffer_Release(&pv);
+    if (!ok)
+        return NULL;
     Py_RETURN_NONE;
 }
 
@@ -874,6 +969,9 @@ static PyMethodDef methods[] = {
     {"fill_points", (PyCFunction)(void (*)(void))py_fill_points, METH_VARARGS | METH_KEYWORDS, "fill_points(n, g1, g2, out[, first]): the n lattice points, or len(out) of them from first"},
     {"fill_sequence_points", (PyCFunction)(void (*)(void))py_fill_sequence_points, METH_VARARGS | METH_KEYWORDS,
      "fill_sequence_points(base, g1, g2, out[, first]): len(out) points of the lattice sequence from first"},
+    {"dart_throw", (PyCFunction)(void (*)(void))py_dart_throw, METH_VARARGS | METH_KEYWORDS,
+     "dart_throw(positions, visit, radius, taken, first=None, control=None): taken[i] = 1 for the darts kept "
+     "(the first ones, then each visited dart unless a taken one is closer than radius)"},
     {NULL, NULL, 0, NULL},
 };
 

@@ -207,4 +207,15 @@ r1_status r1_fill_points_f64(r1_i64 n, r1_vec g, r1_i64 first, r1_i64 count, dou
 r1_status r1_fill_points_f32(r1_i64 n, r1_vec g, r1_i64 first, r1_i64 count, float *out);
 r1_status r1_fill_sequence_points(r1_i64 base, r1_vec g, r1_i64 first, r1_i64 count, double *out64, float *out32);
 
+/* ---- darts.c: dart throwing in 3D (floats: output coordinates) ---- */
+/* taken[i] = 1 for the darts kept: every dart with first[i] set (first may be
+ * NULL), then the darts visit[0], visit[1], ... in that order, each taken
+ * unless a taken dart lies closer than radius.  Darts not visited are not
+ * taken.  xyz: count × 3 coordinates.  R1_EINVAL: a visit out of 0..count-1,
+ * count or the darts met (first ones and visits) >= 2^31 - 1, a radius not
+ * finite and > 0, a coordinate of a dart met not finite, or an extent of
+ * more than 2^25 - 4 radii across them. */
+r1_status r1_dart_throw(size_t count, const double *xyz, const r1_i64 *visit, size_t visits,
+                        const uint8_t *first, double radius, r1_control c, uint8_t *taken);
+
 #endif

@@ -27,10 +27,10 @@ PLACEMENTS = ("UV", "AREA")
 SPREADS = ("EVEN", "DIRECT")
 MAX_COUNT = MAX_N
 EXACT_TRIES = 6             # scaled lattices tried for an exact UV count
-# The even Area spread throws darts in numpy: seconds at 10,000 to 20,000 points
-# (docs/scatter.md), faster than linear, with no cancel inside.  Above this count it
-# is refused with the way out (DIRECT), not started.
-MAX_EVEN_COUNT = 20_000
+# The even Area spread takes about 25 µs a point (5-6 s at 200,000 on one CPU,
+# docs/scatter.md), and the operator waits for it in Blender's main thread.  Above
+# this count it is refused with the way out (DIRECT), not started.
+MAX_EVEN_COUNT = 200_000
 
 
 def _integer(value, name, low, high):
@@ -104,7 +104,7 @@ def scatter(surface, count, placement="UV", kind="LATTICE", g=None, base=2, doma
     pool = choose_lattice("SEQUENCE", disks.POOL * count, g if kind == "SEQUENCE" else None,
                           base if kind == "SEQUENCE" else 2, (1, 1), control)
     return pool, with_requested(scatter_area_even(surface, pool.area_points(), count, kind == "SEQUENCE",
-                                                  normals), count)
+                                                  normals, control), count)
 
 
 def with_requested(points, count):

@@ -1,15 +1,16 @@
-"""Nested maximal Poisson-disk sets chosen from a progressive pool (numpy only).
+"""Nested maximal Poisson-disk sets chosen from a progressive pool (numpy, and the
+core's dart throw).
 
 The pool is a lattice sequence placed by area, in its own order, so every
 prefix of it is spread over the whole surface.  Dart throwing with the pool
 as its darts, in a fixed order, takes a dart unless a taken one lies closer
-than r (3D distance).  That is the lexicographically first maximal
-independent set of the "closer than r" graph, computed here in rounds: an
-undecided dart that comes before every undecided neighbour is
-taken, its neighbours are refused, and so on; the result is the same as one
-dart at a time.  One level (a lattice: no order promised) throws along a
-Z-order curve through the darts: the taken points grow as a front and pack
-nearly hexagonally.
+than r (3D distance): the core's `dart_throw`, one pass over the darts with
+a grid of the taken ones.  That is the lexicographically first maximal
+independent set of the "closer than r" graph; `throw` computes the same set
+for a graph given by its edges, in rounds (the UV seams' thinning uses it,
+and the tests compare the two).  One level (a lattice: no order promised)
+throws along a Z-order curve through the darts: the taken points grow as a
+front and pack nearly hexagonally.
 
 Levels make the order progressive (a sequence).  The first half, count//2
 points, is thrown first and on its own from the first POOL·count//2 darts,
@@ -28,6 +29,7 @@ import math
 
 import numpy as np
 
+from .. import core
 from .pairs import close_pairs
 from .sorting import sort_by_key
 from .spatial import spatial_order
@@ -35,9 +37,6 @@ from .spatial import spatial_order
 POOL = 16                 # darts per point
 TRIES = 12               # throws per level while searching the radius
 RATIO_LOW, RATIO_HIGH, RATIO_START = 0.5, 1.0, 0.75     # r / hexagonal spacing
-# The pairs are first found out to this ratio only: the radius found is 0.6-0.8 of the
-# spacing, and the pairs grow as r² (out to RATIO_HIGH only when the search goes past it).
-PAIR_RATIO = 0.85
 SWEEP_BITS = 16           # Z-order cells per axis: 2^16
 SURPLUS = 0.003          # the search stops once the throw is at most this much too big
 
@@ -49,16 +48,16 @@ def hexagonal_spacing(area, count):
 def throw(i, j, priority, size):
     """Taken mask: the lexicographically first maximal independent set of the graph
     with edges (i, j), lower `priority` first (every priority distinct)."""
-    u, v, _ = _oriented(i, j, priority)
+    u, v = _oriented(i, j, priority)
     return _wave(u, v, size)
 
 
 def _oriented(i, j, priority):
-    """The edges as (u, v), u the dart that goes first, sorted by u; and their order."""
+    """The edges as (u, v), u the dart that goes first, sorted by u."""
     swap = priority[i] > priority[j]
     u, v = np.where(swap, j, i), np.where(swap, i, j)
     by_u, u = sort_by_key(u)
-    return u, v.take(by_u), by_u
+    return u, v.take(by_u)
 
 
 def _wave(u, v, size):
@@ -91,55 +90,66 @@ def _wave(u, v, size):
     return state == 1
 
 
-def _thrower(positions, radius, first, order):
-    """throw_at(r): the taken mask of a dart throw at r <= radius over the darts
-    `positions`, with `first` (a mask) taken before the rest, in `order` (distinct ranks)
-    otherwise.  The pairs are found and put in order once for every r."""
-    i, j, d = close_pairs(positions, radius)
-    u, v, by_u = _oriented(i, j, order + np.where(first, 0, len(order)))
-    d = d.take(by_u)
-    free = ~(first.take(u) & first.take(v))          # the coarser levels' points all stay
+def _thrower(positions, first, visit, control=None):
+    """throw_at(r): the taken mask of a dart throw at r over the darts `positions`, with
+    `first` (a mask) taken before the rest, the others in the order `visit` (the C core:
+    a grid of taken darts, one pass over the darts, no pairs kept)."""
+    positions = np.ascontiguousarray(positions, dtype=np.float64)
+    visit = np.ascontiguousarray(visit, dtype=np.int64)
 
     def throw_at(r):
-        near = (d < r) & free
-        return _wave(u[near], v[near], len(first))
+        return core.dart_throw(positions, r, visit, first, control)
     return throw_at
 
 
 def _trim(positions, taken, optional, surplus, radius):
     """`taken` without `surplus` of its `optional` points, the heaviest first (weighted
     sample elimination over the taken points, weights from neighbours within 2r)."""
+    if surplus <= 0:
+        return taken
     index = np.flatnonzero(taken)
-    p = positions[index]
-    i, j, d = close_pairs(p, 2.0 * radius)
+    i, j, d = close_pairs(positions[index], 2.0 * radius)
     w = (1.0 - d / (2.0 * radius)) ** 8
     size = len(index)
-    weight = np.bincount(i, w, size) + np.bincount(j, w, size)
+    weight = (np.bincount(i, w, size) + np.bincount(j, w, size)).astype(np.float64)
+    # each point's neighbours and their weights, for the updates
+    by_end, ends = sort_by_key(np.concatenate([i, j]))
+    neighbour = np.concatenate([j, i]).take(by_end)
+    pair_weight = np.concatenate([w, w]).take(by_end)
+    start = np.searchsorted(ends, np.arange(size + 1))
     alive = np.ones(size, bool)
-    removable = optional[index]
-    for _ in range(surplus):                              # surplus is a few per cent of count
-        candidate = np.flatnonzero(alive & removable)
-        go = candidate[np.argmax(weight[candidate])]
-        alive[go] = False
-        near = (i == go) | (j == go)
-        weight -= np.bincount(np.where(i[near] == go, j[near], i[near]), w[near], size)
+    candidates = np.flatnonzero(optional[index])
+    removed = 0
+    while removed < surplus:
+        # A shortlist of the heaviest candidates: weights only fall, so while the heaviest
+        # on it is at least the cut, it is the heaviest of all (ties: the lowest index).
+        live = candidates[alive.take(candidates)]
+        keep = min(len(live), 4 * (surplus - removed) + 64)
+        cut = np.partition(weight.take(live), len(live) - keep)[len(live) - keep]
+        short = live[weight.take(live) >= cut]
+        while removed < surplus:
+            heaviest = int(np.argmax(weight.take(short)))
+            if weight[short[heaviest]] < cut:
+                break
+            go = short[heaviest]
+            short = np.delete(short, heaviest)
+            alive[go] = False
+            weight[neighbour[start[go]:start[go + 1]]] -= pair_weight[start[go]:start[go + 1]]
+            removed += 1
     out = taken.copy()
     out[index[~alive]] = False
     return out
 
 
-def _exact_level(positions, count, area, taken, order):
-    """Mask of exactly `count` points: `taken` and then a dart throw at the largest
-    radius (searched) that still gives at least `count`, its surplus eliminated."""
+def _exact_level(positions, count, area, taken, visit, control=None):
+    """Mask of exactly `count` points: `taken` and then a dart throw in the order `visit`
+    at the largest radius (searched) that still gives at least `count`, its surplus
+    eliminated."""
     spacing = hexagonal_spacing(area, count)
     low, high = RATIO_LOW, RATIO_HIGH
-    reach = PAIR_RATIO
-    throw_at = _thrower(positions, reach * spacing, taken, order)
+    throw_at = _thrower(positions, taken, visit, control)
     best, ratio = None, RATIO_START
     for _ in range(TRIES):
-        if ratio > reach:
-            reach = RATIO_HIGH
-            throw_at = _thrower(positions, reach * spacing, taken, order)
         fine = throw_at(ratio * spacing)
         got = int(fine.sum())
         if got >= count:
@@ -158,29 +168,28 @@ def _exact_level(positions, count, area, taken, order):
     return _trim(positions, best, ~taken, int(best.sum()) - count, spacing)
 
 
-def nested_disks(positions, count, area, nested=True):
+def nested_disks(positions, count, area, nested=True, control=None):
     """(pool indices of `count` points, in progressive order): see the module text.
     `positions` are the pool in pool order (at least POOL·count of them)."""
-    positions = np.asarray(positions, dtype=np.float64)
-    curve = np.empty(len(positions), np.int64)
-    curve[spatial_order(positions, bits=SWEEP_BITS)] = np.arange(len(positions))
+    positions = np.ascontiguousarray(positions, dtype=np.float64)
+    curve = spatial_order(positions, bits=SWEEP_BITS)
     nothing = np.zeros(len(positions), bool)
     if not nested or count < 2:
-        return np.flatnonzero(_exact_level(positions, count, area, nothing, curve))
+        return np.flatnonzero(_exact_level(positions, count, area, nothing, curve, control))
     # the first half, unconstrained, from its own prefix of the pool; then the rest
     # around it; both along the curve
     half = count // 2
     darts = min(len(positions), POOL * half)
     first = nothing.copy()
-    first[:darts] = _exact_level(positions[:darts], half, area, nothing[:darts], curve[:darts])
-    chosen = _exact_level(positions, count, area, first, curve)
+    first[:darts] = _exact_level(positions[:darts], half, area, nothing[:darts], curve[curve < darts], control)
+    chosen = _exact_level(positions, count, area, first, curve, control)
     # the coarser levels, each a disk set of the level above it, thrown in pool order
     level = np.where(first, -1, 0)
     members, m = np.flatnonzero(first), half
     while m > 1:
         m //= 2
         members = members[_exact_level(positions[members], m, area, nothing[:len(members)],
-                                       np.arange(len(members)))]
+                                       np.arange(len(members)), control)]
         level[members] -= 1
     chosen = np.flatnonzero(chosen)
     return chosen[np.lexsort((chosen, level[chosen]))]

@@ -222,10 +222,11 @@ def scatter_area(surface, unit_points, normals="FACE"):
                    int((area_by_index <= 0).sum()))
 
 
-def scatter_area_even(surface, pool_points, count, nested=True, normals="FACE"):
+def scatter_area_even(surface, pool_points, count, nested=True, normals="FACE", control=None):
     """`count` of the (POOL·count, 2) sequence points `pool_points`, placed by area, kept as
-    nested maximal Poisson-disk sets (disks.py) and put in their progressive order."""
+    nested maximal Poisson-disk sets (disks.py) and put in their progressive order; the
+    throws stop on `control`'s cancel."""
     pool = scatter_area(surface, pool_points, normals)
     area = float(surface.face_normals()[1].sum())
-    order = disks.nested_disks(pool.positions, count, area, nested)
+    order = disks.nested_disks(pool.positions, count, area, nested, control)
     return dataclasses.replace(subset(pool, order), index=np.arange(count), total=count)

@@ -23,7 +23,7 @@ from wheel import write_wheel
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SOURCES = sorted(glob.glob(os.path.join(REPO, "core_c", "src", "*.c")))
-CFLAGS = ("-shared", "-O2", "-std=c11", "-Wall", "-Wextra", "-Werror", "-s", f"-DPy_LIMITED_API={LIMITED_API}")
+CFLAGS = ("-shared", "-O2", "-std=c11", "-ffp-contract=off", "-Wall", "-Wextra", "-Werror", "-s", f"-DPy_LIMITED_API={LIMITED_API}")
 
 
 def compile_core(tag, include, libs):
