@@ -338,28 +338,39 @@ def compare(mesh_set, meshes, counts):
             entry["methods"]["Blender Poisson Disk"] = measures(surface, poisson_pos, bins, count,
                                                                 blender_points(obj, 'POISSON', 20.0 * count / area, distance)[1])
             entry["poisson_distance_min"] = distance
+            # the sequence's first half is compared with Poisson Disk at its own count, on its bins
+            poisson_half, half_distance = poisson_points(obj, count // 2, area)
+            entry["methods"]["Blender Poisson Disk, half count"] = measures(
+                surface, poisson_half, half_bins, count // 2,
+                blender_points(obj, 'POISSON', 20.0 * (count // 2) / area, half_distance)[1])
             rows.append(entry)
             print(f"{mesh_set} {name} {count}: done", flush=True)
     return rows
 
 
 TARGETS = ("rank-1 Area lattice", "rank-1 Area sequence, first half")
+# Poisson Disk to compare with: at the same count, on the same bins (the first half has
+# count/2 points); the first half against the full count is kept as its own row, the
+# comparison the earlier runs made.
+REFERENCE = {"rank-1 Area lattice": "Blender Poisson Disk",
+             "rank-1 Area sequence, first half": "Blender Poisson Disk, half count"}
+EARLIER_HALF = "rank-1 Area sequence, first half (against Poisson Disk at the full count)"
 
 
 def targets(rows):
     """Issue 20's targets against Poisson Disk, per row: {method: {target: (value, limit, met)}}."""
     out = []
     for row in rows:
-        pd = row["methods"]["Blender Poisson Disk"]
         checks = {}
-        for method in TARGETS:
-            m = row["methods"][method]
+        for method, reference in list(REFERENCE.items()) + [(EARLIER_HALF, "Blender Poisson Disk")]:
+            measured = method.removesuffix(" (against Poisson Disk at the full count)")
+            m, pd = row["methods"][measured], row["methods"][reference]
             checks[method] = {
                 "min NN / mean NN": (m["min_over_mean"], 0.9 * pd["min_over_mean"], m["min_over_mean"] >= 0.9 * pd["min_over_mean"]),
                 "NN CV": (m["nn_cv"], 1.1 * pd["nn_cv"] + 0.01, m["nn_cv"] <= 1.1 * pd["nn_cv"] + 0.01),
                 "chi-square": (m["chi_square"], 1.25 * pd["chi_square"] + 0.1, m["chi_square"] <= 1.25 * pd["chi_square"] + 0.1),
                 "count": (m["count_error"], 0.02, m["count_error"] <= 0.02)}
-            full = row["methods"][method.removesuffix(", first half")]
+            full = row["methods"][measured.removesuffix(", first half")]
             checks[method]["on the surface"] = (full["surface_error"], 1e-5, full["surface_error"] <= 1e-5)
         for method in ("rank-1 UV lattice", "rank-1 UV sequence"):
             if method in row["methods"]:
