@@ -92,13 +92,19 @@ def _wave(u, v, size):
 
 def _thrower(positions, first, visit, control=None):
     """throw_at(r): the taken mask of a dart throw at r over the darts `positions`, with
-    `first` (a mask) taken before the rest, the others in the order `visit` (the C core:
-    a grid of taken darts, one pass over the darts, no pairs kept)."""
-    positions = np.ascontiguousarray(positions, dtype=np.float64)
-    visit = np.ascontiguousarray(visit, dtype=np.int64)
+    `first` (a mask) taken before the rest, the others in the order `visit` (a
+    permutation).  The C core's throw is one pass over the darts with a grid of the taken
+    ones; the darts are put in visiting order once here, so each throw reads them in
+    sequence (gathering them along the curve in every throw made it a fifth slower)."""
+    visit = np.asarray(visit, dtype=np.int64)
+    ordered = np.ascontiguousarray(np.asarray(positions, dtype=np.float64).take(visit, axis=0))
+    first_ordered = first.take(visit) if first.any() else None
+    in_order = np.arange(len(visit), dtype=np.int64)
 
     def throw_at(r):
-        return core.dart_throw(positions, r, visit, first, control)
+        taken = np.empty(len(visit), bool)
+        taken[visit] = core.dart_throw(ordered, r, in_order, first_ordered, control)
+        return taken
     return throw_at
 
 
