@@ -14,7 +14,9 @@ ARM64_SITE := build/arm64/site
 .SECONDEXPANSION:
 # The core's tests, a few of each kind: the oracle comparisons, the batch API
 # with 1 against 2 threads, the exact search on 1, 2, 3 and 8 threads, cancel,
-# lattice and sequence points, sequences and bad input.  Python runs about 20
+# lattice and sequence points, sequences and bad input, and the dart throw
+# against numpy bit for bit (arm64 has fused multiply-adds that the build
+# must not use there).  Python runs about 20
 # times slower emulated (and this machine is shared), so the rest of these
 # files runs natively only (docs/platforms.md, "Linux arm64").
 ARM64_CORE_TESTS ?= $(addprefix tests/test_core_search_many.py::test_,small_n_equal_the_oracle \
@@ -27,7 +29,8 @@ ARM64_CORE_TESTS ?= $(addprefix tests/test_core_search_many.py::test_,small_n_eq
 	$(addprefix tests/test_core_sequences.py::test_,table_1_first_approach table_1_second_approach bad_sequence_parameters) \
 	$(addprefix tests/test_core_hard_cases.py::test_,tiny_n_every_method_equals_oracle exact_search_at_2_31_minus_1 \
 	  n_outside_the_signed_64_bit_range_is_a_parameter_error bad_search_parameters_are_rejected) \
-	tests/test_core_searches.py::test_exact_equals_oracle_exhaustive_for_random_n_up_to_4000
+	tests/test_core_searches.py::test_exact_equals_oracle_exhaustive_for_random_n_up_to_4000 \
+	tests/test_core_darts.py::test_c_dart_throw_equals_the_numpy_reference
 
 .PHONY: arm64-chroot arm64-remove test-arm64 test-arm64-core test-arm64-blender
 arm64-chroot:
