@@ -168,6 +168,10 @@ def test_keywords_name_every_argument():
     (lambda: c.search(10, "ring", (1 << 20) + 1, 1, 1, None), r"k must be in 1\.\.1048576"),
     (lambda: c.sequence_search(3, 0, 0, "restricted", 6, False, 0, 0, None), r"m_max must be in 1\.\.62"),
     (lambda: c.min_dist(10, 1, 3, 0, 1), r"aspect x, y must each be in 1\.\.1048576, got 0, 1"),
+    (lambda: c.dart_throw(np.zeros(6), np.arange(2), 0.0, np.zeros(2, bool)), r"dart_throw: radius must be finite and > 0"),
+    (lambda: c.dart_throw(np.zeros(6), np.array([2]), 1.0, np.zeros(2, bool)), r"every visit in 0\.\.1"),
+    (lambda: c.dart_throw(np.zeros(5), np.arange(1), 1.0, np.zeros(1, bool)), r"positions must hold count x 3 coordinates, got 5"),
+    (lambda: c.dart_throw(np.zeros(6), np.arange(2), 1.0, np.zeros(3, bool)), r"taken must have count = 2 items, got 3"),
 ])
 def test_direct_callers_are_told_the_rules(call, message):
     """Below the Python API, the library's refusals name the rules."""

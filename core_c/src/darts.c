@@ -168,9 +168,10 @@ r1_status r1_dart_throw(size_t count, const double *xyz, const r1_i64 *visit, si
         if (visit[i] < 0 || (uint64_t)visit[i] >= count)
             return R1_EINVAL;
     size_t firsts = 0;
+    /* the first darts are all taken, whatever their distances */
     for (size_t i = 0; i < count; i++) {
-        taken[i] = 0;
-        firsts += first && first[i];
+        taken[i] = first && first[i];
+        firsts += taken[i];
     }
     size_t met = firsts + visits;
     if (met == 0)
@@ -197,9 +198,6 @@ r1_status r1_dart_throw(size_t count, const double *xyz, const r1_i64 *visit, si
     r1_status status = bounds(&s, met) ? R1_OK : R1_EINVAL;
     if (c)
         c[2] = (r1_i64)visits;
-    /* the first darts are all taken, whatever their distances */
-    for (size_t i = 0; i < count && first && status == R1_OK; i++)
-        taken[i] = first[i] != 0;
     for (k = 0; k < firsts && status == R1_OK; k++)
         if (!take(&s, k))
             status = R1_ENOMEM;

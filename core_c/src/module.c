@@ -16,7 +16,6 @@
 #define Py_LIMITED_API 0x030B0000
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
-#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -407,6 +406,16 @@ static PyObject *py_fill_sequence_points(PyObject *self, PyObject *args, PyObjec
     Py_RETURN_NONE;
 }
 
+/* The buffer's items are `itemsize` bytes in one of the struct formats
+ * (a byte-order prefix of native order allowed). */
+static bool has_format(const Py_buffer *view, Py_ssize_t itemsize, const char *formats)
+{
+    const char *f = view->format ? view->format : "B";
+    if (*f == '<' || *f == '=' || *f == '@')
+        f++;
+    return view->itemsize == itemsize && strlen(f) == 1 && strchr(formats, *f);
+}
+
 /* A C-contiguous buffer of items of `itemsize` bytes in one of the formats;
  * *count: how many. */
 static bool get_array(PyObject *obj, Py_buffer *view, Py_ssize_t itemsize, bool writable, const char *formats,
@@ -414,10 +423,7 @@ static bool get_array(PyObject *obj, Py_buffer *view, Py_ssize_t itemsize, bool 
 {
     if (PyObject_GetBuffer(obj, view, (writable ? PyBUF_WRITABLE : 0) | PyBUF_FORMAT | PyBUF_C_CONTIGUOUS) < 0)
         return false;
-    const char *f = view->format ? view->format : "B";
-    if (*f == '<' || *f == '=' || *f == '@')
-        f++;
-    if (view->itemsize != itemsize || strlen(f) != 1 || !strchr(formats, *f)) {
+    if (!has_format(view, itemsize, formats)) {
         PyBuffer_Release(view);
         PyErr_Format(PyExc_TypeError, "%s must be a contiguous%s buffer of %zd-byte items ('%s')", name,
                      writable ? " writable" : "", itemsize, formats);
@@ -438,21 +444,12 @@ static PyObject *py_dart_throw(PyObject *self, PyObject *args, PyObject *kwargs)
     if (!PyArg_ParseTupleAndKeywords(args, kwargs, "OOdO|OO", keywords, &positions, &visit, &radius, &taken,
                                      &first, &control_obj))
         return NULL;
-    if (!(radius > 0) || !isfinite(radius)) {
-        PyObject *given = PyFloat_FromDouble(radius);
-        if (given) {
-            PyErr_Format(PyExc_ValueError, "radius must be a finite number > 0, got %R", given);
-            Py_DECREF(given);
-        }
-        return NULL;
-    }
     if (!get_array(positions, &pv, 8, false, "d", "positions", &coordinates))
         return NULL;
     Py_ssize_t count = coordinates / 3;
     bool ok = false;
-    if (coordinates % 3 != 0 || count >= INT32_MAX) {
-        PyErr_Format(PyExc_ValueError, "positions must hold count × 3 coordinates with count in 0..%d, got %zd",
-                     INT32_MAX - 1, coordinates);
+    if (coordinates % 3 != 0) {
+        PyErr_Format(PyExc_ValueError, "positions must hold count x 3 coordinates, got %zd", coordinates);
         goto positions_held;
     }
     if (!get_array(visit, &vv, 8, false, "ql", "visit", &visits))
@@ -482,8 +479,8 @@ static PyObject *py_dart_throw(PyObject *self, PyObject *args, PyObject *kwargs)
     Py_END_ALLOW_THREADS
     release_control(&hold);
     if (s == R1_EINVAL)
-        PyErr_Format(PyExc_ValueError, "dart_throw: every visit must be in 0..%zd, and the positions finite and "
-                     "at most 2^25 - 4 radii across on each axis", count - 1);
+        PyErr_Format(PyExc_ValueError, "dart_throw: radius must be finite and > 0, every visit in 0..%zd, and the "
+                     "darts fewer than 2^31 - 1, finite and at most 2^25 - 4 radii across on each axis", count - 1);
     else if (s != R1_OK)
         raise_status(self, s, "dart_throw", NULL);
     ok = s == R1_OK;
@@ -508,10 +505,7 @@ static bool get_items(PyObject *obj, Py_buffer *view, Py_ssize_t count, bool wri
 {
     if (PyObject_GetBuffer(obj, view, (writable ? PyBUF_WRITABLE : 0) | PyBUF_FORMAT | PyBUF_C_CONTIGUOUS) < 0)
         return false;
-    const char *f = view->format ? view->format : "B";
-    if (*f == '<' || *f == '=' || *f == '@')
-        f++;
-    if (view->itemsize != 8 || strlen(f) != 1 || !strchr(formats, *f) || view->len != 8 * count) {
+    if (!has_format(view, 8, formats) || view->len != 8 * count) {
         PyBuffer_Release(view);
         PyErr_Format(PyExc_TypeError, "%s must be a contiguous buffer of %zd 8-byte items ('%s')",
                      name, count, formats);
