@@ -11,7 +11,8 @@ import numpy as np
 import pytest
 
 from rank1_lattice import core, limits, scatter
-from rank1_lattice.errors import BudgetError, ParameterError
+from rank1_lattice.control import Control
+from rank1_lattice.errors import BudgetError, Cancelled, ParameterError
 
 
 def grid(k, warp=0.0, seed=0):
@@ -353,6 +354,43 @@ def test_even_area_is_exact_on_the_surface_and_spread(kind):
         half = points.positions[points.rank < 0.5]
         assert len(half) == count // 2
         assert nearest(half).min() > 0.6 * np.sqrt(2 * area / (np.sqrt(3) * len(half)))
+
+
+class RecordingControl(Control):
+    """A Control that keeps every progress report, and cancels itself at `cancel_at` per mille."""
+
+    def __init__(self, cancel_at=None):
+        super().__init__()
+        self.reports, self.cancel_at = [], cancel_at
+
+    def report(self, done, total=None):
+        super().report(done, total)
+        self.reports.append((done, total, self.what))
+        if self.cancel_at is not None and done >= self.cancel_at:
+            self.cancel()
+
+
+@pytest.mark.parametrize("kind", ["LATTICE", "SEQUENCE"])
+def test_even_area_reports_its_progress_and_stops_on_cancel(kind):
+    vertices, triangles, faces = grid(8, warp=0.6)
+    surface = scatter.surface_from_arrays(vertices, triangles, faces)
+    control = RecordingControl()
+    _, points = scatter.scatter(surface, 1000, placement="AREA", kind=kind, control=control)
+    assert points.count == 1000
+    assert np.array_equal(points.positions, scatter.scatter(surface, 1000, placement="AREA", kind=kind)[1].positions)
+    spread = [done for done, total, what in control.reports if what == scatter.disks.SPREADING]
+    assert all(total == 1000 for done, total, what in control.reports if what == scatter.disks.SPREADING)
+    # from 0 to the whole, never back, through every stage's end
+    assert spread[0] == 0 and spread[-1] == 1000 and spread == sorted(spread)
+    ends = {stage: int(1000 * end) for stage, end in scatter.disks.STAGE_ENDS.items()
+            if kind == "SEQUENCE" or stage != "half"}
+    assert set(ends.values()) <= set(spread)
+    assert len(set(spread) - set(ends.values())) >= 2           # the throws in between
+    # a cancel half way: Cancelled, at the next report
+    halted = RecordingControl(cancel_at=500)
+    with pytest.raises(Cancelled):
+        scatter.scatter(surface, 1000, placement="AREA", kind=kind, control=halted)
+    assert max(done for done, _, what in halted.reports if what == scatter.disks.SPREADING) < 1000
 
 
 def reference_trim(positions, taken, optional, surplus, radius):

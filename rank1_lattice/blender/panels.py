@@ -74,7 +74,8 @@ class RANK1_PT_search(bpy.types.Panel):
         if not modal_worker.draw_progress(layout, "rank1.search"):
             layout.operator("rank1.search", icon='VIEWZOOM')
         layout.operator("rank1.add_point_set", icon='OUTLINER_OB_POINTCLOUD')
-        layout.operator("rank1.scatter", icon='OUTLINER_OB_POINTCLOUD')
+        if not modal_worker.draw_progress(layout, "rank1.scatter"):
+            layout.operator("rank1.scatter", icon='OUTLINER_OB_POINTCLOUD')
         layout.operator("rank1.add_lattice_points", icon='NODETREE')
 
 

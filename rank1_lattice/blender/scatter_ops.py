@@ -5,7 +5,9 @@ node group on a new object.
 scatter_object() is the Python API behind the operator and the headless
 `rank1 scatter`; the placement itself is rank1_lattice.scatter (numpy).
 Everything is checked before anything is created, so an error leaves the
-scene as it was; the new object is one undo step.
+scene as it was; the new object is one undo step.  From the menu the even Area
+spread (seconds at large counts) runs in a worker thread under ModalWorker: the
+panel and the status bar show its progress, Esc cancels it and adds nothing.
 """
 import math
 
@@ -15,6 +17,7 @@ from bpy.props import BoolProperty, EnumProperty, IntProperty, IntVectorProperty
 from .. import scatter
 from ..errors import ParameterError
 from . import geometry_nodes, scatter_io
+from .modal_worker import ModalWorker
 from .operator_errors import guarded
 from .panels import vector_prop
 from .properties import INT32_MAX, int32_values
@@ -35,31 +38,56 @@ def scatter_object(context, source, count, placement="UV", kind="LATTICE", g=Non
     Raises a USER_ERRORS exception, one line naming the argument, before creating
     anything (a wrong type included).
     """
-    scatter_io.check_mesh_object(source)
-    _check_text(uv_map, "uv_map")
-    if name is not None:
-        _check_text(name, "name")
-    if not isinstance(instances, bool):
-        raise ParameterError(f"instances must be True or False, got {instances!r}")
-    count, g, base, repeat, exact = scatter.check_arguments(count, placement, kind, g, base, domain, repeat,
-                                                            normals, spread, exact)
-    depsgraph = context.evaluated_depsgraph_get()
-    surface, uv_name = scatter_io.read_surface(source, depsgraph, uv_map or None, placement == "UV",
-                                               normals == "SMOOTH")
-    lattice, points = scatter.scatter(surface, count, placement, kind, g, base, domain, repeat, normals,
-                                      spread=spread, exact=exact)
-    if points.count == 0:
-        raise ParameterError(f"uv map: no point of the {points.total} falls inside a UV triangle of "
-                             f"{uv_name!r}; use domain BOUNDS or the Area placement")
-    _, areas = surface.face_normals()
-    radius = 0.25 * math.sqrt(float(areas.sum()) / max(points.count, 1))
-    label = name or f"{source.name} Rank-1 Scatter"
-    data = scatter_io.new_points_data(label, points, radius)
-    obj = scatter_io.add_points_object(context, source, data, label)
-    obj["rank1_scatter"] = str(lattice.as_dict())
-    if instances:
-        geometry_nodes.add_instances_modifier(obj, source)
-    return obj, lattice, points
+    job = ScatterJob(context, source, count, placement, kind, g, base, uv_map, domain, repeat, normals,
+                     instances, name, spread, exact)
+    lattice, points = job.work(None)
+    return job.finish(context, source, lattice, points), lattice, points
+
+
+class ScatterJob:
+    """A scatter in three steps, so that the operator can run the middle one in a worker
+    thread: __init__ checks every argument and reads the surface (bpy), work(control)
+    places the points (numpy and the core only), finish() adds the object (bpy)."""
+
+    def __init__(self, context, source, count, placement="UV", kind="LATTICE", g=None, base=2, uv_map="",
+                 domain="UNIT", repeat=1, normals="FACE", instances=False, name=None, spread="EVEN",
+                 exact=False):
+        scatter_io.check_mesh_object(source)
+        _check_text(uv_map, "uv_map")
+        if name is not None:
+            _check_text(name, "name")
+        if not isinstance(instances, bool):
+            raise ParameterError(f"instances must be True or False, got {instances!r}")
+        self.arguments = scatter.check_arguments(count, placement, kind, g, base, domain, repeat, normals,
+                                                 spread, exact)
+        self.placement, self.kind, self.spread, self.normals = placement, kind, spread, normals
+        self.domain, self.instances = domain, instances
+        self.label = name or f"{source.name} Rank-1 Scatter"
+        self.source_name = source.name
+        depsgraph = context.evaluated_depsgraph_get()
+        self.surface, self.uv_name = scatter_io.read_surface(source, depsgraph, uv_map or None,
+                                                             placement == "UV", normals == "SMOOTH")
+
+    def work(self, control):
+        """(ScatterLattice, Scatter); raises Cancelled on the control's cancel."""
+        count, g, base, repeat, exact = self.arguments
+        lattice, points = scatter.scatter(self.surface, count, self.placement, self.kind, g, base, self.domain,
+                                          repeat, self.normals, control, spread=self.spread, exact=exact)
+        if points.count == 0:
+            raise ParameterError(f"uv map: no point of the {points.total} falls inside a UV triangle of "
+                                 f"{self.uv_name!r}; use domain BOUNDS or the Area placement")
+        return lattice, points
+
+    def finish(self, context, source, lattice, points):
+        """The new points object, next to `source` and with its transform."""
+        _, areas = self.surface.face_normals()
+        radius = 0.25 * math.sqrt(float(areas.sum()) / max(points.count, 1))
+        data = scatter_io.new_points_data(self.label, points, radius)
+        obj = scatter_io.add_points_object(context, source, data, self.label)
+        obj["rank1_scatter"] = str(lattice.as_dict())
+        if self.instances:
+            geometry_nodes.add_instances_modifier(obj, source)
+        return obj
 
 
 def scatter_unavailable(obj, mode):
@@ -101,12 +129,20 @@ def takes_generator(settings):
     return not (settings.placement == 'AREA' and settings.spread == 'EVEN' and settings.kind == 'LATTICE')
 
 
-class RANK1_OT_scatter(bpy.types.Operator):
+def runs_in_background(settings):
+    """The even Area spread takes seconds at large counts: from the menu it runs in a worker
+    thread, with a progress bar and Esc (the other placements take under a second at 1M)."""
+    return settings.placement == 'AREA' and settings.spread == 'EVEN'
+
+
+class RANK1_OT_scatter(ModalWorker, bpy.types.Operator):
     bl_idname = "rank1.scatter"
     bl_label = "Rank-1 Scatter"
     bl_description = ("Scatter the points of a rank-1 lattice or lattice sequence on the active mesh, "
-                      "through its UV map or uniformly by area, as a new point object")
+                      "through its UV map or uniformly by area, as a new point object; the even Area "
+                      "spread shows its progress, Esc cancels it")
     bl_options = {'REGISTER', 'UNDO'}
+    redraw_areas = {'VIEW_3D', 'STATUSBAR'}
 
     placement: EnumProperty(name="Placement", default='UV', items=(
         ('UV', "UV Map", "Lattice points in UV space, mapped onto the surface by the UV map"),
@@ -152,7 +188,7 @@ class RANK1_OT_scatter(bpy.types.Operator):
         reason = scatter_unavailable(obj, context.mode)
         if reason:
             cls.poll_message_set(reason)       # the greyed button's tooltip: "Disabled: ..."
-        return not reason
+        return not reason and cls.idle()
 
     def draw(self, context):
         layout = self.layout
@@ -190,7 +226,13 @@ class RANK1_OT_scatter(bpy.types.Operator):
     @guarded
     def invoke(self, context, event):
         self._defaults_from_scene(context)
-        return self.execute(context)
+        if context.window is None or not runs_in_background(self):
+            return self.execute(context)
+        job = self._job(context)
+        if job is None:
+            return {'CANCELLED'}
+        self._scatter_job = job
+        return self.start(context, job.work)
 
     def _defaults_from_scene(self, context):
         """A sequence's or lattice's last search result, unless set."""
@@ -203,17 +245,45 @@ class RANK1_OT_scatter(bpy.types.Operator):
         elif settings.result_kind in {'LATTICE', 'ANISOTROPIC'} and g and settings.result_n.isdigit():
             self.kind, self.count, self.g, self.generator = 'LATTICE', int(settings.result_n), g, 'CUSTOM'
 
-    @guarded
-    def execute(self, context):
+    def on_progress(self, context):
+        control = self._control
+        # before the spread, the pool's sequence search: it is quick, and its own
+        # done/total would fill the bar before the spread starts
+        spreading = control.what == scatter.disks.SPREADING
+        self.job.fraction = control.progress if spreading else 0.0
+        return "Spreading" if spreading else "Searching"
+
+    def on_finish(self, context, result, error):
+        failed = self.failed(error, "nothing was added")
+        if failed:
+            return failed
+        source = bpy.data.objects.get(self._scatter_job.source_name)
+        reason = scatter_unavailable(source, context.mode) if source is not None else "the mesh went away"
+        if reason:
+            self.report({'WARNING'}, f"Rank-1 Scatter: nothing was added ({reason[0].lower() + reason[1:]})")
+            return {'CANCELLED'}
+        return self._added(context, self._scatter_job.finish(context, source, *result), *result)
+
+    def _job(self, context):
+        """The checked ScatterJob for the active object, or None (reported)."""
         if self.count < 1:
             self.report({'ERROR'}, f"Count must be an integer in 1..{INT32_MAX}, got {self.count}")
-            return {'CANCELLED'}
+            return None
         g = tuple(self.g) if self.generator == 'CUSTOM' and takes_generator(self) else None
         self.source_name = context.active_object.name if context.active_object else ""
-        obj, lattice, points = scatter_object(
-            context, context.active_object, self.count, self.placement, self.kind, g, self.base,
-            self.uv_map, self.domain, self.repeat, self.normals, self.instances,
-            spread=self.spread, exact=self.exact)
+        return ScatterJob(context, context.active_object, self.count, self.placement, self.kind, g, self.base,
+                          self.uv_map, self.domain, self.repeat, self.normals, self.instances,
+                          spread=self.spread, exact=self.exact)
+
+    @guarded
+    def execute(self, context):
+        job = self._job(context)
+        if job is None:
+            return {'CANCELLED'}
+        lattice, points = job.work(None)
+        return self._added(context, job.finish(context, context.active_object, lattice, points), lattice, points)
+
+    def _added(self, context, obj, lattice, points):
         self.g = lattice.g             # shown when the user switches to Custom
         for selected in context.selected_objects:
             selected.select_set(False)

@@ -24,12 +24,16 @@ weighted sample elimination (Yuksel 2015: the one whose weight
 own points can go).  The order is coarse levels first, each in pool order,
 so the first count/2^k points are a disk set of their own.  Without nesting
 (a lattice, no order promised) the whole count is one level.
+
+A Control sees the spread's progress (Stages: its `what` names the spread, its
+done/total is a fraction per mille) and can cancel it between throws.
 """
 import math
 
 import numpy as np
 
 from .. import core
+from ..errors import Cancelled
 from .pairs import close_pairs
 from .sorting import sort_by_key
 from .spatial import spatial_order
@@ -39,6 +43,38 @@ TRIES = 12               # throws per level while searching the radius
 RATIO_LOW, RATIO_HIGH, RATIO_START = 0.5, 1.0, 0.75     # r / hexagonal spacing
 SWEEP_BITS = 16           # Z-order cells per axis: 2^16
 SURPLUS = 0.003          # the search stops once the throw is at most this much too big
+
+
+SPREADING = "scatter: spreading"        # a Control's `what` while a spread reports on it
+# The share of the spread's time in each stage (200,000 points on one CPU): the pool's
+# placement, its curve, the first half's throws, the whole count's, the coarser levels.
+STAGE_ENDS = {"placed": 0.25, "curve": 0.35, "half": 0.6, "all": 0.95, "levels": 1.0}
+
+
+class Stages:
+    """The spread's progress on a Control, as the stages end and the throws go (each
+    throw moves half of what is left of its stage: the count of throws is not known
+    ahead); a cancel is seen at each report."""
+
+    def __init__(self, control):
+        self.control, self.start = control, 0.0
+        if control is not None:
+            control.what = SPREADING
+            control.report(0, 1000)
+
+    def throw(self, stage, throws):
+        self._report(self.start + (STAGE_ENDS[stage] - self.start) * (1.0 - 0.5 ** throws))
+
+    def end(self, stage):
+        self.start = STAGE_ENDS[stage]
+        self._report(self.start)
+
+    def _report(self, fraction):
+        if self.control is None:
+            return
+        if self.control.cancelled:
+            raise Cancelled("scatter cancelled")
+        self.control.report(int(1000 * fraction), 1000)
 
 
 def hexagonal_spacing(area, count):
@@ -147,16 +183,18 @@ def _trim(positions, taken, optional, surplus, radius):
     return out
 
 
-def _exact_level(positions, count, area, taken, visit, control=None):
+def _exact_level(positions, count, area, taken, visit, control=None, stages=None, stage=None):
     """Mask of exactly `count` points: `taken` and then a dart throw in the order `visit`
     at the largest radius (searched) that still gives at least `count`, its surplus
-    eliminated."""
+    eliminated.  Each throw is reported to `stages` as part of `stage`."""
     spacing = hexagonal_spacing(area, count)
     low, high = RATIO_LOW, RATIO_HIGH
     throw_at = _thrower(positions, taken, visit, control)
     best, ratio = None, RATIO_START
-    for _ in range(TRIES):
+    for tries in range(1, TRIES + 1):
         fine = throw_at(ratio * spacing)
+        if stage is not None:
+            stages.throw(stage, tries)
         got = int(fine.sum())
         if got >= count:
             best, low = fine, ratio
@@ -174,21 +212,30 @@ def _exact_level(positions, count, area, taken, visit, control=None):
     return _trim(positions, best, ~taken, int(best.sum()) - count, spacing)
 
 
-def nested_disks(positions, count, area, nested=True, control=None):
+def nested_disks(positions, count, area, nested=True, control=None, stages=None):
     """(pool indices of `count` points, in progressive order): see the module text.
-    `positions` are the pool in pool order (at least POOL·count of them)."""
+    `positions` are the pool in pool order (at least POOL·count of them); `stages`
+    (made for `control` if not given) sees the progress."""
+    stages = stages or Stages(control)
     positions = np.ascontiguousarray(positions, dtype=np.float64)
     curve = spatial_order(positions, bits=SWEEP_BITS)
+    stages.end("curve")
     nothing = np.zeros(len(positions), bool)
     if not nested or count < 2:
-        return np.flatnonzero(_exact_level(positions, count, area, nothing, curve, control))
+        chosen = np.flatnonzero(_exact_level(positions, count, area, nothing, curve, control, stages, "all"))
+        stages.end("all")
+        stages.end("levels")
+        return chosen
     # the first half, unconstrained, from its own prefix of the pool; then the rest
     # around it; both along the curve
     half = count // 2
     darts = min(len(positions), POOL * half)
     first = nothing.copy()
-    first[:darts] = _exact_level(positions[:darts], half, area, nothing[:darts], curve[curve < darts], control)
-    chosen = _exact_level(positions, count, area, first, curve, control)
+    first[:darts] = _exact_level(positions[:darts], half, area, nothing[:darts], curve[curve < darts], control,
+                                 stages, "half")
+    stages.end("half")
+    chosen = _exact_level(positions, count, area, first, curve, control, stages, "all")
+    stages.end("all")
     # the coarser levels, each a disk set of the level above it, thrown in pool order
     level = np.where(first, -1, 0)
     members, m = np.flatnonzero(first), half
@@ -198,4 +245,5 @@ def nested_disks(positions, count, area, nested=True, control=None):
                                        np.arange(len(members)), control)]
         level[members] -= 1
     chosen = np.flatnonzero(chosen)
+    stages.end("levels")
     return chosen[np.lexsort((chosen, level[chosen]))]

@@ -225,8 +225,10 @@ def scatter_area(surface, unit_points, normals="FACE"):
 def scatter_area_even(surface, pool_points, count, nested=True, normals="FACE", control=None):
     """`count` of the (POOL·count, 2) sequence points `pool_points`, placed by area, kept as
     nested maximal Poisson-disk sets (disks.py) and put in their progressive order; the
-    throws stop on `control`'s cancel."""
+    throws stop on `control`'s cancel, and it sees the progress (disks.Stages)."""
+    stages = disks.Stages(control)
     pool = scatter_area(surface, pool_points, normals)
+    stages.end("placed")
     area = float(surface.face_normals()[1].sum())
-    order = disks.nested_disks(pool.positions, count, area, nested, control)
+    order = disks.nested_disks(pool.positions, count, area, nested, control, stages)
     return dataclasses.replace(subset(pool, order), index=np.arange(count), total=count)

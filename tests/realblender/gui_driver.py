@@ -346,6 +346,48 @@ def scatter_and_redo():
     yield 1.0
 
 
+def scatter_even_in_background():
+    """From the menu the even Area spread runs in a worker thread: a progress bar, the
+    button greyed, Esc cancels and adds nothing; a finished run adds one object, one undo step."""
+    with override('VIEW_3D'):
+        bpy.ops.mesh.primitive_uv_sphere_add('EXEC_DEFAULT', True, location=(0, 0, -3))
+    yield 0.5
+    before = sorted(o.name for o in bpy.data.objects)
+    spreading = lambda: job("rank1.scatter") is None or job("rank1.scatter").text == "Spreading"
+    with override('VIEW_3D'):
+        started = bpy.ops.rank1.scatter('INVOKE_DEFAULT', True, placement='AREA', spread='EVEN', count=200000)
+    result("scatter_even_runs_modal", started == {'RUNNING_MODAL'}, str(started))
+    yield until(lambda: spreading() and (job("rank1.scatter") is None or job("rank1.scatter").fraction > 0.2), 60)
+    running = job("rank1.scatter")
+    first = running.fraction if running else 0.0
+    yield until(lambda: job("rank1.scatter") is None or job("rank1.scatter").fraction > first, 30)
+    running = job("rank1.scatter")
+    later = running.fraction if running else 0.0
+    result("scatter_even_progress_moves", 0 < first < later < 1, f"{first:.3f} -> {later:.3f}")
+    if running:
+        progress_fits("scatter", "rank1.scatter", region_of('VIEW_3D', 'UI'))
+        with override('VIEW_3D'):
+            greyed = not bpy.ops.rank1.scatter.poll()
+        result("scatter_button_greyed_while_running", greyed)
+        shot("scatter_even_running")
+    yield from cancel_with_escape("rank1.scatter", "scatter_escape_cancels")
+    added = sorted(set(o.name for o in bpy.data.objects) - set(before))
+    result("scatter_cancel_adds_nothing", not added, f"added {added}")
+
+    with override('VIEW_3D'):
+        started = bpy.ops.rank1.scatter('INVOKE_DEFAULT', True, placement='AREA', spread='EVEN', count=20000)
+    yield until(lambda: job("rank1.scatter") is None, 120)
+    yield 0.5
+    added = sorted(set(o.name for o in bpy.data.objects) - set(before))
+    points = _scatter_points(added[0]) if len(added) == 1 else None
+    result("scatter_even_in_background_adds_the_points", started == {'RUNNING_MODAL'} and points == 20000,
+           f"{started}: added {added}, {points} points")
+    press("ctrl+z")
+    yield 1.0
+    now = sorted(o.name for o in bpy.data.objects)
+    result("scatter_even_ctrl_z_restores", now == before, f"objects {now} (before {before})")
+
+
 def bake():
     window().workspace = bpy.data.workspaces["UV Editing"]
     yield 1.0
@@ -559,7 +601,7 @@ def save_and_reopen_mid_run():
 
 
 SCENARIOS = [software_opengl, settings_without_keyframes, search, disabled_reasons, node_points_redo_header,
-             point_set_and_redo, scatter_and_redo, bake, checkerboard, save_and_reopen_mid_run]
+             point_set_and_redo, scatter_and_redo, scatter_even_in_background, bake, checkerboard, save_and_reopen_mid_run]
 if os.environ.get("RANK1_GUI_ONLY"):          # while debugging one scenario
     SCENARIOS = [f for f in SCENARIOS if f.__name__ in os.environ["RANK1_GUI_ONLY"].split(",")]
 
