@@ -20,7 +20,9 @@ def _cancel_later(control, seconds):
     lambda c: r1.search(10**9, "exhaustive", control=c),
     lambda c: r1.anisotropic_search(10**9, 0.5, angle=10, method="exhaustive", control=c),
     lambda c: r1.sequence_search(2, 40, method="initial", control=c),
-], ids=["exact", "ring", "korobov", "exhaustive", "anisotropic", "sequence"])
+    lambda c: r1.search(8, "ring", k=1 << 20, control=c),
+    lambda c: r1.sequence_search(2, 3, k=1 << 20, control=c),
+], ids=["exact", "ring", "korobov", "exhaustive", "anisotropic", "sequence", "wide ring", "wide sequence ring"])
 def test_a_cancelled_search_raises_cancelled_promptly(call):
     control = r1.Control()
     timer = _cancel_later(control, 0.2)
@@ -54,3 +56,22 @@ def test_progress_is_visible_while_the_search_runs(method):
     timer.cancel()
     watcher.join()
     assert 0 < max(seen) <= 1
+
+
+@pytest.mark.parametrize("call", [
+    lambda c: r1.search(10**6, "ring", k=4000, control=c),
+    lambda c: r1.search(2**40, "ring", control=c),
+    lambda c: r1.sequence_search(2, 10, k=2000, control=c),
+    lambda c: r1.sequence_search(3, 9, k=3000, control=c),
+    lambda c: r1.sequence_search(2, 30, control=c),
+], ids=["wide ring", "ring 2^40", "wide sequence ring", "wide sequence ring base 3", "sequence ring 2^30"])
+def test_ring_searches_know_their_total(call):
+    """A ring k far above sqrt(n) holds ~k² vectors (hours at k = 2^20): the ring searches
+    set a total, the area of their region, so that the progress (and the time left) is
+    right.  Done is the count of visits at the last poll (every 65536): at the end it
+    is within a few per cent of the total."""
+    control = r1.Control()
+    result = call(control)
+    assert result.g == call(None).g
+    assert control.total > 500_000
+    assert 0.95 <= control.done / control.total <= 1.01

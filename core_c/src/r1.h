@@ -112,6 +112,9 @@ int r1_fold_for(const r1_norm *w);                 /* 2 if X == Y else 1 */
 typedef r1_status (*r1_point_visitor)(void *ctx, r1_vec v, r1_i128 norm);
 r1_status r1_visit_region(const r1_norm *w, r1_i128 lo, r1_i128 hi, int fold,
                           r1_point_visitor visit, void *ctx);
+/* About how many visits r1_visit_region makes: a progress total for the
+ * searches that count their visits (counting them exactly costs a visit). */
+r1_i64 r1_region_size_estimate(const r1_norm *w, r1_i128 lo, r1_i128 hi, int fold);
 r1_i128 r1_max_min_dist_sq(const r1_norm *w, r1_i64 n);   /* min(bound, X²n², Y²n²) */
 
 /* Lattices of determinant n that have b1 as a shortest vector (docs/exact-search.md#lattices-with-a-given-shortest-vector):

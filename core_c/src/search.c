@@ -166,6 +166,8 @@ static r1_status search_ring(best_lattice *b, r1_i64 k)
 {
     r1_i128 lo, hi;
     r1_ring_bounds(b->w, b->n, k, &lo, &hi);
+    if (b->control)   /* a wide ring (k far above sqrt(n)) takes long: show how far */
+        b->control[2] = r1_region_size_estimate(b->w, lo, hi, b->fold) + 1;
     ring_best r = {.b = b};
     r1_status s = R1_OK;
     if (lo == 0)   /* the zero vector: a generator only of n = 1, which it generates best */

@@ -54,10 +54,14 @@ typedef struct {
     int rings;
 } best_sequence;
 
-static r1_status offer(best_sequence *b, r1_vec g)
+static bool tick(best_sequence *b)
 {
-    if ((++b->steps & POLL_EVERY) == 0 && r1_poll(b->control, b->steps))
-        return R1_ECANCELLED;
+    return (++b->steps & POLL_EVERY) == 0 && r1_poll(b->control, b->steps);
+}
+
+/* g as a candidate (the caller ticks) */
+static r1_status consider(best_sequence *b, r1_vec g)
+{
     if (r1_gcd(r1_gcd(g.p, g.q), b->base) != 1)
         return R1_OK;
     r1_i128 d[64];
@@ -74,6 +78,11 @@ static r1_status offer(best_sequence *b, r1_vec g)
         b->key = key;
     }
     return R1_OK;
+}
+
+static r1_status offer(best_sequence *b, r1_vec g)
+{
+    return tick(b) ? R1_ECANCELLED : consider(b, g);
 }
 
 /* First approach: candidates g + (i, j)·b^m_min around an initial MMD
@@ -102,16 +111,28 @@ static r1_status search_initial(best_sequence *b, r1_vec g0)
 static r1_status ring_point(void *ctx, r1_vec v, r1_i128 norm)
 {
     best_sequence *b = ctx;
+    if (tick(b))            /* every visit: the progress total counts them all */
+        return R1_ECANCELLED;
     for (int r = 0; r + 1 < b->rings; r++)
         if (norm >= b->ring_lo[r] && norm <= b->ring_hi[r])
             return R1_OK;   /* already offered with an earlier ring */
-    return offer(b, v);
+    return consider(b, v);
 }
 
 static r1_status search_restricted(best_sequence *b, r1_i64 k)
 {
     r1_norm euclid;
     r1_norm_init(&euclid, 1, 1);
+    if (b->control) {   /* wide rings (k far above sqrt(base^m)) take long: show how far */
+        r1_i64 total = 0;
+        for (int m = b->m_min < 2 ? 2 : b->m_min; m <= b->m_max; m++) {
+            r1_i128 lo, hi;
+            r1_ring_bounds(&euclid, power(b->base, m), k, &lo, &hi);
+            r1_i64 size = r1_region_size_estimate(&euclid, lo, hi, 2);
+            total = size > INT64_MAX - total ? INT64_MAX : total + size;
+        }
+        b->control[2] = total;
+    }
     for (int m = b->m_min < 2 ? 2 : b->m_min; m <= b->m_max; m++) {
         r1_ring_bounds(&euclid, power(b->base, m), k, &b->ring_lo[b->rings], &b->ring_hi[b->rings]);
         b->rings++;

@@ -62,6 +62,20 @@ r1_status r1_visit_region(const r1_norm *w, r1_i128 lo, r1_i128 hi, int fold,
     return R1_OK;
 }
 
+/* The region's share of the elliptic ring lo <= X²p² + Y²q² <= hi, whose area
+ * is π·(hi − lo)/(XY): a half plane (fold 0), a quadrant (1) or an octant (2);
+ * π as 355/113. */
+r1_i64 r1_region_size_estimate(const r1_norm *w, r1_i128 lo, r1_i128 hi, int fold)
+{
+    if (lo < 1)
+        lo = 1;
+    if (hi < lo)
+        return 0;
+    r1_i128 area = (hi - lo) / ((r1_i128)w->x * w->y * (fold == 2 ? 8 : fold == 1 ? 4 : 2));
+    r1_i128 size = area / 113 * 355 + area % 113 * 355 / 113 + 1;
+    return size > INT64_MAX ? INT64_MAX : (r1_i64)size;
+}
+
 /* b2 -= round(<b1,b2>/‖b1‖²)·b1 with checked 128-bit arithmetic. */
 static r1_status size_reduce(const r1_norm *w, r1_vec b1, r1_i128 norm1, r1_vec *b2, r1_i128 *norm2)
 {
