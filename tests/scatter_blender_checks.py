@@ -7,11 +7,18 @@ Every check reads the result back from Blender (attributes, the evaluated
 depsgraph) and compares it with an independent computation: Python-integer
 lattice numerators and point-to-triangle distances on the source mesh.
 """
+import os
+import sys
+import types
+
 import bpy
 import numpy as np
 
 import rank1_lattice
 from rank1_lattice.blender import geometry_nodes, scatter_io, scatter_ops
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import blender_standin as standin  # noqa: E402
 
 
 def check(condition, what):
@@ -259,6 +266,44 @@ def check_lattice_points_nodes():
         check("gcd" in failed and len(bpy.data.objects) == before, f"nodes refuse g = {g} for n = 4 ({failed.strip()})")
 
 
+def modal_scatter(source, count):
+    """Rank-1 Scatter as from the menu (invoke in a window): the even Area spread of `count`."""
+    op = standin.operator_standin(scatter_ops.RANK1_OT_scatter)()
+    settings = dict(placement='AREA', spread='EVEN', kind='LATTICE', count=count, generator='MMD', g=(1, 1),
+                    base=2, uv_map="", domain='UNIT', repeat=1, normals='FACE', instances=False, exact=False)
+    for name, value in settings.items():
+        setattr(op, name, value)
+    op.properties = types.SimpleNamespace(is_property_set=lambda name: True)     # as set by the caller
+    context = standin.window_context(active_object=source, mode='OBJECT', view_layer=bpy.context.view_layer,
+                                     selected_objects=list(bpy.context.selected_objects))
+    return op, context
+
+
+def check_modal_even_spread(sphere):
+    """The even Area spread runs in a worker thread under ModalWorker: Esc adds nothing; run
+    to the end it adds the points, and its progress only moves forward."""
+    before = set(bpy.data.objects)
+    op, context = modal_scatter(sphere, 20000)
+    check(op.invoke(context, None) == {'RUNNING_MODAL'}, "the even spread runs modal from a window")
+    status = standin.run_modal(op, context, cancel_when=lambda op: op.job.fraction >= 0.25)
+    check(status == {'CANCELLED'} and set(bpy.data.objects) == before,
+          f"Esc while spreading adds nothing ({status}, {op.reports})")
+    check(context.window_manager.removed == context.window_manager.timers and not op.is_running(),
+          "a cancelled scatter removes its timer and its job")
+
+    op, context = modal_scatter(sphere, 3000)
+    check(op.invoke(context, None) == {'RUNNING_MODAL'}, "the even spread starts again")
+    status = standin.run_modal(op, context)
+    added = set(bpy.data.objects) - before
+    points = len(next(iter(added)).data.attributes["index"].data) if len(added) == 1 else None
+    check(status == {'FINISHED'} and points == 3000, f"run to the end it adds 3000 points ({status}, {points})")
+    fractions = [value for value in context.window_manager.progress if isinstance(value, float)]
+    check(fractions == sorted(fractions) and fractions[-1] > 0, f"the progress only moves forward: {fractions}")
+    texts = [text for text in context.workspace.status_texts if text]
+    check(texts and all(text.startswith(("Searching", "Spreading")) for text in texts), f"status bar: {texts[-3:]}")
+    bpy.data.objects.remove(next(iter(added)))
+
+
 def main():
     """Every check, with the add-on registered; it stays registered (a driver that runs
     these among other checks, tests/arm64/blender_checks.py, goes on using it)."""
@@ -267,6 +312,7 @@ def main():
     check_area_and_errors()
     check_instances(sphere, points_obj)
     check_lattice_points_nodes()
+    check_modal_even_spread(sphere)
 
 
 if __name__ == "__main__":
