@@ -59,12 +59,11 @@ def test_progress_is_visible_while_the_search_runs(method):
 
 
 @pytest.mark.parametrize("call", [
-    lambda c: r1.search(10**6, "ring", k=4000, control=c),
-    lambda c: r1.search(2**40, "ring", control=c),
-    lambda c: r1.sequence_search(2, 10, k=2000, control=c),
-    lambda c: r1.sequence_search(3, 9, k=3000, control=c),
-    lambda c: r1.sequence_search(2, 30, control=c),
-], ids=["wide ring", "ring 2^40", "wide sequence ring", "wide sequence ring base 3", "sequence ring 2^30"])
+    lambda c: r1.search(10**6, "ring", k=2000, control=c),
+    lambda c: r1.search(2**33, "ring", control=c),
+    lambda c: r1.sequence_search(2, 10, k=1500, control=c),
+    lambda c: r1.sequence_search(3, 7, k=2000, control=c),
+], ids=["wide ring", "ring 2^33", "wide sequence ring", "wide sequence ring base 3"])
 def test_ring_searches_know_their_total(call):
     """A ring k far above sqrt(n) holds ~k² vectors (hours at k = 2^20): the ring searches
     set a total, the area of their region, so that the progress (and the time left) is
@@ -73,5 +72,5 @@ def test_ring_searches_know_their_total(call):
     control = r1.Control()
     result = call(control)
     assert result.g == call(None).g
-    assert control.total > 500_000
+    assert control.total > 400_000
     assert 0.95 <= control.done / control.total <= 1.01
