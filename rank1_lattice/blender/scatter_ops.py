@@ -38,13 +38,13 @@ def scatter_object(context, source, count, placement="UV", kind="LATTICE", g=Non
     Raises a USER_ERRORS exception, one line naming the argument, before creating
     anything (a wrong type included).
     """
-    job = ScatterJob(context, source, count, placement, kind, g, base, uv_map, domain, repeat, normals,
-                     instances, name, spread, exact)
-    lattice, points = job.work(None)
-    return job.finish(context, source, lattice, points), lattice, points
+    prepared = PreparedScatter(context, source, count, placement, kind, g, base, uv_map, domain, repeat, normals,
+                               instances, name, spread, exact)
+    lattice, points = prepared.work(None)
+    return prepared.finish(context, source, lattice, points), lattice, points
 
 
-class ScatterJob:
+class PreparedScatter:
     """A scatter in three steps, so that the operator can run the middle one in a worker
     thread: __init__ checks every argument and reads the surface (bpy), work(control)
     places the points (numpy and the core only), finish() adds the object (bpy)."""
@@ -228,11 +228,10 @@ class RANK1_OT_scatter(ModalWorker, bpy.types.Operator):
         self._defaults_from_scene(context)
         if context.window is None or not runs_in_background(self):
             return self.execute(context)
-        job = self._job(context)
-        if job is None:
+        self._prepared = self._prepare(context)
+        if self._prepared is None:
             return {'CANCELLED'}
-        self._scatter_job = job
-        return self.start(context, job.work)
+        return self.start(context, self._prepared.work)
 
     def _defaults_from_scene(self, context):
         """A sequence's or lattice's last search result, unless set."""
@@ -257,31 +256,32 @@ class RANK1_OT_scatter(ModalWorker, bpy.types.Operator):
         failed = self.failed(error, "nothing was added")
         if failed:
             return failed
-        source = bpy.data.objects.get(self._scatter_job.source_name)
+        source = bpy.data.objects.get(self._prepared.source_name)
         reason = scatter_unavailable(source, context.mode) if source is not None else "the mesh went away"
         if reason:
             self.report({'WARNING'}, f"Rank-1 Scatter: nothing was added ({reason[0].lower() + reason[1:]})")
             return {'CANCELLED'}
-        return self._added(context, self._scatter_job.finish(context, source, *result), *result)
+        return self._added(context, self._prepared.finish(context, source, *result), *result)
 
-    def _job(self, context):
-        """The checked ScatterJob for the active object, or None (reported)."""
+    def _prepare(self, context):
+        """The checked PreparedScatter for the active object, or None (reported)."""
         if self.count < 1:
             self.report({'ERROR'}, f"Count must be an integer in 1..{INT32_MAX}, got {self.count}")
             return None
         g = tuple(self.g) if self.generator == 'CUSTOM' and takes_generator(self) else None
         self.source_name = context.active_object.name if context.active_object else ""
-        return ScatterJob(context, context.active_object, self.count, self.placement, self.kind, g, self.base,
+        return PreparedScatter(context, context.active_object, self.count, self.placement, self.kind, g, self.base,
                           self.uv_map, self.domain, self.repeat, self.normals, self.instances,
                           spread=self.spread, exact=self.exact)
 
     @guarded
     def execute(self, context):
-        job = self._job(context)
-        if job is None:
+        prepared = self._prepare(context)
+        if prepared is None:
             return {'CANCELLED'}
-        lattice, points = job.work(None)
-        return self._added(context, job.finish(context, context.active_object, lattice, points), lattice, points)
+        lattice, points = prepared.work(None)
+        return self._added(context, prepared.finish(context, context.active_object, lattice, points), lattice,
+                           points)
 
     def _added(self, context, obj, lattice, points):
         self.g = lattice.g             # shown when the user switches to Custom
