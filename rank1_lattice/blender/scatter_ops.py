@@ -271,8 +271,8 @@ class RANK1_OT_scatter(ModalWorker, bpy.types.Operator):
         g = tuple(self.g) if self.generator == 'CUSTOM' and takes_generator(self) else None
         self.source_name = context.active_object.name if context.active_object else ""
         return PreparedScatter(context, context.active_object, self.count, self.placement, self.kind, g, self.base,
-                          self.uv_map, self.domain, self.repeat, self.normals, self.instances,
-                          spread=self.spread, exact=self.exact)
+                               self.uv_map, self.domain, self.repeat, self.normals, self.instances,
+                               spread=self.spread, exact=self.exact)
 
     @guarded
     def execute(self, context):
