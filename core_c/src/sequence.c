@@ -49,7 +49,7 @@ typedef struct {
     bool found;
     r1_u128 objective;
     r1_key key;
-    /* restricted search: the rings already visited */
+    /* restricted search: every ring's bounds, and how many the visit has reached (the last is the one visited) */
     r1_i128 ring_lo[64], ring_hi[64];
     int rings;
 } best_sequence;
@@ -123,21 +123,18 @@ static r1_status search_restricted(best_sequence *b, r1_i64 k)
 {
     r1_norm euclid;
     r1_norm_init(&euclid, 1, 1);
-    if (b->control) {   /* wide rings (k far above sqrt(base^m)) take long: show how far */
-        r1_i64 total = 0;
-        for (int m = b->m_min < 2 ? 2 : b->m_min; m <= b->m_max; m++) {
-            r1_i128 lo, hi;
-            r1_ring_bounds(&euclid, power(b->base, m), k, &lo, &hi);
-            r1_i64 size = r1_region_size_estimate(&euclid, lo, hi, 2);
-            total = size > INT64_MAX - total ? INT64_MAX : total + size;
-        }
-        b->control[2] = total;
+    int count = 0;
+    r1_i64 total = 0;
+    for (int m = b->m_min < 2 ? 2 : b->m_min; m <= b->m_max; m++, count++) {
+        r1_ring_bounds(&euclid, power(b->base, m), k, &b->ring_lo[count], &b->ring_hi[count]);
+        r1_i64 size = r1_region_size_estimate(&euclid, b->ring_lo[count], b->ring_hi[count], 2);
+        total = size > INT64_MAX - total ? INT64_MAX : total + size;
     }
-    for (int m = b->m_min < 2 ? 2 : b->m_min; m <= b->m_max; m++) {
-        r1_ring_bounds(&euclid, power(b->base, m), k, &b->ring_lo[b->rings], &b->ring_hi[b->rings]);
-        b->rings++;
-        r1_status s = r1_visit_region(&euclid, b->ring_lo[b->rings - 1], b->ring_hi[b->rings - 1],
-                                      2, ring_point, b);
+    if (b->control)   /* wide rings (k far above sqrt(base^m)) take long: show how far */
+        b->control[2] = total;
+    for (int r = 0; r < count; r++) {
+        b->rings = r + 1;   /* ring_point skips the vectors of the rings before r */
+        r1_status s = r1_visit_region(&euclid, b->ring_lo[r], b->ring_hi[r], 2, ring_point, b);
         if (s != R1_OK)
             return s;
     }

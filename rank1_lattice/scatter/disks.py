@@ -183,13 +183,14 @@ def _trim(positions, taken, optional, surplus, radius):
     return out
 
 
-def _exact_level(positions, count, area, taken, visit, control=None, stages=None, stage=None):
+def _exact_level(positions, count, area, taken, visit, stages, stage=None):
     """Mask of exactly `count` points: `taken` and then a dart throw in the order `visit`
     at the largest radius (searched) that still gives at least `count`, its surplus
-    eliminated.  Each throw is reported to `stages` as part of `stage`."""
+    eliminated.  The throws stop on the cancel of `stages`' Control, and each is
+    reported as part of `stage` (if given)."""
     spacing = hexagonal_spacing(area, count)
     low, high = RATIO_LOW, RATIO_HIGH
-    throw_at = _thrower(positions, taken, visit, control)
+    throw_at = _thrower(positions, taken, visit, stages.control)
     best, ratio = None, RATIO_START
     for tries in range(1, TRIES + 1):
         fine = throw_at(ratio * spacing)
@@ -212,17 +213,17 @@ def _exact_level(positions, count, area, taken, visit, control=None, stages=None
     return _trim(positions, best, ~taken, int(best.sum()) - count, spacing)
 
 
-def nested_disks(positions, count, area, nested=True, control=None, stages=None):
+def nested_disks(positions, count, area, nested=True, stages=None):
     """(pool indices of `count` points, in progressive order): see the module text.
     `positions` are the pool in pool order (at least POOL·count of them); `stages`
-    (made for `control` if not given) sees the progress."""
-    stages = stages or Stages(control)
+    (the caller's Stages of a Control, or None) sees the progress."""
+    stages = stages or Stages(None)
     positions = np.ascontiguousarray(positions, dtype=np.float64)
     curve = spatial_order(positions, bits=SWEEP_BITS)
     stages.end("curve")
     nothing = np.zeros(len(positions), bool)
     if not nested or count < 2:
-        chosen = np.flatnonzero(_exact_level(positions, count, area, nothing, curve, control, stages, "all"))
+        chosen = np.flatnonzero(_exact_level(positions, count, area, nothing, curve, stages, "all"))
         stages.end("all")
         stages.end("levels")
         return chosen
@@ -231,10 +232,10 @@ def nested_disks(positions, count, area, nested=True, control=None, stages=None)
     half = count // 2
     darts = min(len(positions), POOL * half)
     first = nothing.copy()
-    first[:darts] = _exact_level(positions[:darts], half, area, nothing[:darts], curve[curve < darts], control,
-                                 stages, "half")
+    first[:darts] = _exact_level(positions[:darts], half, area, nothing[:darts], curve[curve < darts], stages,
+                                 "half")
     stages.end("half")
-    chosen = _exact_level(positions, count, area, first, curve, control, stages, "all")
+    chosen = _exact_level(positions, count, area, first, curve, stages, "all")
     stages.end("all")
     # the coarser levels, each a disk set of the level above it, thrown in pool order
     level = np.where(first, -1, 0)
@@ -242,7 +243,7 @@ def nested_disks(positions, count, area, nested=True, control=None, stages=None)
     while m > 1:
         m //= 2
         members = members[_exact_level(positions[members], m, area, nothing[:len(members)],
-                                       np.arange(len(members)), control)]
+                                       np.arange(len(members)), stages)]
         level[members] -= 1
     chosen = np.flatnonzero(chosen)
     stages.end("levels")

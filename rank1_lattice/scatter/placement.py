@@ -230,5 +230,5 @@ def scatter_area_even(surface, pool_points, count, nested=True, normals="FACE", 
     pool = scatter_area(surface, pool_points, normals)
     stages.end("placed")
     area = float(surface.face_normals()[1].sum())
-    order = disks.nested_disks(pool.positions, count, area, nested, control, stages)
+    order = disks.nested_disks(pool.positions, count, area, nested, stages)
     return dataclasses.replace(subset(pool, order), index=np.arange(count), total=count)
