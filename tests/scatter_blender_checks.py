@@ -295,7 +295,7 @@ def check_modal_even_spread(sphere):
     check(op.invoke(context, None) == {'RUNNING_MODAL'}, "the even spread starts again")
     status = standin.run_modal(op, context)
     added = set(bpy.data.objects) - before
-    points = len(next(iter(added)).data.attributes["index"].data) if len(added) == 1 else None
+    points = len(attribute(next(iter(added)).data, "index")) if len(added) == 1 else None
     check(status == {'FINISHED'} and points == 3000, f"run to the end it adds 3000 points ({status}, {points})")
     fractions = [value for value in context.window_manager.progress if isinstance(value, float)]
     check(fractions == sorted(fractions) and fractions[-1] > 0, f"the progress only moves forward: {fractions}")
