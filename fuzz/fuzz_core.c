@@ -557,12 +557,23 @@ static void fuzz_shortest_generator(input *in)
     }
 }
 
-/* r1_visit_region: every visited vector lies in the region and the shell. */
-typedef struct { r1_i64 x, y; r1_i128 lo, hi; int fold, count; } region_ctx;
+/* r1_visit_region: every visited vector lies in the region and the shell,
+ * rows come one after another, and each vector lies in the row just announced. */
+typedef struct { r1_i64 x, y; r1_i128 lo, hi; int fold, count; r1_i64 row; bool rows_p; } region_ctx;
+
+static r1_status region_row(void *ctx, r1_i64 row)
+{
+    region_ctx *c = ctx;
+    CHECK(row >= 0 && (c->row < 0 || row == c->row + 1));
+    c->row = row;
+    return R1_OK;
+}
 
 static r1_status region_visit(void *ctx, r1_vec v, r1_i128 norm)
 {
     region_ctx *c = ctx;
+    r1_i64 row = c->rows_p ? v.p : v.q;
+    CHECK(c->row >= 0 && (row < 0 ? -row : row) == c->row);
     r1_i128 nv;
     CHECK(norm_of(c->x, c->y, v, &nv) && nv == norm && norm >= c->lo && norm <= c->hi && norm >= 1);
     if (c->fold == 2)
@@ -585,8 +596,8 @@ static void fuzz_region(input *in)
         fold = 1;
     r1_i64 span = size_cap(3000, 300);   /* the brute force is O(hi) */
     r1_i128 lo = take_range(in, -10, span), hi = lo + take_range(in, -5, span);
-    region_ctx c = {w.x, w.y, lo, hi, fold, 0};
-    CHECK(r1_visit_region(&w, lo, hi, fold, region_visit, &c) == R1_OK);
+    region_ctx c = {w.x, w.y, lo, hi, fold, 0, -1, w.x2 >= w.y2};
+    CHECK(r1_visit_region(&w, lo, hi, fold, region_row, region_visit, &c) == R1_OK);
     /* count by brute force over the box */
     int want = 0;
     r1_i64 r = (r1_i64)sqrt((double)(hi > 0 ? hi : 0)) + 1;

@@ -1,4 +1,5 @@
 """Long searches report progress and can be cancelled from another thread."""
+import math
 import threading
 import time
 
@@ -74,3 +75,32 @@ def test_ring_searches_know_their_total(call):
     assert result.g == call(None).g
     assert control.total > 400_000
     assert 0.95 <= control.done / control.total <= 1.01
+
+
+def test_anisotropic_fast_search_shows_progress_and_cancels_on_rows_without_points():
+    """The fast search ends with one visit of a single norm λ1² (an ellipse): about
+    sqrt(λ1²) rows (2·10^7 here), almost none of which hold a point.  The visit counts
+    its rows, so the bar moves and a cancel is seen there too (it used to be neither)."""
+    n, width = 10**16 + 61, 0.2
+    rows = math.sqrt(width * width * 2 * n / math.sqrt(3))   # the last visit's rows, about
+    control = r1.Control()
+    seen = []
+
+    def watch():
+        while not control.cancelled and watcher_on:
+            if control.total > 0.9 * rows:          # the earlier visits have under a third as many
+                if control.done > 0:
+                    seen.append(control.done / control.total)
+                    control.cancel()
+            time.sleep(0.001)
+
+    watcher_on = True
+    watcher = threading.Thread(target=watch)
+    watcher.start()
+    try:
+        with pytest.raises(r1.Cancelled):
+            r1.anisotropic_search(n, width, direction=(1, 2), control=control)
+    finally:
+        watcher_on = False
+        watcher.join()
+    assert seen and 0 < seen[0] < 1

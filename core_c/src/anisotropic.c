@@ -15,8 +15,7 @@ typedef struct {
     double dx, dy, width;
     r1_control control;
     r1_i64 steps;
-    bool rows_p;          /* the region being visited: its rows run over p (else q) */
-    r1_i64 row_min;       /* from this row: progress is the row reached */
+    r1_i64 row_min, row;  /* the region being visited: its first row, the row reached */
     bool found, have_key;
     r1_i128 s;
     double similarity;
@@ -116,38 +115,46 @@ static r1_status canonical_basis(const r1_norm *w, r1_i64 n, const r1_basis *in,
 }
 
 /* Progress of a region visit, in rows as r1_visit_region walks them: the
- * total is set before the visit, `done` is the row the visit has reached. */
+ * total is set before the visit, `done` is the row the visit has reached.
+ * Rows and points both count as steps between polls: a thin region's rows
+ * hold few points or none. */
 static void begin_region(aniso_best *a, r1_i128 lo, r1_i128 hi, int fold)
 {
     if (lo < 1)
         lo = 1;
-    a->rows_p = a->w->x2 >= a->w->y2;
-    r1_i128 wu = a->rows_p ? a->w->x2 : a->w->y2;
+    r1_i128 wu = a->w->x2 >= a->w->y2 ? a->w->x2 : a->w->y2;
     r1_i64 umax = (r1_i64)r1_isqrt((r1_u128)(hi / wu));
     a->row_min = 0;
     if (fold == 2) {      /* the octant's first row, as r1_visit_region skips to it */
         r1_i128 least = (lo + 2 * wu - 1) / (2 * wu);
         a->row_min = least > 0 ? (r1_i64)r1_isqrt((r1_u128)(least - 1)) + 1 : 0;
     }
+    a->row = a->row_min;
     if (a->control) {
         a->control[1] = 0;
         a->control[2] = umax >= a->row_min ? umax - a->row_min + 1 : 1;
     }
 }
 
-/* Every POLL_EVERY points: report the row of v and answer "cancelled?". */
-static bool region_tick(aniso_best *a, r1_vec v)
+/* Every POLL_EVERY steps: report the row reached and answer "cancelled?". */
+static bool region_tick(aniso_best *a)
 {
     if ((++a->steps & POLL_EVERY) != 0)
         return false;
-    r1_i64 row = a->rows_p ? v.p : v.q;
-    return r1_poll(a->control, (row < 0 ? -row : row) - a->row_min);
+    return r1_poll(a->control, a->row - a->row_min);
 }
 
-static r1_status visit_region(aniso_best *a, r1_i128 lo, r1_i128 hi, int fold, r1_point_visitor visit, void *ctx)
+static r1_status region_row(aniso_best *a, r1_i64 row)
+{
+    a->row = row;
+    return region_tick(a) ? R1_ECANCELLED : R1_OK;
+}
+
+static r1_status visit_region(aniso_best *a, r1_i128 lo, r1_i128 hi, int fold, r1_row_visitor row,
+                              r1_point_visitor visit, void *ctx)
 {
     begin_region(a, lo, hi, fold);
-    return r1_visit_region(a->w, lo, hi, fold, visit, ctx);
+    return r1_visit_region(a->w, lo, hi, fold, row, visit, ctx);
 }
 
 static r1_status group_lattice(void *ctx, const r1_basis *basis)
@@ -158,10 +165,15 @@ static r1_status group_lattice(void *ctx, const r1_basis *basis)
     return s != R1_OK ? s : offer(a, &canonical);
 }
 
+static r1_status group_row(void *ctx, r1_i64 row)
+{
+    return region_row(ctx, row);
+}
+
 static r1_status group_point(void *ctx, r1_vec v, r1_i128 norm)
 {
     aniso_best *a = ctx;
-    if (region_tick(a, v))
+    if (region_tick(a))
         return R1_ECANCELLED;
     return r1_lattices_with_shortest(a->w, a->n, v, norm, group_lattice, a);
 }
@@ -184,11 +196,16 @@ static r1_status note_valid(void *ctx, const r1_basis *basis)
     return R1_OK;
 }
 
+static r1_status nearest_row(void *ctx, r1_i64 row)
+{
+    return region_row(((nearest_norm *)ctx)->a, row);
+}
+
 static r1_status nearest_point(void *ctx, r1_vec v, r1_i128 norm)
 {
     nearest_norm *nn = ctx;
     aniso_best *a = nn->a;
-    if (region_tick(a, v))
+    if (region_tick(a))
         return R1_ECANCELLED;
     if (nn->found && (nn->descending ? norm <= nn->best : norm >= nn->best))
         return R1_OK;
@@ -211,7 +228,7 @@ static r1_status nearest_achievable(aniso_best *a, r1_i128 start, r1_i128 limit,
             lo = 1;
         if (hi > limit)
             hi = limit;
-        r1_status s = visit_region(a, lo, hi, fold, nearest_point, &nn);
+        r1_status s = visit_region(a, lo, hi, fold, nearest_row, nearest_point, &nn);
         if (s != R1_OK)
             return s;
         if (nn.found)
@@ -245,7 +262,7 @@ static r1_status search_fast(aniso_best *a)
     if (!below && !above)
         return R1_EEMPTY;
     chosen = !above || (below && !group_better(a, s_above, s_below)) ? s_below : s_above;
-    return visit_region(a, chosen, chosen, 0, group_point, a);
+    return visit_region(a, chosen, chosen, 0, group_row, group_point, a);
 }
 
 /* The exhaustive scan's steps: every b of every divisor pair, c = n / a of

@@ -150,7 +150,7 @@ r1_status r1_exact_table_make(const r1_norm *w, const r1_i64 *n, size_t count, r
     if (!t)
         return R1_ENOMEM;
     *t = (r1_exact_table){.w = *w, .lo = lo, .hi = hi, .control = c};
-    r1_status s = r1_visit_region(w, lo, hi, r1_fold_for(w), add_vector, t);
+    r1_status s = r1_visit_region(w, lo, hi, r1_fold_for(w), NULL, add_vector, t);
     bool full = t->full;
     if (s != R1_OK || full) {
         r1_exact_table_free(t);   /* over the budget: every n is searched on its own */

@@ -108,10 +108,13 @@ int r1_fold_for(const r1_norm *w);                 /* 2 if X == Y else 1 */
 /* ---- shells.c: integer vectors by norm ---- */
 /* Calls visit(ctx, v, ‖v‖²) for every v != 0 with lo <= ‖v‖² <= hi in the
  * region of `fold` (2: octant 0 <= q <= p; 1: quadrant p, q >= 0; 0: the
- * half-plane p > 0 or p = 0 < q).  Stops at the first non-OK status. */
+ * half-plane p > 0 or p = 0 < q), row by row; `row` (or NULL) is called
+ * with each row's index before its points, for progress over rows that hold
+ * none.  Stops at the first non-OK status. */
 typedef r1_status (*r1_point_visitor)(void *ctx, r1_vec v, r1_i128 norm);
+typedef r1_status (*r1_row_visitor)(void *ctx, r1_i64 row);
 r1_status r1_visit_region(const r1_norm *w, r1_i128 lo, r1_i128 hi, int fold,
-                          r1_point_visitor visit, void *ctx);
+                          r1_row_visitor row, r1_point_visitor visit, void *ctx);
 /* About how many visits r1_visit_region makes: a progress total for the
  * searches that count their visits (counting them exactly costs a visit). */
 r1_i64 r1_region_size_estimate(const r1_norm *w, r1_i128 lo, r1_i128 hi, int fold);

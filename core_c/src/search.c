@@ -77,7 +77,7 @@ r1_status r1_exact_shell(const r1_norm *w, r1_i64 n, r1_i128 lo, r1_i128 hi, int
     best_lattice b = {.w = w, .n = n, .fold = r1_fold_for(w), .control = c};
     if (c)
         c[2] = 0;
-    r1_status s = r1_visit_region(w, lo, hi, b.fold, exact_point, &b);
+    r1_status s = r1_visit_region(w, lo, hi, b.fold, NULL, exact_point, &b);
     *found = b.found;
     *best = b.best;
     *key = b.key;
@@ -173,7 +173,7 @@ static r1_status search_ring(best_lattice *b, r1_i64 k)
     if (lo == 0)   /* the zero vector: a generator only of n = 1, which it generates best */
         s = ring_point(&r, (r1_vec){0, 0}, 0);
     if (s == R1_OK)
-        s = r1_visit_region(b->w, lo, hi, b->fold, ring_point, &r);
+        s = r1_visit_region(b->w, lo, hi, b->fold, NULL, ring_point, &r);
     if (s != R1_OK)
         return s;
     b->key = r.key;   /* the ring reports the scanned generator itself */

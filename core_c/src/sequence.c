@@ -134,7 +134,7 @@ static r1_status search_restricted(best_sequence *b, r1_i64 k)
         b->control[2] = total;
     for (int r = 0; r < count; r++) {
         b->rings = r + 1;   /* ring_point skips the vectors of the rings before r */
-        r1_status s = r1_visit_region(&euclid, b->ring_lo[r], b->ring_hi[r], 2, ring_point, b);
+        r1_status s = r1_visit_region(&euclid, b->ring_lo[r], b->ring_hi[r], 2, NULL, ring_point, b);
         if (s != R1_OK)
             return s;
     }

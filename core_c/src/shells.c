@@ -27,10 +27,34 @@ static r1_i128 ceil_div(r1_i128 a, r1_i128 b)   /* b > 0 */
     return a <= 0 ? -((-a) / b) : (a + b - 1) / b;
 }
 
-/* Rows over the coordinate of the larger weight (fewer rows), columns by
- * exact integer square roots. */
+/* Largest v >= 0 with wv·v² <= room (room >= 0), from the row before's,
+ * which is no smaller: a step or two down, or a root when it moved far. */
+static r1_i64 top_column(r1_i128 room, r1_i128 wv, r1_i64 before)
+{
+    for (int step = 0; step < 8; step++, before--)
+        if (wv * before * before <= room)
+            return before;
+    return (r1_i64)r1_isqrt((r1_u128)(room / wv));
+}
+
+/* Smallest v >= 0 with wv·v² >= need, from the row before's, no smaller. */
+static r1_i64 low_column(r1_i128 need, r1_i128 wv, r1_i64 before)
+{
+    if (need <= 0)
+        return 0;
+    for (int step = 0; step < 8 && before > 0; step++, before--)
+        if (wv * (before - 1) * (before - 1) < need)
+            return before;
+    return ceil_sqrt(ceil_div(need, wv));
+}
+
+/* Rows over the coordinate of the larger weight (fewer rows).  A row's
+ * columns run between bounds that only fall as the row grows, so they are
+ * stepped from the row before's: no 128-bit division or root per row, which
+ * is most of the time where the ring is thin (a single norm: rows, no
+ * points). */
 r1_status r1_visit_region(const r1_norm *w, r1_i128 lo, r1_i128 hi, int fold,
-                          r1_point_visitor visit, void *ctx)
+                          r1_row_visitor row, r1_point_visitor visit, void *ctx)
 {
     if (lo < 1)
         lo = 1;
@@ -41,13 +65,22 @@ r1_status r1_visit_region(const r1_norm *w, r1_i128 lo, r1_i128 hi, int fold,
     r1_i64 umax = (r1_i64)r1_isqrt((r1_u128)(hi / wu));
     /* in the octant p >= q, so p² >= ‖v‖²/2 >= lo/2: skip the empty rows */
     r1_i64 umin = fold == 2 ? ceil_sqrt(ceil_div(lo, 2 * wu)) : 0;
+    if (umin > umax)
+        return R1_OK;
+    r1_i128 first = wu * umin * umin;
+    r1_i64 top = (r1_i64)r1_isqrt((r1_u128)((hi - first) / wv));
+    r1_i64 low = ceil_sqrt(ceil_div(lo - first, wv));
     for (r1_i64 u = umin; u <= umax; u++) {
         r1_i128 uu = wu * u * u;
-        r1_i64 vmax = (r1_i64)r1_isqrt((r1_u128)((hi - uu) / wv));
-        r1_i64 vmin = ceil_sqrt(ceil_div(lo - uu, wv));
-        if (fold == 2 && vmax > u)
-            vmax = u;   /* octant 0 <= q <= p (fold 2 needs X == Y, so rows_p) */
-        for (r1_i64 v = vmin; v <= vmax; v++) {
+        top = top_column(hi - uu, wv, top);
+        low = low_column(lo - uu, wv, low);
+        if (row) {
+            r1_status s = row(ctx, u);
+            if (s != R1_OK)
+                return s;
+        }
+        r1_i64 vmax = fold == 2 && top > u ? u : top;  /* octant 0 <= q <= p (fold 2 needs X == Y, so rows_p) */
+        for (r1_i64 v = low; v <= vmax; v++) {
             r1_vec pt = rows_p ? (r1_vec){u, v} : (r1_vec){v, u};
             if (pt.p == 0 && pt.q == 0)
                 continue;
