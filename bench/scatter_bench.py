@@ -443,12 +443,29 @@ def time_big(big_count, repeats, even_count):
     names = ("read mesh", "exact MMD search + aspect", "lattice points", "UV placement and seams", "write object")
     parts = dict(zip(names, (float(v) for v in np.median(runs, axis=0))))
     result["UV_parts"] = parts
+    # Blender's own even spread, for the even Area rows: Poisson Disk at both counts, one run each
+    for label, count in (("poisson", big_count), ("poisson_even", even_count)):
+        placed, seconds, cpu = poisson_at(obj, count, area)
+        result[f"{label}_points"], result[f"{label}_seconds"], result[f"{label}_cpu_seconds"] = placed, seconds, cpu
     random_times = [blender_points(obj, 'RANDOM', big_count / area)[1] for _ in range(repeats)]
     start_cpu = time.process_time()
     blender_points(obj, 'RANDOM', big_count / area)
     result["blender_random_cpu_seconds"] = time.process_time() - start_cpu   # includes the tree set-up, all threads
     result["blender_random_seconds"] = sorted(random_times)[len(random_times) // 2]
     return result
+
+
+def poisson_at(obj, count, area):
+    """Poisson Disk at about `count` points, timed: Distance Min bisected at count/10 (ten times
+    cheaper) and scaled by 1/sqrt(10) (spacing goes as 1/sqrt(count)), then once more by the
+    count that gave; (points, wall and CPU seconds of the last run)."""
+    _, distance = poisson_points(obj, max(1, count // 10), area)
+    distance /= math.sqrt(10)
+    placed = len(blender_points(obj, 'POISSON', 20.0 * count / area, distance)[0])
+    distance *= math.sqrt(placed / count)
+    start_cpu = time.process_time()
+    points, seconds = blender_points(obj, 'POISSON', 20.0 * count / area, distance)
+    return len(points), seconds, time.process_time() - start_cpu
 
 
 def render_picture(path, count):
@@ -583,7 +600,15 @@ def markdown(rows, checks, timing, counts, picture):
               f"{t['AREA_cpu_seconds_min']:.3f} | {t['AREA_seconds'] / random_s:.1f}× |",
               f"| Area, even ({t['AREA_EVEN_points']} points, one run) | {t['AREA_EVEN_seconds']:.3f} | "
               f"{t['AREA_EVEN_cpu_seconds']:.3f} | — |",
+              f"| Blender Poisson Disk ({t['poisson_points']} placed, one run) | {t['poisson_seconds']:.3f} | "
+              f"{t['poisson_cpu_seconds']:.3f} | {t['poisson_seconds'] / random_s:.1f}× |",
+              f"| Blender Poisson Disk ({t['poisson_even_points']} placed, one run) | {t['poisson_even_seconds']:.3f} | "
+              f"{t['poisson_even_cpu_seconds']:.3f} | — |",
               f"| Blender Random ({t['count']} expected) | {random_s:.3f} | {t['blender_random_cpu_seconds']:.3f} | 1× |", "",
+              f"Even spreads at {t['AREA_EVEN_count']} points: rank-1 Area even {t['AREA_EVEN_seconds']:.2f} s, "
+              f"{t['AREA_EVEN_seconds'] / t['poisson_even_seconds']:.1f}× Blender's Poisson Disk at the same count "
+              "(Distance Min bisected at a tenth of the count, not timed). The issue's 1 s at "
+              f"1,000,000 points: Poisson Disk itself took {t['poisson_seconds']:.2f} s here.", "",
               "UV by part (CPU s, median): " + ", ".join(f"{k} {v:.3f}" for k, v in t["UV_parts"].items()) + ".", ""]
     if picture:
         lines += ["## Picture", "", f"![rank-1, Random, Poisson Disk]({os.path.basename(picture)})", "",
