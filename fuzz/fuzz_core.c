@@ -1104,6 +1104,80 @@ done:
     free(expect);
 }
 
+/* The UV lookup against brute force: for each query, the first triangle in
+ * order whose cell range holds the query's cell and whose barycentric test
+ * passes (the test written out again), its barycentrics clipped; and the
+ * refusals against the rules in r1.h.  UVs on a 1/8 grid put queries on
+ * corners and edges. */
+static void fuzz_uv_locate(input *in)
+{
+    size_t triangles = (size_t)take_range(in, 0, size_cap(300, 24));
+    size_t queries = (size_t)take_range(in, 0, size_cap(600, 48));
+    r1_i64 side_u = take_range(in, 0, 9), side_v = take_range(in, 0, 9);    /* 0: refused */
+    bool on_grid = take_bytes(in, 1) & 1;
+    double tolerance = (take_bytes(in, 1) & 7) == 0 ? take_double(in) : 1e-9;
+    double frame[4] = {-0.1, -0.1, (double)(side_u > 0 ? side_u : 1) / 1.2, (double)(side_v > 0 ? side_v : 1) / 1.2};
+    double *params = malloc((6 * triangles + 1) * sizeof *params), *uv = malloc((2 * queries + 1) * sizeof *uv);
+    double *bary = malloc((3 * queries + 1) * sizeof *bary);
+    r1_i64 *cells = malloc((4 * triangles + 1) * sizeof *cells), *found = malloc((queries + 1) * sizeof *found);
+    bool bad_cells = false;
+    for (size_t t = 0; t < triangles; t++) {
+        for (int k = 0; k < 6; k++)
+            params[6 * t + k] = on_grid ? 0.125 * (double)take_range(in, -16, 16) : take_double(in);
+        r1_i64 *c = cells + 4 * t, su = side_u > 0 ? side_u : 1, sv = side_v > 0 ? side_v : 1;
+        if ((take_bytes(in, 1) & 31) == 0) {     /* now and then a range that may leave the grid */
+            c[0] = take_range(in, -1, 9), c[1] = take_range(in, -1, 9);
+            c[2] = c[0] + take_range(in, -1, 3), c[3] = c[1] + take_range(in, -1, 3);
+        } else {
+            c[0] = take_range(in, 0, su - 1), c[1] = take_range(in, 0, sv - 1);
+            c[2] = c[0] + take_range(in, 0, su - 1 - c[0]), c[3] = c[1] + take_range(in, 0, sv - 1 - c[1]);
+        }
+        bad_cells |= c[0] < 0 || c[1] < 0 || c[0] > c[2] || c[1] > c[3] || c[2] >= side_u || c[3] >= side_v;
+    }
+    for (size_t i = 0; i < 2 * queries; i++)
+        uv[i] = on_grid ? 0.125 * (double)take_range(in, -2, 10) : take_double(in);
+    r1_status s = r1_uv_locate(triangles, params, cells, side_u, side_v, frame, queries, uv, tolerance, found, bary);
+    if (side_u < 1 || side_v < 1 || bad_cells || !(tolerance >= 0) || !isfinite(tolerance)) {
+        CHECK(s == R1_EINVAL);
+        goto done;
+    }
+    CHECK(s == R1_OK);
+    for (size_t i = 0; i < queries; i++) {
+        double u = uv[2 * i], v = uv[2 * i + 1];
+        double cu = floor((u - frame[0]) * frame[2]), cv = floor((v - frame[1]) * frame[3]);
+        r1_i64 want = -1;
+        double b1 = 0, b2 = 0;
+        bool in_grid = cu >= 0 && cu < (double)side_u && cv >= 0 && cv < (double)side_v;
+        for (size_t t = 0; t < triangles && in_grid && want < 0; t++) {
+            const r1_i64 *c = cells + 4 * t;
+            if (!(c[0] <= cu && cu <= c[2] && c[1] <= cv && cv <= c[3]))
+                continue;
+            const double *p = params + 6 * t;
+            double du = u - p[0], dv = v - p[1];
+            double x = p[2] * du, y = p[4] * du;
+            x = x + p[3] * dv;
+            y = y + p[5] * dv;
+            if (x >= -tolerance && y >= -tolerance && x + y <= 1.0 + tolerance)
+                want = (r1_i64)t, b1 = x, b2 = y;
+        }
+        CHECK(found[i] == want);
+        if (want >= 0) {
+            b1 = b1 < 0 ? 0 : b1;
+            b2 = b2 < 0 ? 0 : b2;
+            double b0 = 1.0 - b1 - b2;
+            b0 = b0 < 0 ? 0 : b0;
+            double total = b0 + b1 + b2;
+            CHECK(bary[3 * i] == b0 / total && bary[3 * i + 1] == b1 / total && bary[3 * i + 2] == b2 / total);
+        }
+    }
+done:
+    free(params);
+    free(uv);
+    free(bary);
+    free(cells);
+    free(found);
+}
+
 static void fuzz_fold_key(input *in)
 {
     r1_vec v = {take_i64(in), take_i64(in)};
@@ -1273,6 +1347,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     }
     if (entry == 253) {
         fuzz_darts(&in);
+        return 0;
+    }
+    if (entry == 252) {
+        fuzz_uv_locate(&in);
         return 0;
     }
     switch (entry % 15) {

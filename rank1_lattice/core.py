@@ -507,5 +507,30 @@ def dart_throw(positions, radius, visit, first=None, control=None):
     return taken
 
 
+def uv_locate(params, cells, side, frame, queries, tolerance):
+    """(found, bary): found[i] is the first triangle listed in UV point i's grid cell that
+    holds it, its barycentrics within `tolerance`, or -1 (see scatter/uv_grid.py and
+    r1_uv_locate in r1.h); bary[i] (N, 3) are then its barycentrics, clipped to the triangle.
+    params: (T, 6) each triangle's origin and inverse edge matrix; cells: (T, 4) its first and
+    last cell on each axis; side: cells per axis; frame: the grid's lo and cells per unit.
+    (Floats: UV coordinates are output coordinates.)"""
+    import numpy as np
+    params = np.ascontiguousarray(params, dtype=np.float64)
+    cells = np.ascontiguousarray(cells, dtype=np.int64)
+    queries = np.ascontiguousarray(queries, dtype=np.float64)
+    if params.ndim != 2 or params.shape[1] != 6 or cells.shape != (len(params), 4):
+        raise ParameterError(f"params and cells must have shapes (T, 6) and (T, 4), got {params.shape}, {cells.shape}")
+    if queries.ndim != 2 or queries.shape[1] != 2:
+        raise ParameterError(f"queries must be an array of shape (count, 2), got {queries.shape}")
+    found, bary = np.empty(len(queries), np.int64), np.empty((len(queries), 3))
+    try:
+        _call(_core.uv_locate, params.reshape(-1), cells.reshape(-1), int(side[0]), int(side[1]),
+              np.ascontiguousarray(frame, dtype=np.float64), queries.reshape(-1), float(tolerance), found,
+              bary.reshape(-1))
+    except ValueError as error:
+        raise ParameterError(str(error)) from None
+    return found, bary
+
+
 def _control(control):
     return None if control is None else control.array

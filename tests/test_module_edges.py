@@ -172,6 +172,16 @@ def test_keywords_name_every_argument():
     (lambda: c.dart_throw(np.zeros(6), np.array([2]), 1.0, np.zeros(2, bool)), r"every visit in 0\.\.1"),
     (lambda: c.dart_throw(np.zeros(5), np.arange(1), 1.0, np.zeros(1, bool)), r"positions must hold count x 3 coordinates, got 5"),
     (lambda: c.dart_throw(np.zeros(6), np.arange(2), 1.0, np.zeros(3, bool)), r"taken must have count = 2 items, got 3"),
+    (lambda: c.uv_locate(np.zeros(6), np.zeros(4, np.int64), 0, 1, np.zeros(4), np.zeros(2), 0.0, np.zeros(1, np.int64),
+                         np.zeros(3)), r"uv_locate: the grid must have 1\.\.2\^26 cells \(got 0 x 1\)"),
+    (lambda: c.uv_locate(np.zeros(6), np.array([0, 0, 1, 0]), 1, 1, np.zeros(4), np.zeros(2), 0.0, np.zeros(1, np.int64),
+                         np.zeros(3)), r"every triangle's cells inside it"),
+    (lambda: c.uv_locate(np.zeros(6), np.zeros(4, np.int64), 1, 1, np.zeros(4), np.zeros(2), -1.0, np.zeros(1, np.int64),
+                         np.zeros(3)), r"a finite tolerance >= 0"),
+    (lambda: c.uv_locate(np.zeros(5), np.zeros(4, np.int64), 1, 1, np.zeros(4), np.zeros(2), 0.0, np.zeros(1, np.int64),
+                         np.zeros(3)), r"params must hold 6 and cells 4 items per triangle \(5 and 4 items\)"),
+    (lambda: c.uv_locate(np.zeros(6), np.zeros(4, np.int64), 1, 1, np.zeros(4), np.zeros(2), 0.0, np.zeros(1, np.int64),
+                         np.zeros(2)), r"queries 2 and bary 3 per found item \(2, 2 and 1\)"),
 ])
 def test_direct_callers_are_told_the_rules(call, message):
     """Below the Python API, the library's refusals name the rules."""

@@ -5,6 +5,7 @@ triangle holds a point is decided by brute force over every triangle with
 exact rational orientation tests; positions are rebuilt from barycentrics
 solved per point with numpy.linalg.solve.
 """
+import math
 from fractions import Fraction
 
 import numpy as np
@@ -115,6 +116,26 @@ def test_uv_lookup_with_overlapping_islands_matches_brute_force():
     inside = [i for i in range(n) if (lo <= unit[i]).all() and (unit[i] < hi).all()]
     assert dict(zip(kept.tolist(), triangle.tolist())) == {i: t for i, t in placed.items() if i in inside}
     assert 0 < len(kept) < len(inside)
+
+
+def test_the_uv_aspect_counts_every_triangle_in_any_order():
+    """The aspect is the UV-area-weighted RMS of ∂P/∂u and ∂P/∂v over every triangle, so
+    the same mesh with its faces in another order gets the same lattice (a strided sample
+    of 65,536 triangles did not: Blender's primitives change their face order from run to
+    run).  Reference: the Jacobians of every triangle, weighted by hand."""
+    vertices, triangles, faces = grid(190, 0.4)                      # 72,200 triangles
+    uv = vertices[triangles][:, :, :2] * np.array([1.0, 0.6]) ** vertices[triangles][:, :, 1:2]
+    surface = scatter.surface_from_arrays(vertices, triangles, faces, uv=uv)
+    jacobian, det = surface.uv_jacobians(np.arange(surface.count))
+    weight = np.abs(det)
+    su, sv = (math.sqrt(np.sum(weight * np.sum(jacobian[:, :, k] ** 2, axis=1)) / weight.sum()) for k in (0, 1))
+    lo, hi = scatter.uv_domain(surface, "BOUNDS")
+    ratio = Fraction(su * float(hi[0] - lo[0]) / (sv * float(hi[1] - lo[1]))).limit_denominator(64)
+    assert scatter.uv_aspect(surface, lo, hi) == (ratio.numerator, ratio.denominator) != (1, 1)
+    for seed in range(3):
+        order = np.random.default_rng(seed).permutation(len(triangles))
+        shuffled = scatter.surface_from_arrays(vertices, triangles[order], faces[order], uv=uv[order])
+        assert scatter.uv_aspect(shuffled, lo, hi) == (ratio.numerator, ratio.denominator)
 
 
 def test_work_in_parts_on_threads_is_the_same(monkeypatch):

@@ -433,6 +433,69 @@ static bool get_array(PyObject *obj, Py_buffer *view, Py_ssize_t itemsize, bool 
     return true;
 }
 
+/* uv_locate(params, cells, side_u, side_v, frame, queries, tolerance, found, bary) */
+static PyObject *py_uv_locate(PyObject *self, PyObject *args, PyObject *kwargs)
+{
+    static char *keywords[] = {"params", "cells", "side_u", "side_v", "frame", "queries", "tolerance", "found",
+                               "bary", NULL};
+    PyObject *params, *cells, *frame, *queries, *found, *bary;
+    long long side_u, side_v;
+    double tolerance;
+    Py_buffer pv, cv, fv, qv, ov, bv;
+    Py_ssize_t param_count, cell_count, frame_count, coordinates, found_count, bary_count;
+    if (!PyArg_ParseTupleAndKeywords(args, kwargs, "OOLLOOdOO", keywords, &params, &cells, &side_u, &side_v,
+                                     &frame, &queries, &tolerance, &found, &bary))
+        return NULL;
+    bool ok = false;
+    if (!get_array(params, &pv, 8, false, "d", "params", &param_count))
+        return NULL;
+    if (!get_array(cells, &cv, 8, false, "ql", "cells", &cell_count))
+        goto params_held;
+    if (!get_array(frame, &fv, 8, false, "d", "frame", &frame_count))
+        goto cells_held;
+    if (!get_array(queries, &qv, 8, false, "d", "queries", &coordinates))
+        goto frame_held;
+    if (!get_array(found, &ov, 8, true, "ql", "found", &found_count))
+        goto queries_held;
+    if (!get_array(bary, &bv, 8, true, "d", "bary", &bary_count))
+        goto found_held;
+    Py_ssize_t triangles = param_count / 6;
+    if (param_count % 6 || cell_count != 4 * triangles || frame_count != 4 || coordinates != 2 * found_count ||
+        bary_count != 3 * found_count) {
+        PyErr_Format(PyExc_ValueError, "uv_locate: params must hold 6 and cells 4 items per triangle (%zd and %zd "
+                     "items), frame 4 (%zd), queries 2 and bary 3 per found item (%zd, %zd and %zd)", param_count,
+                     cell_count, frame_count, coordinates, bary_count, found_count);
+        goto bary_held;
+    }
+    r1_status s;
+    Py_BEGIN_ALLOW_THREADS
+    s = r1_uv_locate((size_t)triangles, pv.buf, cv.buf, side_u, side_v, fv.buf, (size_t)found_count, qv.buf,
+                     tolerance, ov.buf, bv.buf);
+    Py_END_ALLOW_THREADS
+    if (s == R1_EINVAL)
+        PyErr_Format(PyExc_ValueError, "uv_locate: the grid must have 1..2^26 cells (got %lld x %lld), every "
+                     "triangle's cells inside it and in order, fewer than 2^31 - 1 triangles, and a finite "
+                     "tolerance >= 0", side_u, side_v);
+    else if (s != R1_OK)
+        raise_status(self, s, "uv_locate", NULL);
+    ok = s == R1_OK;
+bary_held:
+    PyBuffer_Release(&bv);
+found_held:
+    PyBuffer_Release(&ov);
+queries_held:
+    PyBuffer_Release(&qv);
+frame_held:
+    PyBuffer_Release(&fv);
+cells_held:
+    PyBuffer_Release(&cv);
+params_held:
+    PyBuffer_Release(&pv);
+    if (!ok)
+        return NULL;
+    Py_RETURN_NONE;
+}
+
 /* dart_throw(positions, visit, radius, taken, first=None, control=None) */
 static PyObject *py_dart_throw(PyObject *self, PyObject *args, PyObject *kwargs)
 {
@@ -966,6 +1029,9 @@ static PyMethodDef methods[] = {
     {"dart_throw", (PyCFunction)(void (*)(void))py_dart_throw, METH_VARARGS | METH_KEYWORDS,
      "dart_throw(positions, visit, radius, taken, first=None, control=None): taken[i] = 1 for the darts kept "
      "(the first ones, then each visited dart unless a taken one is closer than radius)"},
+    {"uv_locate", (PyCFunction)(void (*)(void))py_uv_locate, METH_VARARGS | METH_KEYWORDS,
+     "uv_locate(params, cells, side_u, side_v, frame, queries, tolerance, found, bary): found[i] = the first "
+     "triangle of point i's grid cell that holds it, or -1; bary[i] its barycentrics there"},
     {NULL, NULL, 0, NULL},
 };
 

@@ -224,4 +224,19 @@ r1_status r1_fill_sequence_points(r1_i64 base, r1_vec g, r1_i64 first, r1_i64 co
 r1_status r1_dart_throw(size_t count, const double *xyz, const r1_i64 *visit, size_t visits,
                         const uint8_t *first, double radius, r1_control c, uint8_t *taken);
 
+/* ---- uv_locate.c: which UV triangle holds a UV point (floats: output coordinates) ---- */
+/* found[i]: the first triangle t (in order) listed in the grid cell of point
+ * i whose barycentrics b1 = p2·du + p3·dv, b2 = p4·du + p5·dv (du, dv from
+ * its origin p0, p1; p = params + 6t) are >= -tolerance with b1 + b2 <=
+ * 1 + tolerance; -1 for none or a point outside the grid.  bary[3i ..]:
+ * then (b0, b1, b2) clipped at 0 and divided by their sum (else untouched).  The grid:
+ * side_u × side_v cells, point (u, v) in cell floor((u - frame[0])·frame[2]),
+ * floor((v - frame[1])·frame[3]); triangle t lists itself in the cells
+ * cells[4t] .. cells[4t + 2] (u) by cells[4t + 1] .. cells[4t + 3] (v).
+ * R1_EINVAL: 2^31 - 1 triangles or more, sides < 1 or over 2^26 cells, a
+ * triangle's cells outside the grid or reversed, a tolerance not finite >= 0. */
+r1_status r1_uv_locate(size_t triangles, const double *params, const r1_i64 *cells, r1_i64 side_u,
+                       r1_i64 side_v, const double frame[4], size_t queries, const double *uv,
+                       double tolerance, r1_i64 *found, double *bary);
+
 #endif

@@ -2,9 +2,8 @@
 first count points of a lattice sequence, and the aspect they are searched for.
 
 The aspect of a UV placement is the shape of its domain on the surface: the
-UV-area-weighted RMS lengths of ∂P/∂u and ∂P/∂v times the domain's UV
-width and height (from at most 65,536 evenly strided triangles), as a ratio
-of small integers, so that the lattice is
+UV-area-weighted RMS lengths of ∂P/∂u and ∂P/∂v (over every triangle)
+times the domain's UV width and height, as a ratio of small integers, so that the lattice is
 searched in the norm of the surface and not of the UV square, a lattice
 sequence as well (aspect_sequence_generator).  The Area placement's square
 has no shape on the surface: 1:1.
@@ -19,7 +18,7 @@ from .. import core
 from ..errors import ParameterError
 
 MAX_ASPECT_DENOMINATOR = 64
-ASPECT_SAMPLE = 1 << 16
+ASPECT_CHUNK = 1 << 18       # triangles at a time: bounded temporaries on large meshes
 KINDS = ("LATTICE", "SEQUENCE")
 SEQUENCE_BEAM = 256          # generators kept per digit by aspect_sequence_generator
 SEQUENCE_SCORE_FROM = 16     # levels with fewer points do not count in its score
@@ -73,20 +72,39 @@ def first_coordinate_generator(modulus, g, reduce=True):
 
 def uv_aspect(surface, lo, hi):
     """X:Y of the UV domain [lo, hi] measured on the surface (see the module text)."""
-    # An evenly strided sample of at most ASPECT_SAMPLE triangles estimates it as well (and fast).
-    jacobian, det = surface.uv_jacobians(np.arange(0, surface.count, max(1, -(-surface.count // ASPECT_SAMPLE))))
-    if not (det != 0).any():
+    su, sv, weight = _uv_stretch(surface)
+    if not weight > 0:
         return 1, 1
-    weight = np.abs(det)                                                   # (T, 3, 2): ∂P/∂u, ∂P/∂v
-    su = math.sqrt(float(np.sum(weight * np.sum(jacobian[:, :, 0] ** 2, axis=1)) / weight.sum()))
-    sv = math.sqrt(float(np.sum(weight * np.sum(jacobian[:, :, 1] ** 2, axis=1)) / weight.sum()))
-    width, height = su * float(hi[0] - lo[0]), sv * float(hi[1] - lo[1])
+    width = math.sqrt(su / weight) * float(hi[0] - lo[0])
+    height = math.sqrt(sv / weight) * float(hi[1] - lo[1])
     if not (width > 0 and height > 0 and math.isfinite(width / height)):
         return 1, 1
     ratio = Fraction(width / height).limit_denominator(MAX_ASPECT_DENOMINATOR)
     if ratio == 0:
         ratio = Fraction(1, MAX_ASPECT_DENOMINATOR)
     return ratio.numerator, ratio.denominator
+
+
+def _uv_stretch(surface):
+    """(Σ |det|·|∂P/∂u|², Σ |det|·|∂P/∂v|², Σ |det|) over every triangle whose UV edge
+    determinant det can be inverted: the UV-area-weighted mean squares, unnormalised.
+    Every triangle counts, so the aspect does not depend on their order (a strided
+    sample did: Blender's own primitives come with another face order on each run).
+    With P's edges f1, f2 and the UV edges (du1, dv1), (du2, dv2):
+    det·∂P/∂u = f1·dv2 − f2·dv1 and det·∂P/∂v = f2·du1 − f1·du2."""
+    su = sv = weight = 0.0
+    for start in range(0, surface.count, ASPECT_CHUNK):
+        w, p = surface.uv[start:start + ASPECT_CHUNK], surface.corners[start:start + ASPECT_CHUNK]
+        e, f = w[:, 1:] - w[:, :1], p[:, 1:] - p[:, :1]          # (du1, dv1), (du2, dv2); f1, f2
+        det = np.abs(e[:, 0, 0] * e[:, 1, 1] - e[:, 1, 0] * e[:, 0, 1])
+        usable = det > 1e-30
+        inverse = np.divide(1.0, det, out=np.zeros_like(det), where=usable)
+        pu = f[:, 0] * e[:, 1, 1:] - f[:, 1] * e[:, 0, 1:]
+        pv = f[:, 1] * e[:, 0, :1] - f[:, 0] * e[:, 1, :1]
+        su += float(np.einsum("ij,ij,i->", pu, pu, inverse))
+        sv += float(np.einsum("ij,ij,i->", pv, pv, inverse))
+        weight += float(det[usable].sum())
+    return su, sv, weight
 
 
 def _m_for(count, base):
