@@ -56,8 +56,8 @@ class UVGrid:
         # per triangle its origin u, v and the inverse's four entries.
         e1, e2 = w1 - w0, w2 - w0
         det = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
-        self.params_rows = np.stack([w0[:, 0], w0[:, 1], e2[:, 1] / det, -e2[:, 0] / det,
-                                     -e1[:, 1] / det, e1[:, 0] / det], axis=1)
+        self.params = np.stack([w0[:, 0], w0[:, 1], e2[:, 1] / det, -e2[:, 0] / det,
+                                -e1[:, 1] / det, e1[:, 0] / det], axis=1)
         self.frame = np.array([self.lo[0], self.lo[1], self.scale[0], self.scale[1]])
 
     def _sides(self, extent, count):
@@ -84,6 +84,6 @@ class UVGrid:
     def _locate(self, queries):
         # The core lists each cell's triangles and tests every query against its cell's,
         # in triangle order: the first that holds it wins (the lowest face).
-        found, bary = core.uv_locate(self.params_rows, self.cells, self.side, self.frame, queries, EDGE_TOLERANCE)
+        found, bary = core.uv_locate(self.params, self.cells, self.side, self.frame, queries, EDGE_TOLERANCE)
         point = np.flatnonzero(found >= 0)
         return point, self.triangle_ids.take(found.take(point)), bary.take(point, axis=0)
