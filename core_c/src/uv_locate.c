@@ -13,9 +13,9 @@
 /* Each cell's triangles, in triangle order: start[c] .. start[c + 1] of
  * entry.  Two passes, count and fill; the fill goes triangle by triangle,
  * so a cell's list is in increasing order.  Cells are numbered column by
- * column (u, then v): a lattice's points come in increasing u, so
- * consecutive queries stay in one column of cells, which stays in cache
- * (row by row, the same lookup took 2.5 times as long). */
+ * column (u, then v): consecutive points of a lattice lie close in u (u
+ * moves by g1/n), so consecutive queries stay in a few columns of cells,
+ * whose lists lie side by side. */
 static r1_status bucket(size_t triangles, const r1_i64 *cells, r1_i64 side_v, r1_i64 cell_count,
                         size_t **start_out, int32_t **entry_out)
 {
