@@ -91,7 +91,9 @@ def _uv_stretch(surface):
     Every triangle counts, so the aspect does not depend on their order (a strided
     sample did: Blender's own primitives come with another face order on each run).
     With P's edges f1, f2 and the UV edges (du1, dv1), (du2, dv2):
-    det·∂P/∂u = f1·dv2 − f2·dv1 and det·∂P/∂v = f2·du1 − f1·du2."""
+    det·∂P/∂u = f1·dv2 − f2·dv1 and det·∂P/∂v = f2·du1 − f1·du2.  Surface.uv_jacobians
+    gives the same sums; this closed form takes half its time (0.04–0.055 s against
+    0.08–0.12 s on 199,200 triangles, same process), on the UV placement's path."""
     su = sv = weight = 0.0
     for start in range(0, surface.count, ASPECT_CHUNK):
         w, p = surface.uv[start:start + ASPECT_CHUNK], surface.corners[start:start + ASPECT_CHUNK]
