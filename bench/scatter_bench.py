@@ -31,9 +31,8 @@ import bpy
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-from rank1_lattice import scatter  # noqa: E402
+from rank1_lattice import core, scatter  # noqa: E402
 from rank1_lattice.blender import scatter_io, scatter_ops, startup_data  # noqa: E402
-from rank1_lattice.scatter import spatial  # noqa: E402
 from rank1_lattice.scatter.pairs import close_pairs  # noqa: E402
 
 BIN_POINTS = 20              # expected points per equal-area bin of the chi-square
@@ -223,7 +222,7 @@ class AreaBins:
         self.voxels, where = np.unique(self._keys(fine.mean(axis=1)), return_inverse=True)
         voxel_area = np.bincount(where.ravel(), area, len(self.voxels))
         centres = np.stack(np.unravel_index(self.voxels, (1 << 20,) * 3), 1).astype(np.float64)
-        order = spatial.spatial_order(centres)
+        order = core.spatial_order(centres, 10)
         middle = np.cumsum(voxel_area[order]) - voxel_area[order] / 2
         group = np.empty(len(self.voxels), np.int64)
         group[order] = np.minimum((middle / (total / self.bins)).astype(np.int64), self.bins - 1)

@@ -1178,6 +1178,138 @@ done:
     free(found);
 }
 
+/* The Z-order curve against its definition: a permutation, codes built bit by
+ * bit (not by the shifts of spatial_order.c) non-decreasing along it, ties by
+ * index; and its refusals. */
+static void fuzz_spatial_order(input *in)
+{
+    size_t count = (size_t)take_range(in, 0, size_cap(500, 40));
+    int bits = (int)take_range(in, 0, 22);                  /* 0 and 22: refused */
+    bool on_grid = take_bytes(in, 1) & 1;
+    double *xyz = malloc((3 * count + 1) * sizeof *xyz);
+    r1_i64 *order = malloc((count + 1) * sizeof *order);
+    uint64_t *code = malloc((count + 1) * sizeof *code);
+    bool *seen = calloc(count + 1, 1);
+    bool finite = true;
+    for (size_t i = 0; i < 3 * count; i++) {
+        xyz[i] = on_grid ? 0.125 * (double)take_range(in, -8, 8) : take_double(in);
+        finite &= isfinite(xyz[i]) != 0;
+    }
+    r1_status s = r1_spatial_order(count, xyz, bits, order);
+    for (int a = 0; a < 3 && finite && count; a++) {
+        double lo = xyz[a], hi = xyz[a];
+        for (size_t i = 0; i < count; i++) {
+            lo = fmin(lo, xyz[3 * i + a]);
+            hi = fmax(hi, xyz[3 * i + a]);
+        }
+        finite &= isfinite(hi - lo) != 0;
+    }
+    if (bits < 1 || bits > 21 || !finite) {
+        CHECK(s == R1_EINVAL);
+        goto done;
+    }
+    CHECK(s == R1_OK);
+    double lo[3], hi[3];
+    for (int a = 0; a < 3; a++) {
+        lo[a] = INFINITY, hi[a] = -INFINITY;
+        for (size_t i = 0; i < count; i++) {
+            lo[a] = fmin(lo[a], xyz[3 * i + a]);
+            hi[a] = fmax(hi[a], xyz[3 * i + a]);
+        }
+    }
+    for (size_t i = 0; i < count; i++) {
+        code[i] = 0;
+        for (int a = 0; a < 3; a++) {
+            double extent = hi[a] > lo[a] ? hi[a] - lo[a] : 1.0;
+            uint64_t cell = (uint64_t)floor((xyz[3 * i + a] - lo[a]) / extent * (double)((1 << bits) - 1));
+            CHECK(cell < ((uint64_t)1 << bits));
+            for (int b = 0; b < bits; b++)
+                code[i] |= ((cell >> b) & 1) << (3 * b + a);
+        }
+    }
+    for (size_t k = 0; k < count; k++) {
+        CHECK(order[k] >= 0 && (size_t)order[k] < count && !seen[order[k]]);
+        seen[order[k]] = true;
+        if (k > 0) {
+            uint64_t before = code[order[k - 1]], now = code[order[k]];
+            CHECK(before < now || (before == now && order[k - 1] < order[k]));
+        }
+    }
+done:
+    free(xyz);
+    free(order);
+    free(code);
+    free(seen);
+}
+
+/* The direct Area map against a linear scan of the running areas and the
+ * map's formulas; and its refusals. */
+static void fuzz_area_place(input *in)
+{
+    size_t triangles = (size_t)(take_bytes(in, 1) % (size_cap(200, 24) + 1));      /* 0: refused */
+    size_t count = (size_t)(take_bytes(in, 1) % (size_cap(400, 40) + 1));
+    bool on_grid = take_bytes(in, 1) & 1;
+    double *area = malloc((triangles + 1) * sizeof *area), *cumulative = malloc((triangles + 1) * sizeof *cumulative);
+    double *corners = malloc((9 * triangles + 1) * sizeof *corners), *points = malloc((2 * count + 1) * sizeof *points);
+    double *bary = malloc((3 * count + 1) * sizeof *bary), *xyz = malloc((3 * count + 1) * sizeof *xyz);
+    r1_i64 *order = malloc((triangles + 1) * sizeof *order), *triangle = malloc((count + 1) * sizeof *triangle);
+    double sum = 0.0;
+    size_t last = triangles;
+    bool bad_order = false;
+    for (size_t k = 0; k < triangles; k++) {
+        area[k] = on_grid ? 0.25 * (double)(take_bytes(in, 1) % 9) : fabs(take_double(in));
+        if (!isfinite(area[k]) || area[k] > 1e100)
+            area[k] = 1.0;
+        sum += area[k];
+        cumulative[k] = sum;
+        if (area[k] > 0)
+            last = k;
+        order[k] = (take_bytes(in, 1) & 63) == 0 ? take_range(in, -1, (r1_i64)triangles) : (r1_i64)k;
+        bad_order |= order[k] < 0 || (size_t)order[k] >= triangles;
+    }
+    if ((take_bytes(in, 1) & 15) == 0)
+        last = (size_t)take_range(in, 0, (r1_i64)triangles + 1);
+    /* one byte a value on the grid, so that short inputs reach the points: areas in
+     * quarters and points in 64ths put targets exactly on the running sums */
+    for (size_t i = 0; i < 2 * count; i++)
+        points[i] = on_grid ? (double)(take_bytes(in, 1) % 64) / 64.0 : (double)take_bytes(in, 4) / 4294967296.0;
+    for (size_t i = 0; i < 9 * triangles; i++)
+        corners[i] = 0.125 * (double)((int)take_bytes(in, 1) - 128);
+    r1_status s = r1_area_place(triangles, cumulative, area, order, last, corners, count, points, triangle, bary, xyz);
+    if (triangles == 0 || last >= triangles || !(area[last] > 0) || bad_order) {
+        CHECK(s == R1_EINVAL);
+        goto done;
+    }
+    CHECK(s == R1_OK);
+    for (size_t i = 0; i < count; i++) {
+        double target = points[2 * i] * cumulative[triangles - 1], y = points[2 * i + 1];
+        size_t k = 0;
+        while (k < triangles && !(cumulative[k] > target))
+            k++;
+        k = k < last ? k : last;
+        CHECK(area[k] > 0 && triangle[i] == order[k]);
+        double u = (target - (k > 0 ? cumulative[k - 1] : 0.0)) / area[k];
+        u = fmin(fmax(u, 0.0), nextafter(1.0, 0.0));
+        double b0 = y > u ? 0.5 * u : u - 0.5 * y, b1 = y > u ? y - 0.5 * u : 0.5 * y, b2 = 1.0 - b0 - b1;
+        CHECK(bary[3 * i] == b0 && bary[3 * i + 1] == b1 && bary[3 * i + 2] == b2);
+        CHECK(b0 >= 0 && b1 >= 0 && b2 >= -1e-15);
+        for (int a = 0; a < 3; a++) {
+            const double *c = corners + 9 * k;
+            double want = b0 * c[a] + b1 * c[3 + a];
+            CHECK(xyz[3 * i + a] == want + b2 * c[6 + a]);
+        }
+    }
+done:
+    free(area);
+    free(cumulative);
+    free(corners);
+    free(points);
+    free(bary);
+    free(xyz);
+    free(order);
+    free(triangle);
+}
+
 static void fuzz_fold_key(input *in)
 {
     r1_vec v = {take_i64(in), take_i64(in)};
@@ -1351,6 +1483,14 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     }
     if (entry == 252) {
         fuzz_uv_locate(&in);
+        return 0;
+    }
+    if (entry == 251) {
+        fuzz_area_place(&in);
+        return 0;
+    }
+    if (entry == 250) {
+        fuzz_spatial_order(&in);
         return 0;
     }
     switch (entry % 15) {

@@ -31,7 +31,8 @@ ARM64_CORE_TESTS ?= $(addprefix tests/test_core_search_many.py::test_,small_n_eq
 	  n_outside_the_signed_64_bit_range_is_a_parameter_error bad_search_parameters_are_rejected) \
 	tests/test_core_searches.py::test_exact_equals_oracle_exhaustive_for_random_n_up_to_4000 \
 	tests/test_core_darts.py::test_c_dart_throw_equals_the_numpy_reference \
-	tests/test_core_uv_locate.py
+	tests/test_core_uv_locate.py \
+	tests/test_core_placement.py
 
 .PHONY: arm64-chroot arm64-remove test-arm64 test-arm64-core test-arm64-blender
 arm64-chroot:

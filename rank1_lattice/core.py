@@ -532,5 +532,52 @@ def uv_locate(params, cells, side, frame, queries, tolerance):
     return found, bary
 
 
+def spatial_order(points, bits):
+    """Indices of `points` (N, 3) along a Z-order (Morton) curve over their bounding box,
+    ties by index: each axis cut into 2^bits - 1 cells, the cells' bits interleaved (see
+    r1_spatial_order in r1.h; bits in 1..21).  Points near each other stay near in the
+    order (the Area table's triangles, the even spread's darts).  tests/spatial_reference.py
+    keeps the numpy version it equals.  (Floats: the points are output coordinates.)"""
+    import numpy as np
+    points = np.ascontiguousarray(points, dtype=np.float64)
+    if points.ndim != 2 or points.shape[1] != 3:
+        raise ParameterError(f"points must be an array of shape (count, 3), got {points.shape}")
+    bits = _integer(bits, "bits", 1, 21)
+    order = np.empty(len(points), np.int64)
+    try:
+        _core.spatial_order(points.reshape(-1), bits, order)
+    except ValueError:
+        raise ParameterError("points: every coordinate must be finite, and so must their extent on each "
+                             "axis") from None
+    return order
+
+
+def area_place(cumulative, area, order, last, corners, points, positions=True, out=None):
+    """(triangle, bary, xyz or None) of unit-square `points` (N, 2) placed by area: see
+    r1_area_place in r1.h and scatter/placement.py.  cumulative, area: (T,) the triangles'
+    running and own areas in the curve's `order` (T,); last: the last with area in that
+    order; corners (T, 3, 3) in that order too.  out: the three arrays to fill
+    ((N,) int64, (N, 3) and (N, 3) or None float64, contiguous), else new ones.  (Floats:
+    output coordinates.)"""
+    import numpy as np
+    cumulative, area = (np.ascontiguousarray(a, dtype=np.float64) for a in (cumulative, area))
+    order = np.ascontiguousarray(order, dtype=np.int64)
+    corners = np.ascontiguousarray(corners, dtype=np.float64)
+    points = np.ascontiguousarray(points, dtype=np.float64)
+    if corners.shape != (len(cumulative), 3, 3) or points.ndim != 2 or points.shape[1] != 2:
+        raise ParameterError(f"corners and points must have shapes (T, 3, 3) and (count, 2), got {corners.shape}, "
+                             f"{points.shape}")
+    if out is None:
+        out = (np.empty(len(points), np.int64), np.empty((len(points), 3)),
+               np.empty((len(points), 3)) if positions else None)
+    triangle, bary, xyz = out
+    try:
+        _core.area_place(cumulative, area, order, int(last), corners.reshape(-1), points.reshape(-1), triangle,
+                         bary.reshape(-1), None if xyz is None else xyz.reshape(-1))
+    except ValueError as error:
+        raise ParameterError(str(error)) from None
+    return triangle, bary, xyz
+
+
 def _control(control):
     return None if control is None else control.array

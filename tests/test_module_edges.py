@@ -182,6 +182,17 @@ def test_keywords_name_every_argument():
                          np.zeros(3)), r"params must hold 6 and cells 4 items per triangle \(5 and 4 items\)"),
     (lambda: c.uv_locate(np.zeros(6), np.zeros(4, np.int64), 1, 1, np.zeros(4), np.zeros(2), 0.0, np.zeros(1, np.int64),
                          np.zeros(2)), r"queries 2 and bary 3 per found item \(2, 2 and 1\)"),
+    (lambda: c.spatial_order(np.zeros(6), 0, np.zeros(2, np.int64)), r"spatial_order: bits must be in 1\.\.21 \(got 0\)"),
+    (lambda: c.spatial_order(np.array([0, 0, np.inf]), 4, np.zeros(1, np.int64)), r"every coordinate and each axis.s extent finite"),
+    (lambda: c.spatial_order(np.zeros(5), 4, np.zeros(2, np.int64)), r"points must hold 3 coordinates per order item \(5 for 2\)"),
+    (lambda: c.area_place(np.ones(2), np.ones(2), np.arange(2), 2, np.zeros(18), np.zeros(2), np.zeros(1, np.int64),
+                          np.zeros(3)), r"area_place: there must be a triangle, last \(2\) in 0\.\.1 with area > 0"),
+    (lambda: c.area_place(np.ones(2), np.ones(2), np.array([0, 5]), 1, np.zeros(18), np.zeros(2), np.zeros(1, np.int64),
+                          np.zeros(3)), r"every order item in 0\.\.1"),
+    (lambda: c.area_place(np.ones(2), np.ones(2), np.arange(2), 1, np.zeros(17), np.zeros(2), np.zeros(1, np.int64),
+                          np.zeros(3)), r"corners 9 items per cumulative item \(2, 2 and 17 for 2\)"),
+    (lambda: c.area_place(np.ones(2), np.ones(2), np.arange(2), 1, np.zeros(18), np.zeros(2), np.zeros(1, np.int64),
+                          np.zeros(3), np.zeros(2)), r"points 2, bary 3 and xyz 3 per triangle item \(2, 3 and 2 for 1\)"),
 ])
 def test_direct_callers_are_told_the_rules(call, message):
     """Below the Python API, the library's refusals name the rules."""

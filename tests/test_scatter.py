@@ -203,9 +203,11 @@ def test_area_placement_counts_are_proportional_to_area():
 
 
 def test_square_to_triangle_is_area_preserving():
-    # Equal areas in the square map to equal areas: a fine grid of cells lands uniformly.
+    # Heitz's map (in the core's area_place): equal areas in the square map to equal areas: a fine grid of cells lands uniformly.
     u, v = (a.ravel() for a in np.meshgrid((np.arange(200) + 0.5) / 200, (np.arange(200) + 0.5) / 200))
-    b = scatter.placement.square_to_triangle(u, v)
+    corners = np.eye(3)[None]            # one triangle whose corners make a position its barycentrics
+    _, b, xyz = core.area_place(np.ones(1), np.ones(1), np.zeros(1, np.int64), 0, corners, np.stack([u, v], 1))
+    assert np.array_equal(b, xyz)
     assert b.min() >= 0 and np.allclose(b.sum(1), 1)
     histogram = np.histogram2d(b[:, 0], b[:, 1], bins=4, range=[[0, 1], [0, 1]])[0]
     inside = histogram[np.add.outer(np.arange(4), np.arange(4)) < 3]   # cells wholly inside the triangle
@@ -449,14 +451,6 @@ def test_trim_by_shortlist_equals_one_argmax_over_every_candidate():
         radius = float(rng.choice([0.02, 0.05, 0.2]))
         assert np.array_equal(scatter.disks._trim(positions, taken, optional, surplus, radius),
                               reference_trim(positions, taken, optional, surplus, radius)), trial
-
-
-def test_spread_bits_moves_bit_b_to_bit_3b():
-    values = np.random.default_rng(4).integers(0, 1 << 21, 20000)
-    expected = np.zeros_like(values)
-    for bit in range(21):
-        expected |= ((values >> bit) & 1) << (3 * bit)
-    assert np.array_equal(scatter.spatial.spread_bits(values), expected)
 
 
 def cube_atlas(cuts=1):

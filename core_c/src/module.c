@@ -496,6 +496,119 @@ params_held:
     Py_RETURN_NONE;
 }
 
+/* Buffers taken one after another and released together: hold() takes one
+ * more (see get_array), release_held() lets every one go. */
+typedef struct {
+    Py_buffer view[12];
+    int count;
+} held_buffers;
+
+static bool hold(held_buffers *held, PyObject *obj, Py_ssize_t itemsize, bool writable, const char *formats,
+                 const char *name, Py_ssize_t *count, void **buf)
+{
+    if (!get_array(obj, &held->view[held->count], itemsize, writable, formats, name, count))
+        return false;
+    *buf = held->view[held->count++].buf;
+    return true;
+}
+
+static void release_held(held_buffers *held)
+{
+    while (held->count > 0)
+        PyBuffer_Release(&held->view[--held->count]);
+}
+
+/* spatial_order(points, bits, order) */
+static PyObject *py_spatial_order(PyObject *self, PyObject *args, PyObject *kwargs)
+{
+    static char *keywords[] = {"points", "bits", "order", NULL};
+    PyObject *points, *order;
+    int bits;
+    if (!PyArg_ParseTupleAndKeywords(args, kwargs, "OiO", keywords, &points, &bits, &order))
+        return NULL;
+    held_buffers held = {.count = 0};
+    Py_ssize_t coordinates, count;
+    void *xyz, *out;
+    if (!hold(&held, points, 8, false, "d", "points", &coordinates, &xyz) ||
+        !hold(&held, order, 8, true, "ql", "order", &count, &out))
+        goto failed;
+    if (coordinates != 3 * count) {
+        PyErr_Format(PyExc_ValueError, "spatial_order: points must hold 3 coordinates per order item (%zd for %zd)",
+                     coordinates, count);
+        goto failed;
+    }
+    r1_status s;
+    Py_BEGIN_ALLOW_THREADS
+    s = r1_spatial_order((size_t)count, xyz, bits, out);
+    Py_END_ALLOW_THREADS
+    if (s == R1_EINVAL) {
+        PyErr_Format(PyExc_ValueError, "spatial_order: bits must be in 1..21 (got %d), and every coordinate "
+                     "and each axis's extent finite",
+                     bits);
+        goto failed;
+    }
+    if (s != R1_OK) {
+        raise_status(self, s, "spatial_order", NULL);
+        goto failed;
+    }
+    release_held(&held);
+    Py_RETURN_NONE;
+failed:
+    release_held(&held);
+    return NULL;
+}
+
+/* area_place(cumulative, area, order, last, corners, points, triangle, bary, xyz=None) */
+static PyObject *py_area_place(PyObject *self, PyObject *args, PyObject *kwargs)
+{
+    static char *keywords[] = {"cumulative", "area", "order", "last", "corners", "points", "triangle", "bary",
+                               "xyz", NULL};
+    PyObject *cumulative, *area, *order, *corners, *points, *triangle, *bary, *xyz = Py_None;
+    Py_ssize_t last;
+    if (!PyArg_ParseTupleAndKeywords(args, kwargs, "OOOnOOOO|O", keywords, &cumulative, &area, &order, &last,
+                                     &corners, &points, &triangle, &bary, &xyz))
+        return NULL;
+    held_buffers held = {.count = 0};
+    Py_ssize_t triangles, areas, orders, corner_count, coordinates, placed, bary_count, xyz_count = 0;
+    void *cv, *av, *ov, *kv, *pv, *tv, *bv, *xv = NULL;
+    if (!hold(&held, cumulative, 8, false, "d", "cumulative", &triangles, &cv) ||
+        !hold(&held, area, 8, false, "d", "area", &areas, &av) ||
+        !hold(&held, order, 8, false, "ql", "order", &orders, &ov) ||
+        !hold(&held, corners, 8, false, "d", "corners", &corner_count, &kv) ||
+        !hold(&held, points, 8, false, "d", "points", &coordinates, &pv) ||
+        !hold(&held, triangle, 8, true, "ql", "triangle", &placed, &tv) ||
+        !hold(&held, bary, 8, true, "d", "bary", &bary_count, &bv) ||
+        (xyz != Py_None && !hold(&held, xyz, 8, true, "d", "xyz", &xyz_count, &xv)))
+        goto failed;
+    if (areas != triangles || orders != triangles || corner_count != 9 * triangles || coordinates != 2 * placed ||
+        bary_count != 3 * placed || (xv && xyz_count != 3 * placed)) {
+        PyErr_Format(PyExc_ValueError, "area_place: area and order must hold 1 and corners 9 items per cumulative "
+                     "item (%zd, %zd and %zd for %zd), points 2, bary 3 and xyz 3 per triangle item (%zd, %zd and "
+                     "%zd for %zd)", areas, orders, corner_count, triangles, coordinates, bary_count, xyz_count,
+                     placed);
+        goto failed;
+    }
+    r1_status s;
+    Py_BEGIN_ALLOW_THREADS
+    s = r1_area_place((size_t)triangles, cv, av, ov, last < 0 ? (size_t)triangles : (size_t)last, kv,
+                      (size_t)placed, pv, tv, bv, xv);
+    Py_END_ALLOW_THREADS
+    if (s == R1_EINVAL) {
+        PyErr_Format(PyExc_ValueError, "area_place: there must be a triangle, last (%zd) in 0..%zd with area > 0, "
+                     "and every order item in 0..%zd", last, triangles - 1, triangles - 1);
+        goto failed;
+    }
+    if (s != R1_OK) {
+        raise_status(self, s, "area_place", NULL);
+        goto failed;
+    }
+    release_held(&held);
+    Py_RETURN_NONE;
+failed:
+    release_held(&held);
+    return NULL;
+}
+
 /* dart_throw(positions, visit, radius, taken, first=None, control=None) */
 static PyObject *py_dart_throw(PyObject *self, PyObject *args, PyObject *kwargs)
 {
@@ -1032,6 +1145,11 @@ static PyMethodDef methods[] = {
     {"uv_locate", (PyCFunction)(void (*)(void))py_uv_locate, METH_VARARGS | METH_KEYWORDS,
      "uv_locate(params, cells, side_u, side_v, frame, queries, tolerance, found, bary): found[i] = the first "
      "triangle of point i's grid cell that holds it, or -1; bary[i] its barycentrics there"},
+    {"spatial_order", (PyCFunction)(void (*)(void))py_spatial_order, METH_VARARGS | METH_KEYWORDS,
+     "spatial_order(points, bits, order): order = the points' indices along a Z-order curve, ties by index"},
+    {"area_place", (PyCFunction)(void (*)(void))py_area_place, METH_VARARGS | METH_KEYWORDS,
+     "area_place(cumulative, area, order, last, corners, points, triangle, bary, xyz=None): each point's "
+     "triangle, barycentrics and (unless xyz is None) position, placed by area"},
     {NULL, NULL, 0, NULL},
 };
 

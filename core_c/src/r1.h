@@ -239,4 +239,27 @@ r1_status r1_uv_locate(size_t triangles, const double *params, const r1_i64 *cel
                        r1_i64 side_v, const double frame[4], size_t queries, const double *uv,
                        double tolerance, r1_i64 *found, double *bary);
 
+/* ---- spatial_order.c: points along a Z-order curve (floats: output coordinates) ---- */
+/* order: the indices 0..count-1 of the points xyz (count × 3) along a Z-order
+ * curve over their bounding box, ties by index: point i's cell on axis a is
+ * floor(((p - lo) / (hi - lo)) · (2^bits - 1)) (an extent of 0 counts as 1),
+ * its code the cells' bits interleaved (bit b of axis a at bit 3b + a).
+ * R1_EINVAL: bits outside 1..21, a coordinate or an axis's extent hi - lo
+ * not finite. */
+r1_status r1_spatial_order(size_t count, const double *xyz, int bits, r1_i64 *order);
+
+/* ---- area_place.c: points placed by area (floats: output coordinates) ---- */
+/* Point i = (x, y) of points (count × 2) goes to triangle order[k], k the
+ * first with cumulative[k] > x·cumulative[T - 1] (at most last), at the
+ * barycentrics of Heitz's square-to-triangle map of (u, y), u = (x·C - C[k-1])
+ * / area[k] clipped to [0, 1): triangle[i], bary[3i ..] and, unless xyz is
+ * NULL, xyz[3i ..] = b0·c0 + b1·c1 + b2·c2 from corners (9 per triangle).
+ * cumulative, area and corners are in the curve's order: entry k is triangle
+ * order[k].
+ * R1_EINVAL: no triangles, last out of range or with no area, an order
+ * entry out of 0..T-1. */
+r1_status r1_area_place(size_t triangles, const double *cumulative, const double *area, const r1_i64 *order,
+                        size_t last, const double *corners, size_t count, const double *points,
+                        r1_i64 *triangle, double *bary, double *xyz);
+
 #endif

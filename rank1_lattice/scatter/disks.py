@@ -36,7 +36,6 @@ from .. import core
 from ..errors import Cancelled
 from .pairs import close_pairs
 from .sorting import sort_by_key
-from .spatial import spatial_order
 
 POOL = 16                 # darts per point
 TRIES = 12               # throws per level while searching the radius
@@ -219,7 +218,7 @@ def nested_disks(positions, count, area, nested=True, stages=None):
     (the caller's Stages of a Control, or None) sees the progress."""
     stages = stages or Stages(None)
     positions = np.ascontiguousarray(positions, dtype=np.float64)
-    curve = spatial_order(positions, bits=SWEEP_BITS)
+    curve = core.spatial_order(positions, SWEEP_BITS)
     stages.end("curve")
     nothing = np.zeros(len(positions), bool)
     if not nested or count < 2:

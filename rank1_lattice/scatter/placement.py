@@ -33,16 +33,17 @@ import dataclasses
 
 import numpy as np
 
+from .. import core
 from ..errors import ParameterError
 from ..limits import check_allocation
 from . import disks, seams
-from .spatial import spatial_order
 from .threads import in_parts
 from .uv_grid import UVGrid
 
 NORMALS = ("FACE", "SMOOTH")
 DOMAINS = ("UNIT", "BOUNDS")
 MAX_REPEAT = 64
+CENTROID_BITS = 10              # Z-order cells per axis for the triangles' centroids: 2^10
 BYTES_PER_POINT = 8 * 30        # the float64 and int64 arrays per placed point, at their peak
 LOST_OUTSIDE = "outside the UV islands"
 LOST_SEAM = "closer than half the spacing to a point across a UV seam"
@@ -188,47 +189,61 @@ def _area_in_domain(surface, usable, lo, hi):
     return float(surface.face_normals()[1][inside].sum()) or float(surface.face_normals()[1].sum())
 
 
-def square_to_triangle(u, v):
-    """Heitz's area-preserving map of the unit square onto barycentrics (b0, b1, b2)."""
-    upper = v > u
-    b0 = np.where(upper, 0.5 * u, u - 0.5 * v)
-    b1 = np.where(upper, v - 0.5 * u, 0.5 * v)
-    return np.stack([b0, b1, 1.0 - b0 - b1], axis=1)
+def _area_table(surface):
+    """(order, area, cumulative, last, corners): the triangles along a Z-order curve through
+    their centroids, their areas in that order and the running sums, the last with area,
+    and their corners in that order (a point's triangle is then read where its area is)."""
+    _, area_by_index = surface.face_normals()
+    order = core.spatial_order(surface.corners.mean(axis=1), CENTROID_BITS)
+    area = area_by_index[order]
+    return order, area, np.cumsum(area), int(np.flatnonzero(area > 0)[-1]), surface.corners.take(order, axis=0)
+
+
+def area_barycentrics(surface, points, positions=True):
+    """(triangle, barycentrics, positions or None) of unit-square points placed by area (see
+    the module text): the C core's map (core.area_place), in parts on several CPUs; the
+    table is computed once per surface."""
+    order, area, cumulative, last, corners = surface.computed("area table", _area_table)
+    triangle, bary = np.empty(len(points), np.int64), np.empty((len(points), 3))
+    xyz = np.empty((len(points), 3)) if positions else None
+
+    def part(start, stop):
+        core.area_place(cumulative, area, order, last, corners, points[start:stop], positions,
+                        (triangle[start:stop], bary[start:stop], None if xyz is None else xyz[start:stop]))
+    in_parts(part, len(points))
+    return triangle, bary, xyz
+
+
+def _area_uv(surface, triangle, bary, points):
+    """The mesh's UV at the placed points, or the unit-square points where it has none."""
+    if surface.uv is None:
+        return points.copy()
+    return np.einsum("nk,nkj->nj", bary, surface.uv[triangle])
 
 
 def scatter_area(surface, unit_points, normals="FACE"):
     """Place (N, 2) unit-square points uniformly by surface area (see the module text)."""
     _check_choice(normals, NORMALS, "normals")
-    points = np.asarray(unit_points, dtype=np.float64)
+    points = np.ascontiguousarray(unit_points, dtype=np.float64)
     check_budget(len(points))
-    _, area_by_index = surface.face_normals()
-    order = spatial_order(surface.corners.mean(axis=1))
-    area = area_by_index[order]
-    cumulative = np.cumsum(area)
-    total_area = cumulative[-1]
-    target = points[:, 0] * total_area
-    # side='right': the first triangle whose interval [C_{t-1}, C_t) holds the target; never a zero-area one.
-    last = int(np.flatnonzero(area > 0)[-1])     # rounding may put x·A at the very end
-    triangle = np.minimum(np.searchsorted(cumulative, target, side="right"), last)
-    below = np.where(triangle > 0, cumulative[triangle - 1], 0.0)
-    u = np.clip((target - below) / area[triangle], 0.0, np.nextafter(1.0, 0.0))
-    bary = square_to_triangle(u, points[:, 1])
-    triangle = order[triangle]
-    if surface.uv is not None:
-        uv = np.einsum("nk,nkj->nj", bary, surface.uv[triangle])
-    else:
-        uv = points.copy()
-    return _finish(surface, triangle, bary, np.arange(len(points)), len(points), uv, "AREA", normals,
-                   int((area_by_index <= 0).sum()))
+    triangle, bary, positions = area_barycentrics(surface, points)
+    return _finish(surface, triangle, bary, np.arange(len(points)), len(points), _area_uv(surface, triangle, bary, points),
+                   "AREA", normals, int((surface.face_normals()[1] <= 0).sum()), positions=positions)
 
 
 def scatter_area_even(surface, pool_points, count, nested=True, normals="FACE", control=None):
     """`count` of the (POOL·count, 2) sequence points `pool_points`, placed by area, kept as
     nested maximal Poisson-disk sets (disks.py) and put in their progressive order; the
-    throws stop on `control`'s cancel, and it sees the progress (disks.Stages)."""
+    throws stop on `control`'s cancel, and it sees the progress (disks.Stages).  Only the
+    pool's positions are computed; the kept points get their normals and UVs."""
+    _check_choice(normals, NORMALS, "normals")
     stages = disks.Stages(control)
-    pool = scatter_area(surface, pool_points, normals)
+    points = np.ascontiguousarray(pool_points, dtype=np.float64)
+    check_budget(len(points))
+    triangle, bary, positions = area_barycentrics(surface, points)
     stages.end("placed")
-    area = float(surface.face_normals()[1].sum())
-    order = disks.nested_disks(pool.positions, count, area, nested, stages)
-    return dataclasses.replace(subset(pool, order), index=np.arange(count), total=count)
+    _, area_by_index = surface.face_normals()
+    order = disks.nested_disks(positions, count, float(area_by_index.sum()), nested, stages)
+    triangle, bary = triangle.take(order), bary.take(order, axis=0)
+    return _finish(surface, triangle, bary, np.arange(count), count, _area_uv(surface, triangle, bary, points[order]),
+                   "AREA", normals, int((area_by_index <= 0).sum()), positions=positions.take(order, axis=0))

@@ -1,7 +1,6 @@
-"""An order of 3D points along a Z-order (Morton) curve, which keeps points that are
-near each other near in the order (the Area table's triangles, the even spread's darts)."""
+"""The Z-order curve as numpy computed it before the core did (core.spatial_order): the
+reference tests/test_core_placement.py compares core.spatial_order with."""
 import numpy as np
-
 
 # (shift, mask) steps that move bit b of a 21-bit value to bit 3b
 SPREAD_STEPS = ((32, 0x1F00000000FFFF), (16, 0x1F0000FF0000FF), (8, 0x100F00F00F00F00F),
@@ -18,8 +17,6 @@ def spread_bits(values):
 
 
 def spatial_order(points, bits=10):
-    """Indices of `points` (N, 3) along a Z-order curve over their bounding box, ties by
-    index (bits <= 21 per axis)."""
     lo, hi = points.min(axis=0), points.max(axis=0)
     cells = np.floor((points - lo) / np.where(hi > lo, hi - lo, 1) * ((1 << bits) - 1)).astype(np.int64)
     code = spread_bits(cells[:, 0])
