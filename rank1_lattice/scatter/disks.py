@@ -13,9 +13,10 @@ throws along a Z-order curve through the darts: the taken points grow as a
 front and pack nearly hexagonally.
 
 Levels make the order progressive (a sequence).  The first half, count//2
-points, is thrown first and on its own from the first POOL·count//2 darts,
-along the curve, so it packs as closely as one level does; then the whole
-count is thrown around it (the half taken first), along the curve too.  The
+points, is thrown first and on its own from the whole pool (twice the darts
+a point that the whole count has), along the curve, so it packs as closely
+as one level does; then the whole count is thrown around it (the half taken
+first), along the curve too.  The
 coarser levels, count//4, count//8, ... 1, are each a disk set of the level
 above it, thrown in pool order.  Each throw's radius is searched to the
 largest that still gives its count, and the few points too many go by
@@ -45,9 +46,9 @@ SURPLUS = 0.003          # the search stops once the throw is at most this much 
 
 
 SPREADING = "scatter: spreading"        # a Control's `what` while a spread reports on it
-# The share of the spread's time in each stage (200,000 points on one CPU): the pool's
+# Where each stage ends, as a share of the spread's time (a 200,000-point sequence on two CPUs): the pool's
 # placement, its curve, the first half's throws, the whole count's, the coarser levels.
-STAGE_ENDS = {"placed": 0.25, "curve": 0.35, "half": 0.6, "all": 0.95, "levels": 1.0}
+STAGE_ENDS = {"placed": 0.1, "curve": 0.17, "half": 0.45, "all": 0.9, "levels": 1.0}
 
 
 class Stages:
@@ -226,13 +227,10 @@ def nested_disks(positions, count, area, nested=True, stages=None):
         stages.end("all")
         stages.end("levels")
         return chosen
-    # the first half, unconstrained, from its own prefix of the pool; then the rest
-    # around it; both along the curve
+    # the first half, unconstrained, from the whole pool (2·POOL darts a point); then the
+    # rest around it; both along the curve
     half = count // 2
-    darts = min(len(positions), POOL * half)
-    first = nothing.copy()
-    first[:darts] = _exact_level(positions[:darts], half, area, nothing[:darts], curve[curve < darts], stages,
-                                 "half")
+    first = _exact_level(positions, half, area, nothing, curve, stages, "half")
     stages.end("half")
     chosen = _exact_level(positions, count, area, first, curve, stages, "all")
     stages.end("all")
