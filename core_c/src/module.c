@@ -433,69 +433,6 @@ static bool get_array(PyObject *obj, Py_buffer *view, Py_ssize_t itemsize, bool 
     return true;
 }
 
-/* uv_locate(params, cells, side_u, side_v, frame, queries, tolerance, found, bary) */
-static PyObject *py_uv_locate(PyObject *self, PyObject *args, PyObject *kwargs)
-{
-    static char *keywords[] = {"params", "cells", "side_u", "side_v", "frame", "queries", "tolerance", "found",
-                               "bary", NULL};
-    PyObject *params, *cells, *frame, *queries, *found, *bary;
-    long long side_u, side_v;
-    double tolerance;
-    Py_buffer pv, cv, fv, qv, ov, bv;
-    Py_ssize_t param_count, cell_count, frame_count, coordinates, found_count, bary_count;
-    if (!PyArg_ParseTupleAndKeywords(args, kwargs, "OOLLOOdOO", keywords, &params, &cells, &side_u, &side_v,
-                                     &frame, &queries, &tolerance, &found, &bary))
-        return NULL;
-    bool ok = false;
-    if (!get_array(params, &pv, 8, false, "d", "params", &param_count))
-        return NULL;
-    if (!get_array(cells, &cv, 8, false, "ql", "cells", &cell_count))
-        goto params_held;
-    if (!get_array(frame, &fv, 8, false, "d", "frame", &frame_count))
-        goto cells_held;
-    if (!get_array(queries, &qv, 8, false, "d", "queries", &coordinates))
-        goto frame_held;
-    if (!get_array(found, &ov, 8, true, "ql", "found", &found_count))
-        goto queries_held;
-    if (!get_array(bary, &bv, 8, true, "d", "bary", &bary_count))
-        goto found_held;
-    Py_ssize_t triangles = param_count / 6;
-    if (param_count % 6 || cell_count != 4 * triangles || frame_count != 4 || coordinates != 2 * found_count ||
-        bary_count != 3 * found_count) {
-        PyErr_Format(PyExc_ValueError, "uv_locate: params must hold 6 and cells 4 items per triangle (%zd and %zd "
-                     "items), frame 4 (%zd), queries 2 and bary 3 per found item (%zd, %zd and %zd)", param_count,
-                     cell_count, frame_count, coordinates, bary_count, found_count);
-        goto bary_held;
-    }
-    r1_status s;
-    Py_BEGIN_ALLOW_THREADS
-    s = r1_uv_locate((size_t)triangles, pv.buf, cv.buf, side_u, side_v, fv.buf, (size_t)found_count, qv.buf,
-                     tolerance, ov.buf, bv.buf);
-    Py_END_ALLOW_THREADS
-    if (s == R1_EINVAL)
-        PyErr_Format(PyExc_ValueError, "uv_locate: the grid must have 1..2^26 cells (got %lld x %lld), every "
-                     "triangle's cells inside it and in order, fewer than 2^31 - 1 triangles, and a finite "
-                     "tolerance >= 0", side_u, side_v);
-    else if (s != R1_OK)
-        raise_status(self, s, "uv_locate", NULL);
-    ok = s == R1_OK;
-bary_held:
-    PyBuffer_Release(&bv);
-found_held:
-    PyBuffer_Release(&ov);
-queries_held:
-    PyBuffer_Release(&qv);
-frame_held:
-    PyBuffer_Release(&fv);
-cells_held:
-    PyBuffer_Release(&cv);
-params_held:
-    PyBuffer_Release(&pv);
-    if (!ok)
-        return NULL;
-    Py_RETURN_NONE;
-}
-
 /* Buffers taken one after another and released together: hold() takes one
  * more (see get_array), release_held() lets every one go. */
 typedef struct {
@@ -516,6 +453,56 @@ static void release_held(held_buffers *held)
 {
     while (held->count > 0)
         PyBuffer_Release(&held->view[--held->count]);
+}
+
+/* uv_locate(params, cells, side_u, side_v, frame, queries, tolerance, found, bary) */
+static PyObject *py_uv_locate(PyObject *self, PyObject *args, PyObject *kwargs)
+{
+    static char *keywords[] = {"params", "cells", "side_u", "side_v", "frame", "queries", "tolerance", "found",
+                               "bary", NULL};
+    PyObject *params, *cells, *frame, *queries, *found, *bary;
+    long long side_u, side_v;
+    double tolerance;
+    if (!PyArg_ParseTupleAndKeywords(args, kwargs, "OOLLOOdOO", keywords, &params, &cells, &side_u, &side_v,
+                                     &frame, &queries, &tolerance, &found, &bary))
+        return NULL;
+    held_buffers held = {.count = 0};
+    Py_ssize_t param_count, cell_count, frame_count, coordinates, found_count, bary_count;
+    void *pv, *cv, *fv, *qv, *ov, *bv;
+    if (!hold(&held, params, 8, false, "d", "params", &param_count, &pv) ||
+        !hold(&held, cells, 8, false, "ql", "cells", &cell_count, &cv) ||
+        !hold(&held, frame, 8, false, "d", "frame", &frame_count, &fv) ||
+        !hold(&held, queries, 8, false, "d", "queries", &coordinates, &qv) ||
+        !hold(&held, found, 8, true, "ql", "found", &found_count, &ov) ||
+        !hold(&held, bary, 8, true, "d", "bary", &bary_count, &bv))
+        goto failed;
+    Py_ssize_t triangles = param_count / 6;
+    if (param_count % 6 || cell_count != 4 * triangles || frame_count != 4 || coordinates != 2 * found_count ||
+        bary_count != 3 * found_count) {
+        PyErr_Format(PyExc_ValueError, "uv_locate: params must hold 6 and cells 4 items per triangle (%zd and %zd "
+                     "items), frame 4 (%zd), queries 2 and bary 3 per found item (%zd, %zd and %zd)", param_count,
+                     cell_count, frame_count, coordinates, bary_count, found_count);
+        goto failed;
+    }
+    r1_status s;
+    Py_BEGIN_ALLOW_THREADS
+    s = r1_uv_locate((size_t)triangles, pv, cv, side_u, side_v, fv, (size_t)found_count, qv, tolerance, ov, bv);
+    Py_END_ALLOW_THREADS
+    if (s == R1_EINVAL) {
+        PyErr_Format(PyExc_ValueError, "uv_locate: the grid must have 1..2^26 cells (got %lld x %lld), every "
+                     "triangle's cells inside it and in order, fewer than 2^31 - 1 triangles, and a finite "
+                     "tolerance >= 0", side_u, side_v);
+        goto failed;
+    }
+    if (s != R1_OK) {
+        raise_status(self, s, "uv_locate", NULL);
+        goto failed;
+    }
+    release_held(&held);
+    Py_RETURN_NONE;
+failed:
+    release_held(&held);
+    return NULL;
 }
 
 /* spatial_order(points, bits, order) */
@@ -615,63 +602,57 @@ static PyObject *py_dart_throw(PyObject *self, PyObject *args, PyObject *kwargs)
     static char *keywords[] = {"positions", "visit", "radius", "taken", "first", "control", NULL};
     PyObject *positions, *visit, *taken, *first = Py_None, *control_obj = Py_None;
     double radius;
-    Py_buffer pv, vv, tv, fv;
-    Py_ssize_t coordinates, visits, taken_count, first_count;
     if (!PyArg_ParseTupleAndKeywords(args, kwargs, "OOdO|OO", keywords, &positions, &visit, &radius, &taken,
                                      &first, &control_obj))
         return NULL;
-    if (!get_array(positions, &pv, 8, false, "d", "positions", &coordinates))
-        return NULL;
+    held_buffers held = {.count = 0};
+    Py_ssize_t coordinates, visits, taken_count, first_count;
+    void *pv, *vv, *tv, *fv = NULL;
+    if (!hold(&held, positions, 8, false, "d", "positions", &coordinates, &pv))
+        goto failed;
     Py_ssize_t count = coordinates / 3;
-    bool ok = false;
     if (coordinates % 3 != 0) {
         PyErr_Format(PyExc_ValueError, "positions must hold count x 3 coordinates, got %zd", coordinates);
-        goto positions_held;
+        goto failed;
     }
-    if (!get_array(visit, &vv, 8, false, "ql", "visit", &visits))
-        goto positions_held;
-    if (!get_array(taken, &tv, 1, true, "?Bb", "taken", &taken_count))
-        goto visit_held;
+    if (!hold(&held, visit, 8, false, "ql", "visit", &visits, &vv) ||
+        !hold(&held, taken, 1, true, "?Bb", "taken", &taken_count, &tv))
+        goto failed;
     if (taken_count != count) {
         PyErr_Format(PyExc_ValueError, "taken must have count = %zd items, got %zd", count, taken_count);
-        goto taken_held;
+        goto failed;
     }
     if (first != Py_None) {
-        if (!get_array(first, &fv, 1, false, "?Bb", "first", &first_count))
-            goto taken_held;
+        if (!hold(&held, first, 1, false, "?Bb", "first", &first_count, &fv))
+            goto failed;
         if (first_count != count) {
             PyErr_Format(PyExc_ValueError, "first must have count = %zd items, got %zd", count, first_count);
-            goto first_held;
+            goto failed;
         }
     }
-    control_hold hold;
+    control_hold hold_c;
     r1_control control;
-    if (!get_control(control_obj, &hold, &control))
-        goto first_held;
+    if (!get_control(control_obj, &hold_c, &control))
+        goto failed;
     r1_status s;
     Py_BEGIN_ALLOW_THREADS
-    s = r1_dart_throw((size_t)count, pv.buf, vv.buf, (size_t)visits, first != Py_None ? fv.buf : NULL, radius,
-                      control, tv.buf);
+    s = r1_dart_throw((size_t)count, pv, vv, (size_t)visits, fv, radius, control, tv);
     Py_END_ALLOW_THREADS
-    release_control(&hold);
-    if (s == R1_EINVAL)
+    release_control(&hold_c);
+    if (s == R1_EINVAL) {
         PyErr_Format(PyExc_ValueError, "dart_throw: radius must be finite and > 0, every visit in 0..%zd, and the "
                      "darts fewer than 2^31 - 1, finite and at most 2^25 - 4 radii across on each axis", count - 1);
-    else if (s != R1_OK)
+        goto failed;
+    }
+    if (s != R1_OK) {
         raise_status(self, s, "dart_throw", NULL);
-    ok = s == R1_OK;
-first_held:
-    if (first != Py_None)
-        PyBuffer_Release(&fv);
-taken_held:
-    PyBuffer_Release(&tv);
-visit_held:
-    PyBuffer_Release(&vv);
-positions_held:
-    PyBuffer_Release(&pv);
-    if (!ok)
-        return NULL;
+        goto failed;
+    }
+    release_held(&held);
     Py_RETURN_NONE;
+failed:
+    release_held(&held);
+    return NULL;
 }
 
 /* A C-contiguous buffer of `count` 8-byte items of one of the formats

@@ -27,8 +27,8 @@ PLACEMENTS = ("UV", "AREA")
 SPREADS = ("EVEN", "DIRECT")
 MAX_COUNT = MAX_N
 EXACT_TRIES = 6             # scaled lattices tried for an exact UV count
-# The even Area spread takes about 25 µs a point (5-6 s at 200,000 on one CPU,
-# docs/scatter.md) and about 200 bytes a pool dart; from the menu it runs in a worker
+# The even Area spread takes about 20 µs a point (4-7 s at 200,000 on two CPUs,
+# docs/scatter.md) and about 160 bytes a pool dart; from the menu it runs in a worker
 # thread (Esc cancels), but a redo or a script waits for it.  Above this count it is
 # refused with the way out (DIRECT), not started.
 MAX_EVEN_COUNT = 200_000

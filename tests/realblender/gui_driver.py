@@ -357,7 +357,8 @@ def scatter_even_in_background():
     with override('VIEW_3D'):
         started = bpy.ops.rank1.scatter('INVOKE_DEFAULT', True, placement='AREA', spread='EVEN', count=200000)
     result("scatter_even_runs_modal", started == {'RUNNING_MODAL'}, str(started))
-    yield until(lambda: spreading() and (job("rank1.scatter") is None or job("rank1.scatter").fraction > 0.2), 60)
+    # past the pool's placement (disks.STAGE_ENDS), so most of the spread is still ahead for Esc
+    yield until(lambda: spreading() and (job("rank1.scatter") is None or job("rank1.scatter").fraction > 0.05), 60)
     running = job("rank1.scatter")
     first = running.fraction if running else 0.0
     yield until(lambda: job("rank1.scatter") is None or job("rank1.scatter").fraction > first, 30)
