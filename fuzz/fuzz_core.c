@@ -1469,28 +1469,12 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     large = input_is_large(data, size);
     TRACE("entry %d, %s input", size ? data[0] : 0, large ? "large" : "small");
     uint64_t entry = take_bytes(&in, 1);
-    if (entry == 255) {          /* bytes no older seed uses, so the seeds keep their entry points */
-        fuzz_exact_fast(&in);
-        return 0;
-    }
-    if (entry == 254) {
-        fuzz_batch(&in);
-        return 0;
-    }
-    if (entry == 253) {
-        fuzz_darts(&in);
-        return 0;
-    }
-    if (entry == 252) {
-        fuzz_uv_locate(&in);
-        return 0;
-    }
-    if (entry == 251) {
-        fuzz_area_place(&in);
-        return 0;
-    }
-    if (entry == 250) {
-        fuzz_spatial_order(&in);
+    /* bytes 250..255: entries added later, on bytes no older seed uses, so the seeds
+     * keep their entry points */
+    static void (*const added[])(input *) = {fuzz_spatial_order, fuzz_area_place, fuzz_uv_locate, fuzz_darts,
+                                             fuzz_batch, fuzz_exact_fast};
+    if (entry >= 250) {
+        added[entry - 250](&in);
         return 0;
     }
     switch (entry % 15) {

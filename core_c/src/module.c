@@ -455,6 +455,19 @@ static void release_held(held_buffers *held)
         PyBuffer_Release(&held->view[--held->count]);
 }
 
+/* The end of a call over held buffers: they are released; None for R1_OK, else
+ * NULL with the error set (the caller's message for R1_EINVAL, raise_status's
+ * for the others). */
+static PyObject *held_result(PyObject *self, held_buffers *held, r1_status s, const char *what)
+{
+    release_held(held);
+    if (s == R1_OK)
+        Py_RETURN_NONE;
+    if (s != R1_EINVAL)
+        raise_status(self, s, what, NULL);
+    return NULL;
+}
+
 /* uv_locate(params, cells, side_u, side_v, frame, queries, tolerance, found, bary) */
 static PyObject *py_uv_locate(PyObject *self, PyObject *args, PyObject *kwargs)
 {
@@ -488,18 +501,11 @@ static PyObject *py_uv_locate(PyObject *self, PyObject *args, PyObject *kwargs)
     Py_BEGIN_ALLOW_THREADS
     s = r1_uv_locate((size_t)triangles, pv, cv, side_u, side_v, fv, (size_t)found_count, qv, tolerance, ov, bv);
     Py_END_ALLOW_THREADS
-    if (s == R1_EINVAL) {
+    if (s == R1_EINVAL)
         PyErr_Format(PyExc_ValueError, "uv_locate: the grid must have 1..2^26 cells (got %lld x %lld), every "
                      "triangle's cells inside it and in order, fewer than 2^31 - 1 triangles, and a finite "
                      "tolerance >= 0", side_u, side_v);
-        goto failed;
-    }
-    if (s != R1_OK) {
-        raise_status(self, s, "uv_locate", NULL);
-        goto failed;
-    }
-    release_held(&held);
-    Py_RETURN_NONE;
+    return held_result(self, &held, s, "uv_locate");
 failed:
     release_held(&held);
     return NULL;
@@ -528,18 +534,10 @@ static PyObject *py_spatial_order(PyObject *self, PyObject *args, PyObject *kwar
     Py_BEGIN_ALLOW_THREADS
     s = r1_spatial_order((size_t)count, xyz, bits, out);
     Py_END_ALLOW_THREADS
-    if (s == R1_EINVAL) {
+    if (s == R1_EINVAL)
         PyErr_Format(PyExc_ValueError, "spatial_order: bits must be in 1..21 (got %d), and every coordinate "
-                     "and each axis's extent finite",
-                     bits);
-        goto failed;
-    }
-    if (s != R1_OK) {
-        raise_status(self, s, "spatial_order", NULL);
-        goto failed;
-    }
-    release_held(&held);
-    Py_RETURN_NONE;
+                     "and each axis's extent finite", bits);
+    return held_result(self, &held, s, "spatial_order");
 failed:
     release_held(&held);
     return NULL;
@@ -580,17 +578,10 @@ static PyObject *py_area_place(PyObject *self, PyObject *args, PyObject *kwargs)
     s = r1_area_place((size_t)triangles, cv, av, ov, last < 0 ? (size_t)triangles : (size_t)last, kv,
                       (size_t)placed, pv, tv, bv, xv);
     Py_END_ALLOW_THREADS
-    if (s == R1_EINVAL) {
+    if (s == R1_EINVAL)
         PyErr_Format(PyExc_ValueError, "area_place: there must be a triangle, last (%zd) in 0..%zd with area > 0, "
                      "and every order item in 0..%zd", last, triangles - 1, triangles - 1);
-        goto failed;
-    }
-    if (s != R1_OK) {
-        raise_status(self, s, "area_place", NULL);
-        goto failed;
-    }
-    release_held(&held);
-    Py_RETURN_NONE;
+    return held_result(self, &held, s, "area_place");
 failed:
     release_held(&held);
     return NULL;
@@ -639,17 +630,10 @@ static PyObject *py_dart_throw(PyObject *self, PyObject *args, PyObject *kwargs)
     s = r1_dart_throw((size_t)count, pv, vv, (size_t)visits, fv, radius, control, tv);
     Py_END_ALLOW_THREADS
     release_control(&hold_c);
-    if (s == R1_EINVAL) {
+    if (s == R1_EINVAL)
         PyErr_Format(PyExc_ValueError, "dart_throw: radius must be finite and > 0, every visit in 0..%zd, and the "
                      "darts fewer than 2^31 - 1, finite and at most 2^25 - 4 radii across on each axis", count - 1);
-        goto failed;
-    }
-    if (s != R1_OK) {
-        raise_status(self, s, "dart_throw", NULL);
-        goto failed;
-    }
-    release_held(&held);
-    Py_RETURN_NONE;
+    return held_result(self, &held, s, "dart_throw");
 failed:
     release_held(&held);
     return NULL;
