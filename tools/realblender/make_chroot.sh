@@ -59,10 +59,12 @@ emulate() {
     update-binfmts --enable $qemu >>"$LOG" 2>&1
     [ "$(head -1 /proc/sys/fs/binfmt_misc/$qemu 2>/dev/null)" = enabled ] || fail "update-binfmts --enable $qemu did not register it"
 }
+# the log's folder first: on a fresh machine nothing has made it, and emulate's host
+# install writes the log before the chroot is begun
+mkdir -p "$(dirname "$ROOT")" 2>/dev/null || fail "cannot create $(dirname "$ROOT")"
 [ -z "$ARCH" ] || emulate
 complete && exit 0
 [ "$(id -u)" = 0 ] || fail "needs root (debootstrap, chroot and bind mounts)"
-mkdir -p "$(dirname "$ROOT")" 2>/dev/null || fail "cannot create $(dirname "$ROOT")"
 command -v debootstrap >/dev/null || host_install debootstrap
 exec 9>"$ROOT.lock" && flock 9 || fail "cannot lock $ROOT.lock"
 complete && exit 0                                # made while we waited for the lock
