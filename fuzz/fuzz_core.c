@@ -1195,20 +1195,6 @@ static void fuzz_spatial_order(input *in)
         xyz[i] = on_grid ? 0.125 * (double)take_range(in, -8, 8) : take_double(in);
         finite &= isfinite(xyz[i]) != 0;
     }
-    r1_status s = r1_spatial_order(count, xyz, bits, order);
-    for (int a = 0; a < 3 && finite && count; a++) {
-        double lo = xyz[a], hi = xyz[a];
-        for (size_t i = 0; i < count; i++) {
-            lo = fmin(lo, xyz[3 * i + a]);
-            hi = fmax(hi, xyz[3 * i + a]);
-        }
-        finite &= isfinite(hi - lo) != 0;
-    }
-    if (bits < 1 || bits > 21 || !finite) {
-        CHECK(s == R1_EINVAL);
-        goto done;
-    }
-    CHECK(s == R1_OK);
     double lo[3], hi[3];
     for (int a = 0; a < 3; a++) {
         lo[a] = INFINITY, hi[a] = -INFINITY;
@@ -1216,7 +1202,14 @@ static void fuzz_spatial_order(input *in)
             lo[a] = fmin(lo[a], xyz[3 * i + a]);
             hi[a] = fmax(hi[a], xyz[3 * i + a]);
         }
+        finite &= count == 0 || isfinite(hi[a] - lo[a]) != 0;
     }
+    r1_status s = r1_spatial_order(count, xyz, bits, order);
+    if (bits < 1 || bits > 21 || !finite) {
+        CHECK(s == R1_EINVAL);
+        goto done;
+    }
+    CHECK(s == R1_OK);
     for (size_t i = 0; i < count; i++) {
         code[i] = 0;
         for (int a = 0; a < 3; a++) {

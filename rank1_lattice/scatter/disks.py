@@ -16,9 +16,8 @@ Levels make the order progressive (a sequence).  The first half, count//2
 points, is thrown first and on its own from the whole pool (twice the darts
 a point that the whole count has), along the curve, so it packs as closely
 as one level does; then the whole count is thrown around it (the half taken
-first), along the curve too.  The
-coarser levels, count//4, count//8, ... 1, are each a disk set of the level
-above it, thrown in pool order.  Each throw's radius is searched to the
+first), along the curve too.  The coarser levels, count//4, count//8, ... 1,
+are each a disk set of the level above it, thrown in pool order.  Each throw's radius is searched to the
 largest that still gives its count, and the few points too many go by
 weighted sample elimination (Yuksel 2015: the one whose weight
 Σ (1 − d/2r)^8 over its neighbours is largest goes first; only the level's
@@ -46,8 +45,9 @@ SURPLUS = 0.003          # the search stops once the throw is at most this much 
 
 
 SPREADING = "scatter: spreading"        # a Control's `what` while a spread reports on it
-# Where each stage ends, as a share of the spread's time (a 200,000-point sequence on two CPUs): the pool's
-# placement, its curve, the first half's throws, the whole count's, the coarser levels.
+# Where each stage ends, as a share of the spread's time (a 200,000-point sequence on
+# two CPUs): the pool's placement, its curve, the first half's throws, the whole
+# count's, the coarser levels.
 STAGE_ENDS = {"placed": 0.1, "curve": 0.17, "half": 0.45, "all": 0.9, "levels": 1.0}
 
 

@@ -199,36 +199,40 @@ def _area_table(surface):
     return order, area, np.cumsum(area), int(np.flatnonzero(area > 0)[-1]), surface.corners.take(order, axis=0)
 
 
-def area_barycentrics(surface, points, positions=True):
-    """(triangle, barycentrics, positions or None) of unit-square points placed by area (see
-    the module text): the C core's map (core.area_place), in parts on several CPUs; the
-    table is computed once per surface."""
+def _area_points(unit_points, normals):
+    """The unit-square points to place by area, checked (the normals' choice, the budget)."""
+    _check_choice(normals, NORMALS, "normals")
+    points = np.ascontiguousarray(unit_points, dtype=np.float64)
+    check_budget(len(points))
+    return points
+
+
+def _area_place(surface, points):
+    """(triangle, barycentrics, positions) of unit-square points placed by area (see the
+    module text): the C core's map (core.area_place), in parts on several CPUs; the table
+    is computed once per surface."""
     order, area, cumulative, last, corners = surface.computed("area table", _area_table)
-    triangle, bary = np.empty(len(points), np.int64), np.empty((len(points), 3))
-    xyz = np.empty((len(points), 3)) if positions else None
+    triangle, bary, xyz = np.empty(len(points), np.int64), np.empty((len(points), 3)), np.empty((len(points), 3))
 
     def part(start, stop):
-        core.area_place(cumulative, area, order, last, corners, points[start:stop], positions,
-                        (triangle[start:stop], bary[start:stop], None if xyz is None else xyz[start:stop]))
+        core.area_place(cumulative, area, order, last, corners, points[start:stop],
+                        out=(triangle[start:stop], bary[start:stop], xyz[start:stop]))
     in_parts(part, len(points))
     return triangle, bary, xyz
 
 
-def _area_uv(surface, triangle, bary, points):
-    """The mesh's UV at the placed points, or the unit-square points where it has none."""
-    if surface.uv is None:
-        return points.copy()
-    return np.einsum("nk,nkj->nj", bary, surface.uv[triangle])
+def _area_scatter(surface, triangle, bary, positions, points, normals):
+    """The Scatter of points placed by area, in index order; `points` are their unit-square
+    points (the uv where the mesh has no UV map)."""
+    uv = points.copy() if surface.uv is None else np.einsum("nk,nkj->nj", bary, surface.uv[triangle])
+    return _finish(surface, triangle, bary, np.arange(len(triangle)), len(triangle), uv, "AREA", normals,
+                   int((surface.face_normals()[1] <= 0).sum()), positions=positions)
 
 
 def scatter_area(surface, unit_points, normals="FACE"):
     """Place (N, 2) unit-square points uniformly by surface area (see the module text)."""
-    _check_choice(normals, NORMALS, "normals")
-    points = np.ascontiguousarray(unit_points, dtype=np.float64)
-    check_budget(len(points))
-    triangle, bary, positions = area_barycentrics(surface, points)
-    return _finish(surface, triangle, bary, np.arange(len(points)), len(points), _area_uv(surface, triangle, bary, points),
-                   "AREA", normals, int((surface.face_normals()[1] <= 0).sum()), positions=positions)
+    points = _area_points(unit_points, normals)
+    return _area_scatter(surface, *_area_place(surface, points), points, normals)
 
 
 def scatter_area_even(surface, pool_points, count, nested=True, normals="FACE", control=None):
@@ -236,14 +240,10 @@ def scatter_area_even(surface, pool_points, count, nested=True, normals="FACE", 
     nested maximal Poisson-disk sets (disks.py) and put in their progressive order; the
     throws stop on `control`'s cancel, and it sees the progress (disks.Stages).  Only the
     pool's positions are computed; the kept points get their normals and UVs."""
-    _check_choice(normals, NORMALS, "normals")
+    points = _area_points(pool_points, normals)
     stages = disks.Stages(control)
-    points = np.ascontiguousarray(pool_points, dtype=np.float64)
-    check_budget(len(points))
-    triangle, bary, positions = area_barycentrics(surface, points)
+    triangle, bary, positions = _area_place(surface, points)
     stages.end("placed")
-    _, area_by_index = surface.face_normals()
-    order = disks.nested_disks(positions, count, float(area_by_index.sum()), nested, stages)
-    triangle, bary = triangle.take(order), bary.take(order, axis=0)
-    return _finish(surface, triangle, bary, np.arange(count), count, _area_uv(surface, triangle, bary, points[order]),
-                   "AREA", normals, int((area_by_index <= 0).sum()), positions=positions.take(order, axis=0))
+    order = disks.nested_disks(positions, count, float(surface.face_normals()[1].sum()), nested, stages)
+    return _area_scatter(surface, triangle.take(order), bary.take(order, axis=0), positions.take(order, axis=0),
+                         points.take(order, axis=0), normals)
