@@ -39,9 +39,12 @@ r1_status r1_spatial_order(size_t count, const double *xyz, int bits, r1_i64 *or
             lo[a] = p < lo[a] ? p : lo[a];
             hi[a] = p > hi[a] ? p : hi[a];
         }
-    for (int a = 0; a < 3; a++)
+    double extent[3];
+    for (int a = 0; a < 3; a++) {
         if (count && !isfinite(hi[a] - lo[a]))
             return R1_EINVAL;
+        extent[a] = hi[a] > lo[a] ? hi[a] - lo[a] : 1.0;
+    }
     uint64_t *code = malloc((count ? count : 1) * 2 * sizeof *code);
     r1_i64 *spare = malloc((count ? count : 1) * sizeof *spare);
     size_t *start = malloc((DIGITS + 1) * sizeof *start);
@@ -54,10 +57,8 @@ r1_status r1_spatial_order(size_t count, const double *xyz, int bits, r1_i64 *or
     const double cells = (double)((1 << bits) - 1);
     for (size_t i = 0; i < count; i++) {
         uint64_t c = 0;
-        for (int a = 0; a < 3; a++) {
-            double extent = hi[a] > lo[a] ? hi[a] - lo[a] : 1.0;
-            c |= spread_bits((uint64_t)floor((xyz[3 * i + a] - lo[a]) / extent * cells)) << a;
-        }
+        for (int a = 0; a < 3; a++)
+            c |= spread_bits((uint64_t)floor((xyz[3 * i + a] - lo[a]) / extent[a] * cells)) << a;
         code[i] = c;
         order[i] = (r1_i64)i;
     }
