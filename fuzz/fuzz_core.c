@@ -1456,18 +1456,149 @@ static void fuzz_batch(input *in)
     CHECK(s == want && (s == R1_OK || failed == want_failed));
 }
 
+/* The tiled spread's points inside triangles (tile_place.c): the count of every
+ * triangle equals a scan of its whole coefficient box with the same barycentric test
+ * (the row spans never miss a point the test takes), the points written are those,
+ * triangle by triangle, on their triangles; refusals for a chart out of range, a bad
+ * tolerance, a non-finite input, an output of the wrong length. */
+static size_t box_scan(const double *corners, const double *frame, const double *inverse, double tolerance,
+                       double *cells)
+{
+    double c[3][2];
+    for (int k = 0; k < 3; k++) {
+        const double *x = corners + 3 * k;
+        double u = x[0] * frame[0] + x[1] * frame[1] + x[2] * frame[2];
+        double v = x[0] * frame[3] + x[1] * frame[4] + x[2] * frame[5];
+        c[k][0] = inverse[0] * u + inverse[1] * v;
+        c[k][1] = inverse[2] * u + inverse[3] * v;
+    }
+    double e1a = c[1][0] - c[0][0], e1b = c[1][1] - c[0][1], e2a = c[2][0] - c[0][0], e2b = c[2][1] - c[0][1];
+    double det = e1a * e2b - e1b * e2a;
+    double extent = fmax(fmax(fabs(e1a), fabs(e1b)), fmax(fabs(e2a), fabs(e2b)));
+    if (fabs(det) <= 1e-9 * extent * extent)      /* a sliver, which the contract gives no points */
+        return 0;
+    double inv = 1.0 / det, box[2][2];
+    /* the box of the triangle grown by the tolerance: a barycentric of -t moves a point
+     * at most 2t of the triangle's extent past it on each axis */
+    for (int j = 0; j < 2; j++) {
+        double lo = fmin(c[0][j], fmin(c[1][j], c[2][j])), hi = fmax(c[0][j], fmax(c[1][j], c[2][j]));
+        box[j][0] = floor(lo - 2 * tolerance * (hi - lo)) - 2, box[j][1] = ceil(hi + 2 * tolerance * (hi - lo)) + 2;
+    }
+    double a0 = box[0][0], a1 = box[0][1], b0 = box[1][0], b1 = box[1][1];
+    size_t found = 0;
+    *cells = (a1 - a0 + 1) * (b1 - b0 + 1);
+    if (!(*cells <= 1e6))                /* too many to scan (and to walk, for the core) */
+        return 0;
+    for (double b = b0; b <= b1; b += 1.0)
+        for (double a = a0; a <= a1; a += 1.0) {
+            double da = a - c[0][0], db = b - c[0][1];
+            double w1 = (da * (c[2][1] - c[0][1]) - db * (c[2][0] - c[0][0])) * inv;
+            double w2 = ((c[1][0] - c[0][0]) * db - (c[1][1] - c[0][1]) * da) * inv;
+            double w0 = 1.0 - w1 - w2;
+            found += w0 >= -tolerance && w1 >= -tolerance && w2 >= -tolerance;
+        }
+    return found;
+}
+
+static void fuzz_tile_place(input *in)
+{
+    size_t triangles = (size_t)(take_bytes(in, 1) % (size_cap(60, 12) + 1));
+    size_t charts = 1 + (size_t)(take_bytes(in, 1) % 3);
+    bool on_grid = take_bytes(in, 1) & 1;
+    double frames[18], inverse[4];
+    for (size_t k = 0; k < 6 * charts; k++)
+        frames[k] = on_grid ? 0.5 * (double)((int)(take_bytes(in, 1) % 5) - 2) : take_double(in);
+    /* one byte a value on the grid: corners in eighths and a dyadic inverse put points
+     * exactly on edges and corners */
+    for (int k = 0; k < 4; k++)
+        inverse[k] = on_grid ? (double)((int)(take_bytes(in, 1) % 9) - 4) : take_double(in);
+    double tolerance = (take_bytes(in, 1) & 31) == 0 ? take_double(in) : 1e-9;
+    double *corners = malloc((9 * triangles + 1) * sizeof *corners);
+    r1_i64 *chart = malloc((triangles + 1) * sizeof *chart), *counts = malloc((triangles + 1) * sizeof *counts);
+    bool bad = !(tolerance >= 0.0 && tolerance < 1.0);
+    for (int k = 0; k < 4; k++)
+        bad |= !isfinite(inverse[k]);
+    for (size_t t = 0; t < triangles; t++) {
+        chart[t] = (take_bytes(in, 1) & 63) == 0 ? take_range(in, -1, (r1_i64)charts) : (r1_i64)(t % charts);
+        bool in_range = chart[t] >= 0 && (size_t)chart[t] < charts;
+        bad |= !in_range;
+        for (int k = 0; k < 9; k++) {
+            corners[9 * t + k] = 0.125 * (double)((int)take_bytes(in, 1) - 128);
+            if (!on_grid && (take_bytes(in, 1) & 127) == 0)
+                corners[9 * t + k] = take_double(in);
+            bad |= !isfinite(corners[9 * t + k]);
+        }
+        for (int k = 0; in_range && k < 6; k++)
+            bad |= !isfinite(frames[6 * chart[t] + k]);
+    }
+    /* the lattice points each triangle holds, by a scan of its whole box: inputs whose
+     * boxes are too large to scan (a fine lattice on large corners) are not run */
+    size_t *want = malloc((triangles + 1) * sizeof *want);
+    for (size_t t = 0; t < triangles && !bad; t++) {
+        double cells;
+        want[t] = box_scan(corners + 9 * t, frames + 6 * chart[t], inverse, tolerance, &cells);
+        if (!(cells <= 1e6)) {
+            free(want);
+            goto done;
+        }
+    }
+    r1_status s = r1_tile_place(triangles, corners, chart, charts, frames, inverse, tolerance, 0, counts, 0, NULL,
+                                NULL, NULL);
+    if (bad) {
+        free(want);
+        CHECK(s == R1_EINVAL);
+        goto done;
+    }
+    /* off the grid a projection can overflow, or a triangle span too many lattice steps */
+    CHECK(s == R1_OK || (!on_grid && s == R1_EINVAL));
+    size_t total = 0;
+    for (size_t t = 0; t < triangles && s == R1_OK; t++) {
+        CHECK((size_t)counts[t] == want[t]);
+        total += (size_t)counts[t];
+    }
+    free(want);
+    if (s != R1_OK)
+        goto done;
+    r1_i64 *triangle = malloc((total + 1) * sizeof *triangle);
+    double *bary = malloc((3 * total + 1) * sizeof *bary), *xyz = malloc((3 * total + 1) * sizeof *xyz);
+    r1_i64 first = (r1_i64)(take_bytes(in, 1) % 5);
+    CHECK(r1_tile_place(triangles, corners, chart, charts, frames, inverse, tolerance, first, NULL, total + 1,
+                        triangle, bary, xyz) == R1_EINVAL);
+    if (total > 0)
+        CHECK(r1_tile_place(triangles, corners, chart, charts, frames, inverse, tolerance, first, NULL, total - 1,
+                            triangle, bary, xyz) == R1_EINVAL);
+    CHECK(r1_tile_place(triangles, corners, chart, charts, frames, inverse, tolerance, first, NULL, total, triangle,
+                        bary, xyz) == R1_OK);
+    size_t i = 0;
+    for (size_t t = 0; t < triangles; t++)
+        for (r1_i64 k = 0; k < counts[t]; k++, i++) {
+            CHECK(triangle[i] == first + (r1_i64)t);
+            const double *w = bary + 3 * i, *c = corners + 9 * t;
+            CHECK(w[0] >= 0 && w[1] >= 0 && w[2] >= 0 && fabs(w[0] + w[1] + w[2] - 1.0) < 1e-12);
+            for (int a = 0; a < 3; a++)
+                CHECK(xyz[3 * i + a] == w[0] * c[a] + w[1] * c[3 + a] + w[2] * c[6 + a]);
+        }
+    free(triangle);
+    free(bary);
+    free(xyz);
+done:
+    free(corners);
+    free(chart);
+    free(counts);
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     input in = {data, size};
     large = input_is_large(data, size);
     TRACE("entry %d, %s input", size ? data[0] : 0, large ? "large" : "small");
     uint64_t entry = take_bytes(&in, 1);
-    /* bytes 250..255: entries added later, on bytes no older seed uses, so the seeds
+    /* bytes 249..255: entries added later, on bytes no older seed uses, so the seeds
      * keep their entry points */
-    static void (*const added[])(input *) = {fuzz_spatial_order, fuzz_area_place, fuzz_uv_locate, fuzz_darts,
-                                             fuzz_batch, fuzz_exact_fast};
-    if (entry >= 250) {
-        added[entry - 250](&in);
+    static void (*const added[])(input *) = {fuzz_tile_place, fuzz_spatial_order, fuzz_area_place, fuzz_uv_locate,
+                                             fuzz_darts, fuzz_batch, fuzz_exact_fast};
+    if (entry >= 249) {
+        added[entry - 249](&in);
         return 0;
     }
     switch (entry % 15) {

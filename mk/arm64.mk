@@ -32,7 +32,8 @@ ARM64_CORE_TESTS ?= $(addprefix tests/test_core_search_many.py::test_,small_n_eq
 	tests/test_core_searches.py::test_exact_equals_oracle_exhaustive_for_random_n_up_to_4000 \
 	tests/test_core_darts.py::test_c_dart_throw_equals_the_numpy_reference \
 	tests/test_core_uv_locate.py \
-	tests/test_core_placement.py
+	tests/test_core_placement.py \
+	tests/test_core_tiles.py
 
 .PHONY: arm64-chroot arm64-remove test-arm64 test-arm64-core test-arm64-blender
 arm64-chroot:

@@ -12,7 +12,7 @@ WIN_CORE_SITE := build/windows/core-site
 # (POSIX pseudo-terminals and signals) and the Blender and CLI-timing tests.
 WIN_CORE_TESTS := $(addprefix tests/,test_core_oracle.py test_core_searches.py test_core_search_many.py \
 	test_core_points.py test_core_sequences.py test_core_control.py test_core_hard_cases.py \
-	test_core_mindist.py test_core_invariants.py test_core_anisotropic.py test_core_darts.py test_core_uv_locate.py test_core_placement.py test_threads.py \
+	test_core_mindist.py test_core_invariants.py test_core_anisotropic.py test_core_darts.py test_core_uv_locate.py test_core_placement.py test_core_tiles.py test_threads.py \
 	test_pointset.py)
 
 .PHONY: windows-setup test-windows test-windows-core test-windows-zip

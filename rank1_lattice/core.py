@@ -579,5 +579,52 @@ def area_place(cumulative, area, order, last, corners, points, positions=True, o
     return triangle, bary, xyz
 
 
+def _tile_arrays(corners, chart, frames, inverse):
+    import numpy as np
+    corners = np.ascontiguousarray(corners, dtype=np.float64)
+    chart = np.ascontiguousarray(chart, dtype=np.int64)
+    frames = np.ascontiguousarray(frames, dtype=np.float64)
+    inverse = np.ascontiguousarray(inverse, dtype=np.float64)
+    if (corners.shape != (len(chart), 3, 3) or frames.ndim != 3 or frames.shape[1:] != (2, 3)
+            or inverse.shape != (2, 2)):
+        raise ParameterError(f"corners, chart, frames and inverse must have shapes (T, 3, 3), (T,), (C, 2, 3) and "
+                             f"(2, 2), got {corners.shape}, {chart.shape}, {frames.shape}, {inverse.shape}")
+    return corners.reshape(-1), chart, frames.reshape(-1), inverse.reshape(-1)
+
+
+def tile_count(corners, chart, frames, inverse, tolerance):
+    """(T,) int64: how many points of the plane lattice lie inside each triangle, projected
+    onto its chart's plane: see r1_tile_place in r1.h and scatter/tiled.py.  corners
+    (T, 3, 3); chart (T,) the chart of each, 0..C-1; frames (C, 2, 3) each chart's plane
+    axes; inverse (2, 2) from plane coordinates to lattice coefficients.  (Floats: output
+    coordinates.)"""
+    import numpy as np
+    corners, chart, frames, inverse = _tile_arrays(corners, chart, frames, inverse)
+    counts = np.empty(len(chart), np.int64)
+    try:
+        _core.tile_place(corners, chart, frames, inverse, float(tolerance), 0, counts, None, None, None)
+    except ValueError as error:
+        raise ParameterError(str(error)) from None
+    return counts
+
+
+def tile_place(corners, chart, frames, inverse, tolerance, total, first=0, out=None):
+    """(triangle, bary, xyz) of the `total` points that tile_count counted for the same
+    arguments, triangle by triangle; triangle holds first + the triangle's index.  out:
+    the three arrays to fill ((total,) int64, (total, 3), (total, 3) float64, contiguous),
+    else new ones."""
+    import numpy as np
+    corners, chart, frames, inverse = _tile_arrays(corners, chart, frames, inverse)
+    if out is None:
+        out = (np.empty(total, np.int64), np.empty((total, 3)), np.empty((total, 3)))
+    triangle, bary, xyz = out
+    try:
+        _core.tile_place(corners, chart, frames, inverse, float(tolerance), int(first), None, triangle,
+                         bary.reshape(-1), xyz.reshape(-1))
+    except ValueError as error:
+        raise ParameterError(str(error)) from None
+    return triangle, bary, xyz
+
+
 def _control(control):
     return None if control is None else control.array

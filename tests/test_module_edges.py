@@ -193,6 +193,16 @@ def test_keywords_name_every_argument():
                           np.zeros(3)), r"corners 9 items per cumulative item \(2, 2 and 17 for 2\)"),
     (lambda: c.area_place(np.ones(2), np.ones(2), np.arange(2), 1, np.zeros(18), np.zeros(2), np.zeros(1, np.int64),
                           np.zeros(3), np.zeros(2)), r"points 2, bary 3 and xyz 3 per triangle item \(2, 3 and 2 for 1\)"),
+    (lambda: c.tile_place(np.zeros(9), np.array([1]), np.zeros(6), np.eye(2).ravel(), 1e-9, 0, np.zeros(1, np.int64),
+                          None, None, None), r"tile_place: every chart item must be in 0\.\.0"),
+    (lambda: c.tile_place(np.zeros(9), np.zeros(1, np.int64), np.zeros(6), np.eye(2).ravel(), 1.5, 0,
+                          np.zeros(1, np.int64), None, None, None), r"the tolerance in \[0, 1\)"),
+    (lambda: c.tile_place(np.zeros(8), np.zeros(1, np.int64), np.zeros(6), np.eye(2).ravel(), 0.0, 0,
+                          np.zeros(1, np.int64), None, None, None), r"corners must hold 9 items per chart item \(8 for 1\)"),
+    (lambda: c.tile_place(np.zeros(9), np.zeros(1, np.int64), np.zeros(6), np.eye(2).ravel(), 0.0, 0, None,
+                          np.zeros(1, np.int64), np.zeros(3), np.zeros(2)), r"bary and xyz 3 per triangle item \(3 and 2 for 1\)"),
+    (lambda: c.tile_place(np.zeros(9), np.zeros(1, np.int64), np.zeros(6), np.eye(2).ravel(), 0.0, 0, None,
+                          np.zeros(1, np.int64), np.zeros(3), np.zeros(3)), r"the output exactly as long as the points"),
 ])
 def test_direct_callers_are_told_the_rules(call, message):
     """Below the Python API, the library's refusals name the rules."""

@@ -596,7 +596,8 @@ def test_uv_sequence_search_uses_the_aspect():
     ({"count": 10, "normals": "face"}, "normals"), ({"count": 10, "spread": "EVENLY"}, "spread"),
     ({"count": 10, "exact": "yes"}, "exact must be True or False"),
     ({"count": 10, "placement": "AREA", "g": (1, 3)}, "g: a custom lattice generator needs spread DIRECT"),
-    ({"count": 200_001, "placement": "AREA"}, "count: the even Area spread places 1..200000 points, got 200001"),
+    ({"count": 200_001, "placement": "AREA", "kind": "SEQUENCE"},
+     r"count: the even Area spread's sequence places 1..200000 points, got 200001 \(Type Lattice"),
 ])
 def test_arguments_are_type_checked(arguments, message):
     with pytest.raises(ParameterError, match=message):

@@ -84,6 +84,7 @@ static bool table_grow(cell_table *t)
 typedef struct {
     const double *xyz;
     double lo[3], width, radius;
+    double near_sq, far_sq;  /* r² less and more a margin far wider than their rounding */
     int32_t *next;          /* next taken dart in the same cell, -1 at the end */
     cell_table table;
 } throw_state;
@@ -115,7 +116,8 @@ static bool conflicts(const throw_state *s, size_t dart)
                     double d = ex * ex;
                     d = d + ey * ey;
                     d = d + ez * ez;
-                    if (sqrt(d) < s->radius)
+                    /* the square decides, except within rounding of r² where the root does */
+                    if (d < s->near_sq || (d < s->far_sq && sqrt(d) < s->radius))
                         return true;
                 }
             }
@@ -182,7 +184,10 @@ r1_status r1_dart_throw(size_t count, const double *xyz, const r1_i64 *visit, si
      * that the throw reads them in sequence: the visits follow a spatial
      * curve, the darts' own order does not. */
     double *local = malloc(3 * met * sizeof *local);
-    throw_state s = {.xyz = local, .width = 2.0 * radius * CELL_MARGIN, .radius = radius};
+    throw_state s = {.xyz = local, .width = 2.0 * radius * CELL_MARGIN, .radius = radius,
+                     .near_sq = radius * radius * (1.0 - 1e-9), .far_sq = radius * radius * (1.0 + 1e-9)};
+    if (!(radius > 1e-150 && radius < 1e150))      /* r² would lose its digits: the root decides every pair */
+        s.near_sq = 0.0, s.far_sq = INFINITY;
     s.next = malloc(met * sizeof *s.next);
     if (!local || !s.next || !table_init(&s.table, 1024)) {
         free(local);

@@ -587,6 +587,55 @@ failed:
     return NULL;
 }
 
+/* tile_place(corners, chart, frames, inverse, tolerance, first, counts, triangle, bary, xyz): counts
+ * (one per triangle) when it is not None, else the points into triangle, bary and xyz */
+static PyObject *py_tile_place(PyObject *self, PyObject *args, PyObject *kwargs)
+{
+    static char *keywords[] = {"corners", "chart", "frames", "inverse", "tolerance", "first", "counts", "triangle",
+                               "bary", "xyz", NULL};
+    PyObject *corners, *chart, *frames, *inverse, *counts, *triangle, *bary, *xyz;
+    double tolerance;
+    long long first;
+    if (!PyArg_ParseTupleAndKeywords(args, kwargs, "OOOOdLOOOO", keywords, &corners, &chart, &frames, &inverse,
+                                     &tolerance, &first, &counts, &triangle, &bary, &xyz))
+        return NULL;
+    held_buffers held = {.count = 0};
+    Py_ssize_t corner_count, chart_count, frame_count, inverse_count, count_count = 0, placed = 0, bary_count = 0,
+               xyz_count = 0;
+    void *kv, *cv, *fv, *iv, *nv = NULL, *tv = NULL, *bv = NULL, *xv = NULL;
+    bool counting = counts != Py_None;
+    if (!hold(&held, corners, 8, false, "d", "corners", &corner_count, &kv) ||
+        !hold(&held, chart, 8, false, "ql", "chart", &chart_count, &cv) ||
+        !hold(&held, frames, 8, false, "d", "frames", &frame_count, &fv) ||
+        !hold(&held, inverse, 8, false, "d", "inverse", &inverse_count, &iv) ||
+        (counting && !hold(&held, counts, 8, true, "ql", "counts", &count_count, &nv)) ||
+        (!counting && (!hold(&held, triangle, 8, true, "ql", "triangle", &placed, &tv) ||
+                       !hold(&held, bary, 8, true, "d", "bary", &bary_count, &bv) ||
+                       !hold(&held, xyz, 8, true, "d", "xyz", &xyz_count, &xv))))
+        goto failed;
+    if (corner_count != 9 * chart_count || frame_count % 6 || inverse_count != 4 ||
+        (counting && count_count != chart_count) || (!counting && (bary_count != 3 * placed || xyz_count != 3 * placed))) {
+        PyErr_Format(PyExc_ValueError, "tile_place: corners must hold 9 items per chart item (%zd for %zd), frames 6 "
+                     "per chart (%zd), inverse 4 (%zd), counts 1 per triangle (%zd), bary and xyz 3 per triangle "
+                     "item (%zd and %zd for %zd)", corner_count, chart_count, frame_count, inverse_count, count_count,
+                     bary_count, xyz_count, placed);
+        goto failed;
+    }
+    r1_status s;
+    Py_BEGIN_ALLOW_THREADS
+    s = r1_tile_place((size_t)chart_count, kv, cv, (size_t)(frame_count / 6), fv, iv, tolerance, first, nv,
+                      (size_t)placed, tv, bv, xv);
+    Py_END_ALLOW_THREADS
+    if (s == R1_EINVAL)
+        PyErr_Format(PyExc_ValueError, "tile_place: every chart item must be in 0..%zd, the tolerance in [0, 1), "
+                     "every coordinate and the inverse finite, no triangle more than 1e9 lattice rows or steps "
+                     "across, and the output exactly as long as the points", frame_count / 6 - 1);
+    return held_result(self, &held, s, "tile_place");
+failed:
+    release_held(&held);
+    return NULL;
+}
+
 /* dart_throw(positions, visit, radius, taken, first=None, control=None) */
 static PyObject *py_dart_throw(PyObject *self, PyObject *args, PyObject *kwargs)
 {
@@ -1115,6 +1164,9 @@ static PyMethodDef methods[] = {
     {"area_place", (PyCFunction)(void (*)(void))py_area_place, METH_VARARGS | METH_KEYWORDS,
      "area_place(cumulative, area, order, last, corners, points, triangle, bary, xyz=None): each point's "
      "triangle, barycentrics and (unless xyz is None) position, placed by area"},
+    {"tile_place", (PyCFunction)(void (*)(void))py_tile_place, METH_VARARGS | METH_KEYWORDS,
+     "tile_place(corners, chart, frames, inverse, tolerance, first, counts, triangle, bary, xyz): the plane-lattice "
+     "points inside each triangle projected on its chart: counted into counts, or (counts None) written"},
     {NULL, NULL, 0, NULL},
 };
 

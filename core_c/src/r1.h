@@ -23,6 +23,7 @@
 #define R1_MAX_M 62                     /* sequence exponent m_max */
 #define R1_FLOAT32_MAX_POINTS (1 << 24) /* float32 keeps at most 2^24 coordinates distinct */
 #define R1_MAX_THREADS 64               /* threads of one batch or exact search */
+#define R1_MAX_TILE_STEPS 1e9           /* lattice rows, or steps of a row, across one triangle */
 /* n and a sequence base go up to INT64_MAX (a base also needs base^m_max <= INT64_MAX). */
 
 typedef int64_t r1_i64;
@@ -261,5 +262,23 @@ r1_status r1_spatial_order(size_t count, const double *xyz, int bits, r1_i64 *or
 r1_status r1_area_place(size_t triangles, const double *cumulative, const double *area, const r1_i64 *order,
                         size_t last, const double *corners, size_t count, const double *points,
                         r1_i64 *triangle, double *bary, double *xyz);
+
+/* ---- tile_place.c: plane-lattice points inside triangles (floats: output coordinates) ---- */
+/* Triangle t (corners: 9 per triangle) is projected onto chart[t]'s plane
+ * (frames: 6 per chart, the plane's unit axes e1 and e2) and into lattice
+ * coefficients by inverse (2 × 2, row-major); every integer point (a, b)
+ * whose barycentrics in the projected triangle are all >= -tolerance is a
+ * point of t; a projected triangle with |det| <= 1e-9 · (its largest edge
+ * coordinate)² (a sliver, or a triangle edge-on to the plane) has none.  With counts, counts[t] is the number of points of t.
+ * Without (NULL), the points are written in triangle order, then a before b
+ * rows: triangle[i] = first + t, bary[3i ..] (clipped to >= 0 and
+ * normalised) and xyz[3i ..] = b0·c0 + b1·c1 + b2·c2; capacity must be
+ * exactly the number of points.
+ * R1_EINVAL: a chart outside 0..charts-1, a tolerance outside [0, 1), a
+ * coordinate or inverse entry not finite, a triangle more than
+ * R1_MAX_TILE_STEPS rows or steps across, or capacity not the count. */
+r1_status r1_tile_place(size_t triangles, const double *corners, const r1_i64 *chart, size_t charts,
+                        const double *frames, const double *inverse, double tolerance, r1_i64 first,
+                        r1_i64 *counts, size_t capacity, r1_i64 *triangle, double *bary, double *xyz);
 
 #endif

@@ -33,7 +33,8 @@ def scatter_object(context, source, count, placement="UV", kind="LATTICE", g=Non
     count: lattice points n (LATTICE) or the first sequence points (SEQUENCE);
     g=None searches it (exact MMD for count in the placement's aspect, or the
     sequence search in `base`).  spread: the Area placement's EVEN (Poisson-disk
-    sets from a sequence pool) or DIRECT.  exact=True places exactly `count` in UV
+    sets from a sequence pool; above scatter.MAX_DISK_COUNT a lattice tiled over planar
+    charts) or DIRECT.  exact=True places exactly `count` in UV
     by scaling the lattice.  instances=True adds the "Rank-1 Instances" modifier.
     Raises a USER_ERRORS exception, one line naming the argument, before creating
     anything (a wrong type included).
@@ -166,7 +167,8 @@ class RANK1_OT_scatter(ModalWorker, bpy.types.Operator):
                        description="Lattice points n, or the first sequence points")
     spread: EnumProperty(name="Spread", default='EVEN', items=(
         ('EVEN', "Even", "Area: nested Poisson-disk sets chosen from a lattice-sequence pool (as even as "
-                         "Poisson Disk, progressive, exact count)"),
+                         f"Poisson Disk, progressive, exact count); above {scatter.MAX_DISK_COUNT:,} points a "
+                         "lattice tiled over planar charts, thinned across their seams (a lattice, fast)"),
         ('DIRECT', "Direct", "Area: each point from its own lattice coordinates (fast, stratified)")))
     exact: BoolProperty(name="Exact Count", default=False,
                         description="UV: scale the lattice to the UV area the points land in, "

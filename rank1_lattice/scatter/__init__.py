@@ -20,18 +20,19 @@ from ..limits import MAX_N
 from . import disks
 from .lattice import KINDS, ScatterLattice, choose_lattice, uv_aspect
 from .placement import (DOMAINS, LOST_SURPLUS, MAX_REPEAT, NORMALS, Scatter, check_budget, scatter_area,
-                        scatter_area_even, scatter_uv, subset, uv_domain)
+                        scatter_area_even, scatter_area_tiled, scatter_uv, subset, uv_domain)
 from .surface import Surface, surface_from_arrays
 
 PLACEMENTS = ("UV", "AREA")
 SPREADS = ("EVEN", "DIRECT")
 MAX_COUNT = MAX_N
 EXACT_TRIES = 6             # scaled lattices tried for an exact UV count
-# The even Area spread takes about 20 µs a point (4-7 s at 200,000 on two CPUs,
-# docs/scatter.md) and about 160 bytes a pool dart; from the menu it runs in a worker
-# thread (Esc cancels), but a redo or a script waits for it.  Above this count it is
-# refused with the way out (DIRECT), not started.
-MAX_EVEN_COUNT = 200_000
+# The even Area spread's disk sets take about 20 µs a point (4-7 s at 200,000 on two
+# CPUs, docs/scatter.md) and about 160 bytes a pool dart.  Above this count a lattice is
+# tiled over planar charts instead (tiled.py, about 1 µs a point, no pool), and a
+# sequence, which only the disk sets give, is refused with the ways out.
+MAX_DISK_COUNT = 200_000
+TILED_BUDGET = 2            # points held per placed point by the tiled spread, at its peak
 
 
 def _integer(value, name, low, high):
@@ -73,10 +74,12 @@ def check_arguments(count, placement="UV", kind="LATTICE", g=None, base=2, domai
     if placement == "AREA" and spread == "EVEN" and kind == "LATTICE" and g is not None:
         raise ParameterError("g: a custom lattice generator needs spread DIRECT (the even Area placement "
                              "thins a searched lattice-sequence pool)")
-    if placement == "AREA" and spread == "EVEN" and count > MAX_EVEN_COUNT:
-        raise ParameterError(f"count: the even Area spread places 1..{MAX_EVEN_COUNT} points, got {count} "
-                             "(spread DIRECT places any count, fast)")
-    check_budget(count * (repeat * repeat if placement == "UV" else disks.POOL if spread == "EVEN" else 1))
+    tiles = placement == "AREA" and spread == "EVEN" and count > MAX_DISK_COUNT
+    if tiles and kind == "SEQUENCE":
+        raise ParameterError(f"count: the even Area spread's sequence places 1..{MAX_DISK_COUNT} points, got "
+                             f"{count} (Type Lattice, or spread DIRECT, places any count)")
+    per_point = disks.POOL if spread == "EVEN" and not tiles else TILED_BUDGET if tiles else 1
+    check_budget(count * (repeat * repeat if placement == "UV" else per_point))
     return count, g, base, repeat, exact
 
 
@@ -87,8 +90,9 @@ def scatter(surface, count, placement="UV", kind="LATTICE", g=None, base=2, doma
     UV: exact=True scales the lattice to the UV area the points land in, so that exactly
     `count` are placed (a lattice: the searched lattice of the size that gives it, a
     surplus of a few points thinned evenly; a sequence: its first points that land).
-    AREA: spread EVEN (nested Poisson-disk sets from a sequence pool, disks.py) or
-    DIRECT (each point from its own coordinates; a fast stratified pattern).
+    AREA: spread EVEN (nested Poisson-disk sets from a sequence pool, disks.py; above
+    MAX_DISK_COUNT a lattice tiled over planar charts, tiled.py) or DIRECT (each point
+    from its own coordinates; a fast stratified pattern).
     """
     count, g, base, repeat, exact = check_arguments(count, placement, kind, g, base, domain, repeat,
                                                      normals, spread, exact)
@@ -102,6 +106,9 @@ def scatter(surface, count, placement="UV", kind="LATTICE", g=None, base=2, doma
     if spread == "DIRECT":
         lattice = choose_lattice(kind, count, g, base, (1, 1), control)
         return lattice, with_requested(scatter_area(surface, lattice.area_points(), normals), count)
+    if count > MAX_DISK_COUNT:
+        lattice = choose_lattice("LATTICE", count, None, base, (1, 1), control)
+        return lattice, with_requested(scatter_area_tiled(surface, lattice, count, normals, control), count)
     pool = choose_lattice("SEQUENCE", disks.POOL * count, g if kind == "SEQUENCE" else None,
                           base if kind == "SEQUENCE" else 2, (1, 1), control)
     return pool, with_requested(scatter_area_even(surface, pool.area_points(), count, kind == "SEQUENCE",

@@ -12,7 +12,7 @@ from .. import child_blender, fileio, progress
 from ..cli import int_pair, positive_int
 from ..control import Control
 from ..errors import ParameterError
-from . import SPREADS
+from . import MAX_DISK_COUNT, SPREADS
 from .placement import DOMAINS, MAX_REPEAT, NORMALS
 
 
@@ -37,7 +37,8 @@ def add_commands(subparsers, common):
     parser.add_argument("--repeat", type=positive_int("--repeat", 1, MAX_REPEAT), default=1,
                         help="tile repeat x repeat copies over the UV domain")
     parser.add_argument("--spread", choices=SPREADS, default="EVEN",
-                        help="Area: EVEN (Poisson-disk sets from a sequence pool, default) or DIRECT (fast)")
+                        help=f"Area: EVEN (Poisson-disk sets from a sequence pool, default; above {MAX_DISK_COUNT} "
+                             "points a lattice tiled over planar charts) or DIRECT (fast)")
     parser.add_argument("--exact", action="store_true",
                         help="UV: scale the lattice to the covered UV area so that exactly COUNT points land")
     parser.add_argument("--normals", choices=NORMALS, default="FACE", help="face or smooth normals")

@@ -22,7 +22,8 @@ own index, so both placements are deterministic and progressive.
 
 The even Area placement (scatter_area_even) places a pool of POOL × count
 sequence points that way and keeps `count` of them as nested maximal
-Poisson-disk sets (disks.py).  The UV placement drops, of two points
+Poisson-disk sets (disks.py); at larger counts (scatter_area_tiled) it tiles
+one lattice over planar charts and thins it in 3D (tiled.py).  The UV placement drops, of two points
 closer than half the in-island spacing across a UV seam, the later one
 (seams.py).
 
@@ -36,7 +37,7 @@ import numpy as np
 from .. import core
 from ..errors import ParameterError
 from ..limits import check_allocation
-from . import disks, seams
+from . import disks, seams, tiled
 from .threads import in_parts
 from .uv_grid import UVGrid
 
@@ -247,3 +248,17 @@ def scatter_area_even(surface, pool_points, count, nested=True, normals="FACE", 
     order = disks.nested_disks(positions, count, float(surface.face_normals()[1].sum()), nested, stages)
     return _area_scatter(surface, triangle.take(order), bary.take(order, axis=0), positions.take(order, axis=0),
                          points.take(order, axis=0), normals)
+
+
+def scatter_area_tiled(surface, lattice, count, normals="FACE", control=None):
+    """Exactly `count` points of the ScatterLattice `lattice` (searched for count), tiled
+    over the surface's planar charts and thinned in 3D (tiled.py); the passes stop on
+    `control`'s cancel, and it sees their progress."""
+    _check_choice(normals, NORMALS, "normals")
+    order, area, _, _, corners = surface.computed("area table", _area_table)
+    usable = np.flatnonzero(area > 0)          # a triangle without area has no plane to tile
+    if len(usable) < len(order):
+        order, area, corners = order.take(usable), area.take(usable), corners.take(usable, axis=0)
+    triangle, bary, positions, points = tiled.tiled_spread((order, area, corners), surface.face_normals()[0], count,
+                                                           lattice, check_budget, control)
+    return _area_scatter(surface, order.take(triangle), bary, positions, points, normals)
