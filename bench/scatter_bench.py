@@ -15,9 +15,12 @@ Area lattice, Blender Random and Poisson Disk at the same count) gets, in
 3D: min NN / mean NN, NN CV, the per-area chi-square over equal-area bins
 (Σ (c − e)² / e over the bins, divided by the bins: 1 for independent
 uniform points), the largest distance to the surface, the count and the
-seconds.  Then the targets of issue 20 against Poisson Disk, the time of
-1,000,000 points on a 100,000-face mesh beside Blender's Random in the same
-run, and a Cycles picture.  Writes scatter.md, scatter.json and scatter.png.
+seconds.  Then the targets of issue 20 against Poisson Disk; the even
+spread above the disk sets' count (the tiled lattice, at --large-count) on
+every mesh of both sets against Poisson Disk there; the time of 1,000,000
+points on a 100,000-face mesh beside Blender's Random in the same run, with
+the even spread's quality there; and a Cycles picture.  Writes scatter.md,
+scatter.json and scatter.png.
 """
 import argparse
 import json
@@ -364,13 +367,8 @@ def targets(rows):
         for method, reference in list(REFERENCE.items()) + [(EARLIER_HALF, "Blender Poisson Disk")]:
             measured = method.removesuffix(" (against Poisson Disk at the full count)")
             m, pd = row["methods"][measured], row["methods"][reference]
-            checks[method] = {
-                "min NN / mean NN": (m["min_over_mean"], 0.9 * pd["min_over_mean"], m["min_over_mean"] >= 0.9 * pd["min_over_mean"]),
-                "NN CV": (m["nn_cv"], 1.1 * pd["nn_cv"] + 0.01, m["nn_cv"] <= 1.1 * pd["nn_cv"] + 0.01),
-                "chi-square": (m["chi_square"], 1.25 * pd["chi_square"] + 0.1, m["chi_square"] <= 1.25 * pd["chi_square"] + 0.1),
-                "count": (m["count_error"], 0.02, m["count_error"] <= 0.02)}
             full = row["methods"][measured.removesuffix(", first half")]
-            checks[method]["on the surface"] = (full["surface_error"], 1e-5, full["surface_error"] <= 1e-5)
+            checks[method] = target_checks(dict(m, surface_error=full["surface_error"]), pd)
         for method in ("rank-1 UV lattice", "rank-1 UV sequence"):
             if method in row["methods"]:
                 m = row["methods"][method]
@@ -378,6 +376,37 @@ def targets(rows):
                                   "coincident pairs": (m["coincident_pairs"], 0, m["coincident_pairs"] == 0)}
         out.append(checks)
     return out
+
+
+def large(mesh_set, meshes, count):
+    """The even Area spread above the disk sets' count (the tiled lattice) and Poisson Disk at
+    the same count, on every mesh of the set, with the targets of issue 20."""
+    rows = []
+    for name, (obj, _) in meshes.items():
+        surface = triangles(obj)
+        area = float(surface.face_normals()[1].sum())
+        bins = AreaBins(surface, count)
+        start = time.perf_counter()
+        made, lattice, placed = scatter_ops.scatter_object(bpy.context, obj, count, "AREA")
+        seconds = time.perf_counter() - start
+        remove_object(made)
+        tiled = measures(surface, placed.positions, bins, count, seconds)
+        tiled["surface_error"] = on_surface(surface, placed)
+        poisson, _ = poisson_points(obj, count, area)
+        pd = measures(surface, poisson, bins, count, 0.0)
+        rows.append({"set": mesh_set, "mesh": name, "count": count, "tiled": tiled, "poisson": pd,
+                     "targets": target_checks(tiled, pd)})
+        print(f"large {mesh_set} {name}: done", flush=True)
+    return rows
+
+
+def target_checks(m, pd):
+    """Issue 20's quality targets for measures m against Poisson Disk's pd: {target: (value, limit, met)}."""
+    return {"min NN / mean NN": (m["min_over_mean"], 0.9 * pd["min_over_mean"], m["min_over_mean"] >= 0.9 * pd["min_over_mean"]),
+            "NN CV": (m["nn_cv"], 1.1 * pd["nn_cv"] + 0.01, m["nn_cv"] <= 1.1 * pd["nn_cv"] + 0.01),
+            "chi-square": (m["chi_square"], 1.25 * pd["chi_square"] + 0.1, m["chi_square"] <= 1.25 * pd["chi_square"] + 0.1),
+            "count": (m["count_error"], 0.02, m["count_error"] <= 0.02),
+            "on the surface": (m["surface_error"], 1e-5, m["surface_error"] <= 1e-5)}
 
 
 def remove_object(made):
@@ -406,9 +435,11 @@ def time_big(big_count, repeats, even_count):
     area = float(triangles(obj).face_normals()[1].sum())
     result = {"faces": faces, "count": big_count, "blender": bpy.app.version_string, "cpu_count": os.cpu_count(),
               "load_average_start": os.getloadavg()[0]}
+    kept = {}
     for label, placement, spread, count, runs in (("UV", "UV", "EVEN", big_count, repeats),
                                                   ("AREA", "AREA", "DIRECT", big_count, repeats),
-                                                  ("AREA_EVEN", "AREA", "EVEN", even_count, 1)):
+                                                  ("AREA_EVEN", "AREA", "EVEN", big_count, repeats),
+                                                  ("AREA_DISKS", "AREA", "EVEN", even_count, 1)):
         times, cpu = [], []
         for _ in range(runs):
             start, start_cpu = time.perf_counter(), time.process_time()
@@ -416,11 +447,12 @@ def time_big(big_count, repeats, even_count):
             times.append(time.perf_counter() - start)
             cpu.append(time.process_time() - start_cpu)
             result[f"{label}_points"] = points.count
+            kept[label] = points
             remove_object(made)
         result[f"{label}_seconds"] = sorted(times)[len(times) // 2]
         result[f"{label}_cpu_seconds"] = sorted(cpu)[len(cpu) // 2]
         result[f"{label}_cpu_seconds_min"] = min(cpu)
-    result["AREA_EVEN_count"] = even_count
+    result["AREA_DISKS_count"] = even_count
     result["load_average"] = os.getloadavg()[0]
     # Where the time goes (UV), each part on its own: the median of `repeats` runs (CPU seconds).
     runs = []
@@ -445,7 +477,15 @@ def time_big(big_count, repeats, even_count):
     # Blender's own even spread, for the even Area rows: Poisson Disk at both counts, one run each
     for label, count in (("poisson", big_count), ("poisson_even", even_count)):
         placed, seconds, cpu = poisson_at(obj, count, area)
-        result[f"{label}_points"], result[f"{label}_seconds"], result[f"{label}_cpu_seconds"] = placed, seconds, cpu
+        result[f"{label}_points"], result[f"{label}_seconds"], result[f"{label}_cpu_seconds"] = len(placed), seconds, cpu
+        if label == "poisson":
+            # the even spread at the big count (the tiled lattice) against Poisson Disk there
+            surface = triangles(obj)
+            bins = AreaBins(surface, big_count)
+            tiled = measures(surface, kept["AREA_EVEN"].positions, bins, big_count, result["AREA_EVEN_seconds"])
+            tiled["surface_error"] = on_surface(surface, kept["AREA_EVEN"])
+            result["quality_big"] = {"rank-1 Area lattice (even, tiled)": tiled,
+                                     "Blender Poisson Disk": measures(surface, placed, bins, big_count, seconds)}
     random_times = [blender_points(obj, 'RANDOM', big_count / area)[1] for _ in range(repeats)]
     start_cpu = time.process_time()
     blender_points(obj, 'RANDOM', big_count / area)
@@ -457,14 +497,14 @@ def time_big(big_count, repeats, even_count):
 def poisson_at(obj, count, area):
     """Poisson Disk at about `count` points, timed: Distance Min bisected at count/10 (ten times
     cheaper) and scaled by 1/sqrt(10) (spacing goes as 1/sqrt(count)), then once more by the
-    count that gave; (points, wall and CPU seconds of the last run)."""
+    count that gave; (positions, wall and CPU seconds of the last run)."""
     _, distance = poisson_points(obj, max(1, count // 10), area)
     distance /= math.sqrt(10)
     placed = len(blender_points(obj, 'POISSON', 20.0 * count / area, distance)[0])
     distance *= math.sqrt(placed / count)
     start_cpu = time.process_time()
     points, seconds = blender_points(obj, 'POISSON', 20.0 * count / area, distance)
-    return len(points), seconds, time.process_time() - start_cpu
+    return points, seconds, time.process_time() - start_cpu
 
 
 def render_picture(path, count):
@@ -541,7 +581,7 @@ def render_picture(path, count):
 
 
 # ------------------------------------------------------------------ report
-def markdown(rows, checks, timing, counts, picture):
+def markdown(rows, checks, timing, counts, picture, large_rows):
     lines = ["# Rank-1 scatter against Blender's Distribute Points on Faces", "",
              f"Blender {bpy.app.version_string} (bpy module), {os.cpu_count()} CPUs shared with other jobs; "
              f"produced by `bench/scatter_bench.py` (`make bench`). Counts {', '.join(map(str, counts))}. "
@@ -597,18 +637,22 @@ def markdown(rows, checks, timing, counts, picture):
               f"{t['UV_cpu_seconds_min']:.3f} | {t['UV_seconds'] / random_s:.1f}× |",
               f"| Area, direct ({t['AREA_points']}) | {t['AREA_seconds']:.3f} | {t['AREA_cpu_seconds']:.3f}, "
               f"{t['AREA_cpu_seconds_min']:.3f} | {t['AREA_seconds'] / random_s:.1f}× |",
-              f"| Area, even ({t['AREA_EVEN_points']} points, one run) | {t['AREA_EVEN_seconds']:.3f} | "
-              f"{t['AREA_EVEN_cpu_seconds']:.3f} | — |",
+              f"| Area, even ({t['AREA_EVEN_points']}: the tiled lattice) | {t['AREA_EVEN_seconds']:.3f} | "
+              f"{t['AREA_EVEN_cpu_seconds']:.3f}, {t['AREA_EVEN_cpu_seconds_min']:.3f} | "
+              f"{t['AREA_EVEN_seconds'] / random_s:.1f}× |",
+              f"| Area, even ({t['AREA_DISKS_points']}: the disk sets, one run) | {t['AREA_DISKS_seconds']:.3f} | "
+              f"{t['AREA_DISKS_cpu_seconds']:.3f} | — |",
               f"| Blender Poisson Disk ({t['poisson_points']} placed, one run) | {t['poisson_seconds']:.3f} | "
               f"{t['poisson_cpu_seconds']:.3f} | {t['poisson_seconds'] / random_s:.1f}× |",
               f"| Blender Poisson Disk ({t['poisson_even_points']} placed, one run) | {t['poisson_even_seconds']:.3f} | "
               f"{t['poisson_even_cpu_seconds']:.3f} | — |",
               f"| Blender Random ({t['count']} expected) | {random_s:.3f} | {t['blender_random_cpu_seconds']:.3f} | 1× |", "",
-              f"Even spreads at {t['AREA_EVEN_count']} points: rank-1 Area even {t['AREA_EVEN_seconds']:.2f} s, "
-              f"{t['AREA_EVEN_seconds'] / t['poisson_even_seconds']:.1f}× Blender's Poisson Disk at the same count "
-              "(Distance Min bisected at a tenth of the count, not timed). The issue's 1 s at "
-              f"1,000,000 points: Poisson Disk itself took {t['poisson_seconds']:.2f} s here.", "",
+              f"The disk sets at {t['AREA_DISKS_count']} points: {t['AREA_DISKS_seconds']:.2f} s, "
+              f"{t['AREA_DISKS_seconds'] / t['poisson_even_seconds']:.1f}× Blender's Poisson Disk at the same count "
+              "(Distance Min bisected at a tenth of the count, not timed). At 1,000,000 points the even spread "
+              f"tiles: {t['AREA_EVEN_seconds']:.2f} s, against Poisson Disk's {t['poisson_seconds']:.2f} s.", "",
               "UV by part (CPU s, median): " + ", ".join(f"{k} {v:.3f}" for k, v in t["UV_parts"].items()) + ".", ""]
+    lines += large_markdown(large_rows, t)
     if picture:
         lines += ["## Picture", "", f"![rank-1, Random, Poisson Disk]({os.path.basename(picture)})", "",
                   "Left to right: rank-1 lattice (UV placement), Blender Random, Blender Poisson Disk, at the "
@@ -616,12 +660,45 @@ def markdown(rows, checks, timing, counts, picture):
     return "\n".join(lines)
 
 
+def large_markdown(rows, t):
+    """The tiled even spread at a large count on both sets, and at the big count, against Poisson Disk."""
+    if not rows:
+        return []
+    lines = [f"## Large counts: the even Area spread at {rows[0]['count']} points (the tiled lattice)", "",
+             f"Above {scatter.MAX_DISK_COUNT} points the even spread tiles one lattice over planar charts. Each "
+             "mesh against Blender's Poisson Disk at the same count, on the same bins; ✓ where a target of issue 20 "
+             "is met (min/mean, CV, χ², count, on the surface).", "",
+             "| set | mesh | rank-1 even: min/mean, CV, χ² | s | Poisson Disk: min/mean, CV, χ² | targets met |",
+             "|---|---|---|---|---|---|"]
+    for row in rows:
+        m, pd = row["tiled"], row["poisson"]
+        met = sum(v[2] for v in row["targets"].values())
+        lines.append(f"| {row['set']} | {row['mesh']} | {m['min_over_mean']:.3f}, {m['nn_cv']:.4f}, "
+                     f"{m['chi_square']:.3f} | {m['seconds']:.2f} | {pd['min_over_mean']:.3f}, {pd['nn_cv']:.4f}, "
+                     f"{pd['chi_square']:.3f} | {met}/{len(row['targets'])} |")
+    quality = t.get("quality_big")
+    if quality:
+        lines += ["", f"At {t['count']} points on the {t['faces']}-face UV sphere (the timing's runs):", "",
+                  "| method | points | min/mean | CV | χ² |", "|---|---|---|---|---|"]
+        for method, m in quality.items():
+            lines.append(f"| {method} | {m['points']} | {m['min_over_mean']:.3f} | {m['nn_cv']:.4f} | "
+                         f"{m['chi_square']:.3f} |")
+        checks = target_checks(quality["rank-1 Area lattice (even, tiled)"], quality["Blender Poisson Disk"])
+        lines += ["", "Targets there: " + ", ".join(f"{k} {v[0]:.4g} ({'≥' if k.startswith('min') else '≤'} "
+                                                     f"{v[1]:.4g}) {'met' if v[2] else 'missed'}"
+                                                     for k, v in checks.items()) + "."]
+    return lines + [""]
+
+
 def main(argv):
     parser = argparse.ArgumentParser()
     parser.add_argument("--out", required=True)
     parser.add_argument("--counts", default="1000,4000,10000")
     parser.add_argument("--big-count", type=int, default=1_000_000)
-    parser.add_argument("--even-count", type=int, default=200_000, help="count of the even Area timing (at most scatter.MAX_EVEN_COUNT)")
+    parser.add_argument("--even-count", type=int, default=200_000,
+                        help="count of the disk sets' timing (at most scatter.MAX_DISK_COUNT)")
+    parser.add_argument("--large-count", type=int, default=250_000,
+                        help="count of the tiled even spread on every mesh (above scatter.MAX_DISK_COUNT; 0: none)")
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--picture-count", type=int, default=1500)
     parser.add_argument("--no-picture", action="store_true")
@@ -633,6 +710,11 @@ def main(argv):
     if not args.no_tuning:
         rows += compare("tuning", make_meshes(), counts)
     checks = targets(rows)
+    large_rows = []
+    if args.large_count:
+        large_rows = large("held-out", held_out_meshes(), args.large_count)
+        if not args.no_tuning:
+            large_rows += large("tuning", make_meshes(), args.large_count)
     timing = time_big(args.big_count, args.repeats, args.even_count)
     print("timing done", flush=True)
     picture = None
@@ -641,10 +723,11 @@ def main(argv):
         render_picture(picture, args.picture_count)
     with open(os.path.join(args.out, "scatter.json"), "w") as stream:
         json.dump({"counts": counts, "held_out_seed": HELD_OUT_SEED, "meshes": rows, "timing": timing,
+                   "large": large_rows,
                    "targets": [{m: {k: list(v) for k, v in c.items()} for m, c in check.items()} for check in checks]},
                   stream, indent=1)
     with open(os.path.join(args.out, "scatter.md"), "w") as stream:
-        stream.write(markdown(rows, checks, timing, counts, picture))
+        stream.write(markdown(rows, checks, timing, counts, picture, large_rows))
     print(f"wrote {os.path.join(args.out, 'scatter.md')}")
 
 

@@ -147,6 +147,21 @@ def check_area_and_errors():
             failed = str(error)
         check(failed.startswith(name) and "\n" not in failed and len(bpy.data.objects) == before,
               f"wrong type: one line naming {name} ({failed})")
+    # above the disk sets' count the even spread tiles a lattice; a sequence there is refused
+    large = rank1_lattice.scatter.MAX_DISK_COUNT + 50_000
+    check(bpy.ops.rank1.scatter(count=large, placement='AREA', spread='EVEN') == {'FINISHED'}, "tiled even spread runs")
+    position = attribute(bpy.context.active_object.data, "position", 3)
+    check(len(position) == large and np.abs(position[:, 2]).max() < 1e-6 and np.abs(position[:, :2]).max() <= 1 + 1e-6,
+          f"the tiled even spread places exactly {large} points on the plane")
+    bpy.context.view_layer.objects.active = plane
+    before = len(bpy.data.objects)
+    try:
+        bpy.ops.rank1.scatter(count=large, placement='AREA', spread='EVEN', kind='SEQUENCE')
+        failed = ""
+    except RuntimeError as error:
+        failed = str(error)
+    check("sequence places 1..200000 points" in failed and "Type Lattice" in failed and len(bpy.data.objects) == before,
+          f"an even sequence above 200,000 points: one clear error ({failed.strip()})")
     obj, _, points = scatter_ops.scatter_object(bpy.context, plane, 300, placement="AREA")
     summary = scatter_ops.placed_summary(points)
     check(points.count == points.requested == 300 and summary == "placed 300 of 300 requested", summary)

@@ -159,3 +159,35 @@ def test_passes_that_never_reach_the_count_are_a_clear_error(monkeypatch):
     spacing = disks.hexagonal_spacing(1.0, 2000)
     with pytest.raises(ParameterError, match="count: the tiled even spread found too few points for 2000"):
         tiled_points(squares([0.0, 0.1 * spacing, 0.2 * spacing]), 2000)
+
+
+def test_the_throw_in_two_halves_keeps_the_distance(monkeypatch):
+    """From HALVES_FROM points the throw runs on the two halves of the order at once, then
+    drops the second half's points too close to the first's: no pair closer than the
+    radius, and about the points one throw keeps (the seam between the halves may keep a
+    few less)."""
+    surface = lat_long_sphere(48, 96)
+    count = 30000
+    whole = tiled_points(surface, count)
+    monkeypatch.setattr(tiled, "HALVES_FROM", 1000)
+    halves = tiled_points(surface, count)
+    assert halves.count == count
+    assert np.array_equal(halves.positions, tiled_points(surface, count).positions)
+    spacing = disks.hexagonal_spacing(float(areas(surface).sum()), count)
+    assert nearest(halves.positions, spacing).min() >= 0.7 * spacing
+    assert nearest(halves.positions, spacing).min() >= 0.99 * nearest(whole.positions, spacing).min()
+
+
+def test_the_two_halves_throw_leaves_no_pair_closer_than_the_radius(monkeypatch):
+    rng = np.random.default_rng(5)
+    xyz = np.concatenate([rng.random((20000, 3)) * [1, 1, 0.01], rng.random((20000, 3)) * [1, 1, 0.01] + [0.98, 0, 0]])
+    radius = 0.01
+    from rank1_lattice import core
+    full = core.dart_throw(xyz, radius, np.arange(len(xyz)))
+    monkeypatch.setattr(tiled, "HALVES_FROM", 1000)
+    taken = tiled._thin(xyz, radius, None)
+    i, j, _ = close_pairs(xyz[taken], radius)
+    assert len(i) == 0
+    # the halves overlap in a strip 0.02 wide: only there can the answer differ
+    assert np.array_equal(taken[xyz[:, 0] < 0.97], full[xyz[:, 0] < 0.97])
+    assert abs(int(taken.sum()) - int(full.sum())) < 0.02 * full.sum()

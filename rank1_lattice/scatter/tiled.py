@@ -28,6 +28,7 @@ stay (usually the second pass), and the few too many are thinned evenly along th
 It is a lattice, with no progressive order; it holds no pool, so its cost is that of
 the points themselves (docs/scatter.md, Results).
 """
+import concurrent.futures
 import itertools
 import math
 
@@ -44,6 +45,7 @@ THIN = 0.9                # of the lattice's shortest vector: the closest two po
 TOLERANCE = 1e-9          # barycentric: a point this far outside a triangle still belongs to it
 SURPLUS = 0.02            # a pass stops with at most this much too many
 PASSES = 8
+HALVES_FROM = 250_000     # points: the throw runs on the two halves of the order at once
 
 
 def _frames(directions):
@@ -83,6 +85,40 @@ def _tile(corners, chart, inverse, check_budget):
     return triangle, bary, xyz
 
 
+def _thin(xyz, radius, control):
+    """The taken mask of the throw at `radius` over the points in their order.  From
+    HALVES_FROM points the two halves of the order (two regions of the curve) are thrown
+    at once, on two CPUs, and then the second half's taken points closer than `radius` to
+    a taken point of the first go: a throw of the two halves' points near each other's
+    boxes, the first half's taken first.  That is the split, not the thread count, so the
+    answer is the same on one CPU."""
+    count = len(xyz)
+    if count < HALVES_FROM:
+        return core.dart_throw(xyz, radius, np.arange(count), None, control)
+    half = count // 2
+    with concurrent.futures.ThreadPoolExecutor(2) as pool:
+        parts = [pool.submit(core.dart_throw, part, radius, np.arange(len(part)), None, control)
+                 for part in (xyz[:half], xyz[half:])]
+        taken = np.concatenate([part.result() for part in parts])
+
+    def near(points, others):
+        """Which of `points` lie within radius of the box of `others` (a column at a time:
+        numpy's reductions over the rows of a narrow array are several times slower)."""
+        inside = np.ones(len(points), bool)
+        for k in range(3):
+            column, reach = points[:, k], others[:, k]
+            inside &= (column >= reach.min() - radius) & (column <= reach.max() + radius)
+        return inside
+    first = np.flatnonzero(taken[:half] & near(xyz[:half], xyz[half:]))
+    second = half + np.flatnonzero(taken[half:] & near(xyz[half:], xyz[:half]))
+    both = np.concatenate([first, second])
+    leading = np.zeros(len(both), bool)
+    leading[:len(first)] = True
+    kept = core.dart_throw(xyz.take(both, axis=0), radius, np.arange(len(first), len(both)), leading, control)
+    taken[second[~kept[len(first):]]] = False
+    return taken
+
+
 def tiled_spread(table, normals, count, lattice, check_budget, control=None):
     """(triangle (in the table's order), bary, xyz, plane uv) of exactly `count` points:
     see the module text.  table: the placement's area table (order, area, corners in
@@ -104,7 +140,7 @@ def tiled_spread(table, normals, count, lattice, check_budget, control=None):
         scale = math.sqrt(lattice.count * projected / target)
         check_budget(int(1.5 * target) + 1000)
         triangle, bary, xyz = _tile(corners, chart, np.linalg.inv(scale * basis), check_budget)
-        taken = core.dart_throw(xyz, THIN * shortest * scale, np.arange(len(xyz)), None, control)
+        taken = _thin(xyz, THIN * shortest * scale, control)
         kept = np.flatnonzero(taken)
         if len(kept) >= count and (best is None or len(kept) < len(best[0])):
             best = (kept, triangle, bary, xyz, scale)
