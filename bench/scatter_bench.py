@@ -666,8 +666,8 @@ def large_markdown(rows, t):
         return []
     lines = [f"## Large counts: the even Area spread at {rows[0]['count']} points (the tiled lattice)", "",
              f"Above {scatter.MAX_DISK_COUNT} points the even spread tiles one lattice over planar charts. Each "
-             "mesh against Blender's Poisson Disk at the same count, on the same bins; ✓ where a target of issue 20 "
-             "is met (min/mean, CV, χ², count, on the surface).", "",
+             "mesh against Blender's Poisson Disk at the same count, on the same bins; the last column counts the "
+             "targets of issue 20 met (min/mean, CV, χ², count, on the surface).", "",
              "| set | mesh | rank-1 even: min/mean, CV, χ² | s | Poisson Disk: min/mean, CV, χ² | targets met |",
              "|---|---|---|---|---|---|"]
     for row in rows:
