@@ -1,5 +1,5 @@
-"""The even Area spread above disks' counts: one MMD lattice tiled over planar charts,
-thinned in 3D (numpy, and the core's tile_place and dart_throw).
+"""The even Area spread above the disk sets' count: one MMD lattice tiled over planar
+charts, thinned in 3D (numpy, and the core's tile_place and dart_throw).
 
 Charts.  Each triangle takes the one of 26 directions (the cube's faces, edges and
 corners) nearest its normal, so it is at most 27.4° from it, and is projected
@@ -15,15 +15,19 @@ Seams.  Triangles of one direction that share an edge share its projection, and 
 lattice runs across it unbroken.  Where two directions meet, or two sheets of the
 surface come close in 3D (a thin part, a fold), points of two planes can meet at any
 distance: a dart throw in 3D at THIN × the lattice's shortest vector, the triangles
-along the area table's Z-order curve, drops the later point of every closer pair.
+along the area table's Z-order curve, drops the later point of every closer pair (from
+HALVES_FROM points the curve's two halves at once, then the seam between them: _thin).
 Inside one plane no pair is that close (projection only shortens distances, so two
 points' 3D distance is at least their plane distance), and the points on an edge that
 two triangles share, which both take, go the same way.
 
 Density.  A triangle at angle θ to its direction gets the plane's density × cos θ per
-area (at least 0.888 of it).  The plane density starts at count / Σ area·cos θ; each
-pass scales it by count / placed until between count and count·(1 + SURPLUS) points
-stay (usually the second pass), and the few too many are thinned evenly along the order.
+area (at least 0.888 of it).  The plane density starts at (1 + SURPLUS/2) · count /
+Σ area·cos θ; a pass that keeps fewer than count, or more than count·(1 + SURPLUS), is
+redone at the density scaled by count / kept (the first pass often lands, the second
+nearly always), and the few too many are thinned evenly along the order.  The lattice
+coefficients a, b are integers (exact in the doubles that walk them); the plane and its
+points are output coordinates.
 
 It is a lattice, with no progressive order; it holds no pool, so its cost is that of
 the points themselves (docs/scatter.md, Results).
