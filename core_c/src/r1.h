@@ -269,7 +269,8 @@ r1_status r1_area_place(size_t triangles, const double *cumulative, const double
  * coefficients by inverse (2 × 2, row-major); every integer point (a, b)
  * whose barycentrics in the projected triangle are all >= -tolerance is a
  * point of t; a projected triangle with |det| <= 1e-9 · (its largest edge
- * coordinate)² (a sliver, or a triangle edge-on to the plane) has none.  With counts, counts[t] is the number of points of t.
+ * coordinate)² (a sliver, or a triangle edge-on to the plane) has none.
+ * With counts, counts[t] is the number of points of t.
  * Without (NULL), the points are written in triangle order, then a before b
  * rows: triangle[i] = first + t, bary[3i ..] (clipped to >= 0 and
  * normalised) and xyz[3i ..] = b0·c0 + b1·c1 + b2·c2; capacity must be

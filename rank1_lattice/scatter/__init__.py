@@ -78,7 +78,7 @@ def check_arguments(count, placement="UV", kind="LATTICE", g=None, base=2, domai
     if tiles and kind == "SEQUENCE":
         raise ParameterError(f"count: the even Area spread's sequence places 1..{MAX_DISK_COUNT} points, got "
                              f"{count} (Type Lattice, or spread DIRECT, places any count)")
-    per_point = disks.POOL if spread == "EVEN" and not tiles else TILED_BUDGET if tiles else 1
+    per_point = TILED_BUDGET if tiles else disks.POOL if spread == "EVEN" else 1
     check_budget(count * (repeat * repeat if placement == "UV" else per_point))
     return count, g, base, repeat, exact
 

@@ -17,11 +17,11 @@ points, is thrown first and on its own from the whole pool (twice the darts
 a point that the whole count has), along the curve, so it packs as closely
 as one level does; then the whole count is thrown around it (the half taken
 first), along the curve too.  The coarser levels, count//4, count//8, ... 1,
-are each a disk set of the level above it, thrown in pool order.  Each throw's radius is searched to the
-largest that still gives its count, and the few points too many go by
-weighted sample elimination (Yuksel 2015: the one whose weight
-Σ (1 − d/2r)^8 over its neighbours is largest goes first; only the level's
-own points can go).  The order is coarse levels first, each in pool order,
+are each a disk set of the level above it, thrown in pool order.  Each
+throw's radius is searched to the largest that still gives its count, and
+the few points too many go by weighted sample elimination (Yuksel 2015: the
+one whose weight Σ (1 − d/2r)^8 over its neighbours is largest goes first;
+only the level's own points can go).  The order is coarse levels first, each in pool order,
 so the first count/2^k points are a disk set of their own.  Without nesting
 (a lattice, no order promised) the whole count is one level.
 

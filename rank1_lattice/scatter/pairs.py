@@ -17,6 +17,13 @@ HALF_NEIGHBOURS = [(dx, dy, dz) for dx in (-1, 0, 1) for dy in (-1, 0, 1) for dz
 PAIR_BLOCK = 1 << 22      # candidate pairs measured per pass
 
 
+def bounds(points):
+    """Per-axis min and max of (N, 3) points, one column at a time (a reduction over
+    axis 0 of a narrow array is several times slower)."""
+    return (np.array([points[:, k].min() for k in range(3)]),
+            np.array([points[:, k].max() for k in range(3)]))
+
+
 def close_pairs(positions, radius):
     """(i, j, distance) of every pair i < j with |p_i - p_j| < radius."""
     positions = np.asarray(positions, dtype=np.float64)

@@ -23,9 +23,9 @@ own index, so both placements are deterministic and progressive.
 The even Area placement (scatter_area_even) places a pool of POOL × count
 sequence points that way and keeps `count` of them as nested maximal
 Poisson-disk sets (disks.py); at larger counts (scatter_area_tiled) it tiles
-one lattice over planar charts and thins it in 3D (tiled.py).  The UV placement drops, of two points
-closer than half the in-island spacing across a UV seam, the later one
-(seams.py).
+one lattice over planar charts and thins it in 3D (tiled.py).  The UV
+placement drops, of two points closer than half the in-island spacing
+across a UV seam, the later one (seams.py).
 
 Triangles with zero area in 3D (or, for UV, in UV) never get points.
 """

@@ -24,7 +24,7 @@ import numpy as np
 
 from ..limits import check_allocation
 from .disks import throw
-from .pairs import close_pairs
+from .pairs import bounds, close_pairs
 from .sorting import sort_by_key
 from .threads import in_parts
 
@@ -103,7 +103,7 @@ def _near_borders(surface, border, positions, spacing):
     check_allocation(int(steps.sum()) * 48, f"{int(steps.sum())} seam samples")
     at = (np.arange(int(steps.sum())) - np.repeat(np.cumsum(steps) - steps, steps)) / np.repeat(np.maximum(steps - 1, 1), steps)
     samples = np.repeat(a, steps, axis=0) + at[:, None] * np.repeat(b - a, steps, axis=0)
-    low, high = _bounds(p.reshape(-1, 3))                # the points lie on the triangles
+    low, high = bounds(p.reshape(-1, 3))                 # the points lie on the triangles
     lo = low - 2 * spacing
     size = np.floor((high - lo) / spacing).astype(np.int64) + 3
 
@@ -115,13 +115,6 @@ def _near_borders(surface, border, positions, spacing):
     offsets = [(dx * size[1] + dy) * size[2] + dz for dx in (-1, 0, 1) for dy in (-1, 0, 1) for dz in (-1, 0, 1)]
     marked = np.unique((near[:, None] + np.array(offsets)[None, :]).ravel())
     return np.concatenate(in_parts(lambda start, stop: _members(keys(positions[start:stop]), marked), len(positions)))
-
-
-def _bounds(points):
-    """Per-axis min and max of (N, 3) points, one column at a time (a reduction over
-    axis 0 of a narrow array is several times slower)."""
-    return (np.array([points[:, k].min() for k in range(3)]),
-            np.array([points[:, k].max() for k in range(3)]))
 
 
 def _members(values, sorted_unique):

@@ -41,6 +41,7 @@ import numpy as np
 from .. import core
 from ..errors import Cancelled, ParameterError
 from .disks import SPREADING
+from .pairs import bounds
 from .threads import in_parts
 
 DIRECTIONS = np.array([d for d in itertools.product((-1, 0, 1), repeat=3) if any(d)], np.float64)
@@ -106,12 +107,12 @@ def _thin(xyz, radius, control):
         taken = np.concatenate([part.result() for part in parts])
 
     def near(points, others):
-        """Which of `points` lie within radius of the box of `others` (a column at a time:
-        numpy's reductions over the rows of a narrow array are several times slower)."""
+        """Which of `points` lie within radius of the box of `others` (tested a column at
+        a time, as the box is found)."""
+        low, high = bounds(others)
         inside = np.ones(len(points), bool)
         for k in range(3):
-            column, reach = points[:, k], others[:, k]
-            inside &= (column >= reach.min() - radius) & (column <= reach.max() + radius)
+            inside &= (points[:, k] >= low[k] - radius) & (points[:, k] <= high[k] + radius)
         return inside
     first = np.flatnonzero(taken[:half] & near(xyz[:half], xyz[half:]))
     second = half + np.flatnonzero(taken[half:] & near(xyz[half:], xyz[:half]))
