@@ -432,7 +432,8 @@ def time_big(big_count, repeats, even_count):
     bpy.ops.mesh.primitive_uv_sphere_add(segments=400, ring_count=250, radius=1)
     obj = bpy.context.active_object
     faces = len(obj.data.polygons)
-    area = float(triangles(obj).face_normals()[1].sum())
+    surface = triangles(obj)
+    area = float(surface.face_normals()[1].sum())
     result = {"faces": faces, "count": big_count, "blender": bpy.app.version_string, "cpu_count": os.cpu_count(),
               "load_average_start": os.getloadavg()[0]}
     kept = {}
@@ -458,14 +459,14 @@ def time_big(big_count, repeats, even_count):
     runs = []
     for _ in range(repeats):
         clock = [time.process_time()]
-        surface, _ = scatter_io.read_surface(obj, bpy.context.evaluated_depsgraph_get())
+        with_uv, _ = scatter_io.read_surface(obj, bpy.context.evaluated_depsgraph_get())
         clock.append(time.process_time())
-        lo, hi = scatter.uv_domain(surface, "UNIT")
-        lattice = scatter.choose_lattice("LATTICE", big_count, aspect=scatter.uv_aspect(surface, lo, hi))
+        lo, hi = scatter.uv_domain(with_uv, "UNIT")
+        lattice = scatter.choose_lattice("LATTICE", big_count, aspect=scatter.uv_aspect(with_uv, lo, hi))
         clock.append(time.process_time())
         unit = lattice.points()
         clock.append(time.process_time())
-        placed = scatter.scatter_uv(surface, unit)
+        placed = scatter.scatter_uv(with_uv, unit)
         clock.append(time.process_time())
         data = scatter_io.new_points_data("timing", placed, 0.001)
         clock.append(time.process_time())
@@ -475,17 +476,18 @@ def time_big(big_count, repeats, even_count):
     parts = dict(zip(names, (float(v) for v in np.median(runs, axis=0))))
     result["UV_parts"] = parts
     # Blender's own even spread, for the even Area rows: Poisson Disk at both counts, one run each
+    poisson = {}
     for label, count in (("poisson", big_count), ("poisson_even", even_count)):
-        placed, seconds, cpu = poisson_at(obj, count, area)
-        result[f"{label}_points"], result[f"{label}_seconds"], result[f"{label}_cpu_seconds"] = len(placed), seconds, cpu
-        if label == "poisson":
-            # the even spread at the big count (the tiled lattice) against Poisson Disk there
-            surface = triangles(obj)
-            bins = AreaBins(surface, big_count)
-            tiled = measures(surface, kept["AREA_EVEN"].positions, bins, big_count, result["AREA_EVEN_seconds"])
-            tiled["surface_error"] = on_surface(surface, kept["AREA_EVEN"])
-            result["quality_big"] = {"rank-1 Area lattice (even, tiled)": tiled,
-                                     "Blender Poisson Disk": measures(surface, placed, bins, big_count, seconds)}
+        poisson[label], seconds, cpu = poisson_at(obj, count, area)
+        result[f"{label}_points"], result[f"{label}_seconds"], result[f"{label}_cpu_seconds"] = \
+            len(poisson[label]), seconds, cpu
+    # the even spread at the big count (the tiled lattice) against Poisson Disk there
+    bins = AreaBins(surface, big_count)
+    tiled = measures(surface, kept["AREA_EVEN"].positions, bins, big_count, result["AREA_EVEN_seconds"])
+    tiled["surface_error"] = on_surface(surface, kept["AREA_EVEN"])
+    result["quality_big"] = {"rank-1 Area lattice (even, tiled)": tiled,
+                             "Blender Poisson Disk": measures(surface, poisson["poisson"], bins, big_count,
+                                                              result["poisson_seconds"])}
     random_times = [blender_points(obj, 'RANDOM', big_count / area)[1] for _ in range(repeats)]
     start_cpu = time.process_time()
     blender_points(obj, 'RANDOM', big_count / area)
@@ -660,10 +662,8 @@ def markdown(rows, checks, timing, counts, picture, large_rows):
     return "\n".join(lines)
 
 
-def large_markdown(rows, t):
-    """The tiled even spread at a large count on both sets, and at the big count, against Poisson Disk."""
-    if not rows:
-        return []
+def large_table(rows):
+    """Rows of the tiled even spread at a large count, one per mesh, with the targets met."""
     lines = [f"## Large counts: the even Area spread at {rows[0]['count']} points (the tiled lattice)", "",
              f"Above {scatter.MAX_DISK_COUNT} points the even spread tiles one lattice over planar charts. Each "
              "mesh against Blender's Poisson Disk at the same count, on the same bins; the last column counts the "
@@ -676,9 +676,18 @@ def large_markdown(rows, t):
         lines.append(f"| {row['set']} | {row['mesh']} | {m['min_over_mean']:.3f}, {m['nn_cv']:.4f}, "
                      f"{m['chi_square']:.3f} | {m['seconds']:.2f} | {pd['min_over_mean']:.3f}, {pd['nn_cv']:.4f}, "
                      f"{pd['chi_square']:.3f} | {met}/{len(row['targets'])} |")
+    return lines
+
+
+def large_markdown(rows, t):
+    """The tiled even spread at a large count on both sets, and at the big count, against Poisson Disk."""
+    lines = []
+    if rows:
+        lines += large_table(rows)
     quality = t.get("quality_big")
     if quality:
-        lines += ["", f"At {t['count']} points on the {t['faces']}-face UV sphere (the timing's runs):", "",
+        lines += ["", f"The even spread (the tiled lattice) at {t['count']} points on the {t['faces']}-face UV sphere "
+                  "(the timing's runs):", "",
                   "| method | points | min/mean | CV | χ² |", "|---|---|---|---|---|"]
         for method, m in quality.items():
             lines.append(f"| {method} | {m['points']} | {m['min_over_mean']:.3f} | {m['nn_cv']:.4f} | "
